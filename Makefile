@@ -1,0 +1,45 @@
+# daisy: one entry point for set-up, build, tests, benchmarks and the demo.
+# On a fresh Debian 12 machine, as root: `make demo` or `make test` does everything.
+BUILD_DIR      ?= build
+ASAN_BUILD_DIR ?= build-asan
+JOBS           ?= $(shell nproc)
+GENERATOR      := $(shell command -v ninja >/dev/null 2>&1 && echo Ninja || echo "Unix Makefiles")
+CTEST_ARGS     ?=
+
+.PHONY: all deps configure build test test-asan bench demo format clean
+
+all: build
+
+deps:
+	@./scripts/install-deps.sh
+
+$(BUILD_DIR)/CMakeCache.txt:
+	cmake -S . -B $(BUILD_DIR) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=RelWithDebInfo
+
+configure: $(BUILD_DIR)/CMakeCache.txt
+
+build: deps configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+
+# Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (no benchmarks, no DDS processes).
+test-asan: deps
+	cmake -S . -B $(ASAN_BUILD_DIR) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=Debug -DDAISY_SANITIZE=ON \
+	  -DDAISY_BUILD_BENCHMARKS=OFF
+	cmake --build $(ASAN_BUILD_DIR) -j $(JOBS)
+	cd $(ASAN_BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -L unit
+
+bench: build
+	mkdir -p $(BUILD_DIR)/bench
+	./scripts/run-benchmarks.sh $(BUILD_DIR)
+
+demo: build
+	./scripts/demo.sh $(BUILD_DIR)
+
+format:
+	find common services tools tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD_DIR) $(ASAN_BUILD_DIR)

@@ -1,0 +1,6 @@
+# Tests mirror the source tree; each folder with a CMakeLists.txt is added.
+foreach(dir unit/geometry unit/scenario unit/vision unit/mapping unit/transport unit/runtime unit/services integration deploy bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

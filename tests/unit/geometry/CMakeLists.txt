@@ -1,0 +1,1 @@
+daisy_test(geometry_camera_test SOURCES camera_test.cpp LIBS daisy_geometry LABELS unit)
