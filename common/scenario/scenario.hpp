@@ -1,0 +1,100 @@
+#pragma once
+/// A scenario as plain structs: targets, vehicles with cameras and trajectories, renderer noise.
+/// Frames (DESIGN.md): G world (z up), V vehicle body (x forward, y left, z up), C camera optical
+/// frame (x right, y down, z forward), T target (xy the target plane, z out of the printed face).
+/// Units SI; angles in radians here (the file gives degrees).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/camera.hpp"
+
+namespace daisy::scenario {
+
+using geometry::Pose;
+
+enum class TargetFamily { kAprilTag36h11, kRectangle };
+
+/// Colours of the greenhouse paper's rectangular targets; a rectangle's id comes from its colour.
+enum class Colour { kRed, kGreen, kBlue, kYellow, kCyan, kMagenta, kOrange };
+
+/// Name used in scenario files ("red", ...).
+const char* colourName(Colour colour);
+/// Parses a colour name; nullopt when unknown.
+std::optional<Colour> colourFromName(const std::string& name);
+/// The printed colour as 8-bit sRGB (R, G, B).
+std::array<std::uint8_t, 3> colourRgb(Colour colour);
+
+/// One planar target.
+struct Target {
+  std::string id;
+  TargetFamily family = TargetFamily::kAprilTag36h11;
+  /// AprilTag 36h11 code (0..586); -1 for rectangles.
+  int code = -1;
+  /// Rectangles only.
+  Colour colour = Colour::kRed;
+  /// Extent along the target's x and y. For an AprilTag both equal the file's size_m: the side of
+  /// the black square (OpenCV's markerLength), without the white quiet zone.
+  double width_m = 0;
+  double height_m = 0;
+  /// Target frame in G.
+  Pose T_G_T = Pose::Identity();
+  /// True when the pose is known to the services (surveyed); otherwise truth for the simulator only.
+  bool surveyed = false;
+};
+
+struct Camera {
+  std::string id;
+  double rate_hz = 0;
+  geometry::CameraModel intrinsics;
+  /// Camera optical frame in the vehicle frame.
+  Pose T_V_C = Pose::Identity();
+};
+
+enum class VehicleKind { kGround, kAir };
+
+/// A trajectory waypoint. Exactly one of yaw_rad and q_G_V is set; q_G_V only for air vehicles.
+struct Waypoint {
+  double t_s = 0;
+  /// Origin of V in G (on the floor for a ground vehicle).
+  Eigen::Vector3d position_G = Eigen::Vector3d::Zero();
+  /// Heading about G's z, not wrapped: interpolation is linear in this value.
+  std::optional<double> yaw_rad;
+  /// Full orientation of V in G (air vehicles), interpolated by slerp.
+  std::optional<Eigen::Quaterniond> q_G_V;
+};
+
+struct Vehicle {
+  std::string id;
+  VehicleKind kind = VehicleKind::kGround;
+  std::vector<Camera> cameras;
+  /// At least one waypoint, times strictly increasing; all waypoints use yaw or all quaternions.
+  std::vector<Waypoint> trajectory;
+  /// Air vehicles: the desired T_G_V the regulation drives toward (UAV paper).
+  std::optional<Pose> desired_pose;
+};
+
+/// What the renderer adds to every image (DESIGN.md): never injected into corner truth.
+struct Noise {
+  /// Gaussian per-pixel intensity noise, grey levels of 0..255.
+  double intensity_sigma = 0;
+  /// Gaussian blur sigma in pixels; 0 for none.
+  double blur_sigma_px = 0;
+  std::uint64_t seed = 0;
+};
+
+struct Scenario {
+  std::string name;
+  std::vector<Target> targets;
+  std::vector<Vehicle> vehicles;
+  Noise noise;
+  /// T_G_C of the camera that took the a-priori (reference) image (mothership scenario).
+  std::optional<Pose> reference_camera_pose;
+};
+
+}  // namespace daisy::scenario
