@@ -1,0 +1,14 @@
+# OpenCV: target detection, corner refinement, undistortion, the synthetic renderer.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d aruco)
+find_package(apriltag REQUIRED)
+add_library(daisy_vision
+  detector.cpp
+  corner_refinement.cpp
+  apriltag_detector.cpp
+)
+target_include_directories(daisy_vision PUBLIC ${PROJECT_SOURCE_DIR}/common ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(daisy_vision
+  PUBLIC daisy_geometry ${OpenCV_LIBS}
+  PRIVATE apriltag::apriltag
+)
+target_compile_options(daisy_vision PRIVATE ${DAISY_WARNINGS})

@@ -1,0 +1,143 @@
+#include "vision/apriltag_detector.hpp"
+
+#include <algorithm>
+#include <opencv2/aruco.hpp>
+#include <opencv2/imgproc.hpp>
+
+extern "C" {
+#include <apriltag/apriltag.h>
+#include <apriltag/tag36h11.h>
+}
+
+namespace daisy::vision {
+
+struct AprilTagDetector::Impl {
+  AprilTagDetectorParams params;
+  apriltag_family_t* family = nullptr;
+  apriltag_detector_t* detector = nullptr;
+  cv::Ptr<cv::aruco::Dictionary> dictionary;
+  cv::Ptr<cv::aruco::DetectorParameters> aruco_params;
+  cv::Mat grey;     // conversion buffer for BGR input
+  cv::Mat reduced;  // decimated image for libapriltag
+
+  explicit Impl(AprilTagDetectorParams p) : params(std::move(p)) {
+    if (params.backend == AprilTagDetectorParams::Backend::kLibAprilTag) {
+      family = tag36h11_create();
+      detector = apriltag_detector_create();
+      apriltag_detector_add_family_bits(detector, family, std::clamp(params.max_hamming, 0, 2));
+      detector->quad_decimate = 1.0f;  // decimation is done by area averaging before the call
+      detector->quad_sigma = static_cast<float>(params.quad_sigma);
+      detector->nthreads = std::max(1, params.threads);
+      detector->refine_edges = true;
+      detector->qtp.min_white_black_diff = params.min_white_black_diff;
+    } else {
+      dictionary = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_APRILTAG_36h11);
+      aruco_params = cv::aruco::DetectorParameters::create();
+      aruco_params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE;
+    }
+  }
+
+  ~Impl() {
+    if (detector) apriltag_detector_destroy(detector);
+    if (family) tag36h11_destroy(family);
+  }
+
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  /// Coarse detections: id, corners in DESIGN.md order (full-resolution pixels), hamming, margin.
+  void findLibAprilTag(const cv::Mat& grey_image, std::vector<TargetDetection>& out) {
+    const int factor = std::max(1, params.decimate);
+    const cv::Mat* input = &grey_image;
+    if (factor > 1) {
+      cv::resize(grey_image, reduced, cv::Size(grey_image.cols / factor, grey_image.rows / factor), 0, 0,
+                 cv::INTER_AREA);
+      input = &reduced;
+    }
+    image_u8_t im{input->cols, input->rows, static_cast<int32_t>(input->step[0]),
+                  const_cast<uint8_t*>(input->ptr<uint8_t>())};
+    zarray_t* found = apriltag_detector_detect(detector, &im);
+    for (int i = 0; i < zarray_size(found); ++i) {
+      apriltag_detection_t* det = nullptr;
+      zarray_get(found, i, &det);
+      if (det->decision_margin < params.min_decision_margin || det->hamming > params.max_hamming) continue;
+      TargetDetection d;
+      d.family = TargetFamily::kAprilTag36h11;
+      d.id = det->id;
+      d.hamming = det->hamming;
+      d.quality = det->decision_margin;
+      // libapriltag wraps counter-clockwise from the tag's (-1, 1) corner (bottom left as printed);
+      // DESIGN.md starts at the top left and goes clockwise.
+      static constexpr int kFromLibAprilTag[4] = {3, 2, 1, 0};
+      for (int k = 0; k < 4; ++k) {
+        const double* p = det->p[kFromLibAprilTag[k]];
+        // Pixel i of the reduced image covers full pixels factor*i .. factor*i + factor - 1.
+        d.corners_px[k] = {factor * p[0] + 0.5 * (factor - 1), factor * p[1] + 0.5 * (factor - 1)};
+      }
+      out.push_back(d);
+    }
+    apriltag_detections_destroy(found);
+  }
+
+  void findAruco(const cv::Mat& grey_image, std::vector<TargetDetection>& out) {
+    std::vector<std::vector<cv::Point2f>> corners;
+    std::vector<int> ids;
+    cv::aruco::detectMarkers(grey_image, dictionary, corners, ids, aruco_params);
+    for (size_t i = 0; i < ids.size(); ++i) {
+      TargetDetection d;
+      d.family = TargetFamily::kAprilTag36h11;
+      d.id = ids[i];
+      for (int k = 0; k < 4; ++k) d.corners_px[k] = {corners[i][k].x, corners[i][k].y};
+      out.push_back(d);
+    }
+  }
+};
+
+AprilTagDetector::AprilTagDetector(AprilTagDetectorParams params)
+    : impl_(std::make_unique<Impl>(std::move(params))) {}
+AprilTagDetector::~AprilTagDetector() = default;
+AprilTagDetector::AprilTagDetector(AprilTagDetector&&) noexcept = default;
+AprilTagDetector& AprilTagDetector::operator=(AprilTagDetector&&) noexcept = default;
+
+const AprilTagDetectorParams& AprilTagDetector::params() const { return impl_->params; }
+
+DetectionResult AprilTagDetector::detect(const cv::Mat& image, const geometry::CameraModel& camera) {
+  DetectionResult result = checkDetectorInput(image, camera, {1, 3});
+  if (!result.ok()) return result;
+  const cv::Mat* grey = &image;
+  if (image.channels() == 3) {
+    cv::cvtColor(image, impl_->grey, cv::COLOR_BGR2GRAY);
+    grey = &impl_->grey;
+  }
+  std::vector<TargetDetection> coarse;
+  if (impl_->params.backend == AprilTagDetectorParams::Backend::kLibAprilTag)
+    impl_->findLibAprilTag(*grey, coarse);
+  else
+    impl_->findAruco(*grey, coarse);
+
+  const AprilTagDetectorParams& params = impl_->params;
+  const double fallback_var = params.fallback_sigma_px * params.fallback_sigma_px;
+  for (TargetDetection& d : coarse) {
+    if (params.refine) {
+      const RefinedQuad refined = refineQuadCorners(*grey, camera, d.corners_px, params.refinement);
+      if (refined.ok) {
+        d.corners_px = refined.corners_px;
+        d.corner_covariances_px2 = refined.corner_covariances_px2;
+        d.undistorted_corners_px = refined.undistorted_corners_px;
+        d.undistorted_covariances_px2 = refined.undistorted_covariances_px2;
+        d.refined = true;
+        result.detections.push_back(d);
+        continue;
+      }
+      if (params.drop_unrefined) continue;
+    }
+    d.corner_covariances_px2.fill(fallback_var * Eigen::Matrix2d::Identity());
+    fillUndistorted(camera, d);
+    result.detections.push_back(d);
+  }
+  std::stable_sort(result.detections.begin(), result.detections.end(),
+                   [](const TargetDetection& a, const TargetDetection& b) { return a.id < b.id; });
+  return result;
+}
+
+}  // namespace daisy::vision

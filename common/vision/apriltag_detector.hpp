@@ -1,0 +1,73 @@
+#pragma once
+/// AprilTag 36h11 detection with sub-pixel corners and per-corner covariances.
+///
+/// Two backends find and decode the tags; corners are then refined on the full-resolution image by
+/// refineQuadCorners (corner_refinement.hpp):
+/// - kLibAprilTag (default): libapriltag 3 on a copy of the image reduced by area averaging (which
+///   also halves the noise), one thread. The fastest at equal detection rate (tests/bench/vision).
+/// - kOpenCVAruco: cv::aruco::detectMarkers with DICT_APRILTAG_36h11 and no corner refinement of
+///   its own.
+/// Corners come out in DESIGN.md's order (OpenCV's marker convention).
+
+#include <memory>
+#include <opencv2/core/mat.hpp>
+
+#include "geometry/camera.hpp"
+#include "vision/corner_refinement.hpp"
+#include "vision/detector.hpp"
+
+namespace daisy::vision {
+
+/// Parameters of AprilTagDetector with their defaults.
+struct AprilTagDetectorParams {
+  enum class Backend { kLibAprilTag, kOpenCVAruco };
+  Backend backend = Backend::kLibAprilTag;
+
+  // libapriltag backend.
+  /// Reduction of the image before the quad search: 1 full size; 2 halves each side by area averaging
+  /// (cv::resize INTER_AREA) and decodes on the reduced image.
+  int decimate = 2;
+  /// libapriltag's Gaussian blur of the (reduced) image before thresholding [px]; 0 for none.
+  double quad_sigma = 0.0;
+  /// libapriltag's min_white_black_diff: tiles with less local contrast are not thresholded
+  /// [grey levels]. Raising it from libapriltag's 5 removes noise-only tiles, the main cost on noisy images.
+  int min_white_black_diff = 20;
+  /// Most bits corrected when decoding (libapriltag accepts at most 2).
+  int max_hamming = 1;
+  /// Detections with a lower libapriltag decision margin are dropped.
+  double min_decision_margin = 20.0;
+  int threads = 1;
+
+  /// Sub-pixel edge refinement on the full image; when off or when it fails, the backend's corners are
+  /// reported with covariance fallback_sigma_px^2 * I and refined = false.
+  bool refine = true;
+  CornerRefinementParams refinement;
+  /// Drop a detection whose refinement failed (true) or report it unrefined (false).
+  bool drop_unrefined = false;
+  double fallback_sigma_px = 1.0;
+};
+
+/// Finds AprilTag 36h11 tags in 8-bit grey (or BGR, converted) images. Not thread-safe: one detector
+/// per thread. Never throws on bad input; see detect().
+class AprilTagDetector {
+ public:
+  explicit AprilTagDetector(AprilTagDetectorParams params = {});
+  ~AprilTagDetector();
+  AprilTagDetector(AprilTagDetector&&) noexcept;
+  AprilTagDetector& operator=(AprilTagDetector&&) noexcept;
+  AprilTagDetector(const AprilTagDetector&) = delete;
+  AprilTagDetector& operator=(const AprilTagDetector&) = delete;
+
+  /// Detects the tags in `image` (CV_8UC1 or CV_8UC3, camera.width_px x camera.height_px) taken by
+  /// `camera`. Returns kOk with the tags found (in increasing id order; a code seen twice is reported
+  /// twice), or a status with a reason for bad input (checkDetectorInput).
+  DetectionResult detect(const cv::Mat& image, const geometry::CameraModel& camera);
+
+  const AprilTagDetectorParams& params() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace daisy::vision

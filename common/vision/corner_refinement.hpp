@@ -1,0 +1,65 @@
+#pragma once
+/// Sub-pixel refinement of a quadrilateral's corners from its four edges.
+///
+/// Each edge is sampled at up to `max_samples_per_edge` points; at each one the intensity profile along
+/// the edge normal is searched for the steepest dark-to-bright step, and the edge point is where the
+/// profile crosses the mid level between its dark and bright sides (for a symmetric blur this is the
+/// true edge). The edge points are undistorted through the camera, a line is fitted to each edge by
+/// total least squares with one pass of outlier rejection, and adjacent lines are intersected. Lines are
+/// straight only without distortion, which is why the fit runs in undistorted pixels.
+///
+/// Uncertainty: per edge the residual variance sigma^2 gives var(offset) = sigma^2 / N and
+/// var(angle) = sigma^2 / sum(t_i^2) (t_i the positions along the edge); both are propagated to each
+/// corner through the intersection's Jacobian, then to distorted pixels through the lens model's.
+
+#include <Eigen/Core>
+#include <array>
+#include <opencv2/core/mat.hpp>
+#include <string>
+
+#include "geometry/camera.hpp"
+
+namespace daisy::vision {
+
+/// Parameters of refineQuadCorners; defaults suit AprilTags of 30 px and more at noise sigma <= 8.
+struct CornerRefinementParams {
+  /// Half-width of the search along each edge normal [px]; capped by `max_search_fraction` * edge length.
+  double search_half_width_px = 2.5;
+  /// Cap on the search half-width as a fraction of the edge length (AprilTag: half a bit cell = 1/16).
+  double max_search_fraction = 1.0 / 16.0;
+  /// Samples closer than this to a corner are skipped (the other edge disturbs them) [px].
+  double corner_margin_px = 3.0;
+  /// Most samples per edge.
+  int max_samples_per_edge = 32;
+  /// Fewest accepted samples per edge for a line fit.
+  int min_samples_per_edge = 6;
+  /// Smallest intensity step across an edge (bright minus dark) for a sample to count [grey levels].
+  double min_edge_contrast = 12.0;
+  /// Refinement passes; the second searches a narrower band around the first's result.
+  int iterations = 2;
+  /// A refined corner may move at most this far from its initial estimate [px].
+  double max_corner_shift_px = 4.0;
+  /// Lower bound on the per-point edge noise used in the covariance [px]; keeps noise-free images from
+  /// producing covariances far below what quantisation allows.
+  double min_edge_sigma_px = 0.02;
+};
+
+/// Refined corners of one quadrilateral, or a failure reason.
+struct RefinedQuad {
+  bool ok = false;
+  std::string failure;  ///< why refinement failed; empty when ok.
+  std::array<Eigen::Vector2d, 4> corners_px{};                  ///< distorted pixels.
+  std::array<Eigen::Matrix2d, 4> corner_covariances_px2{};      ///< [px^2].
+  std::array<Eigen::Vector2d, 4> undistorted_corners_px{};      ///< K * normalize(corners_px).
+  std::array<Eigen::Matrix2d, 4> undistorted_covariances_px2{};  ///< [px^2].
+};
+
+/// Refines `initial_px` (corners in order; edge k joins corner k and k+1) on a single-channel 8-bit
+/// image whose quad interior is darker than its surroundings along every edge. `camera` must be valid.
+/// Returns ok = false (with a reason) when an edge has too few usable samples, a corner would move more
+/// than max_corner_shift_px, or the lines do not intersect.
+RefinedQuad refineQuadCorners(const cv::Mat& grey, const geometry::CameraModel& camera,
+                              const std::array<Eigen::Vector2d, 4>& initial_px,
+                              const CornerRefinementParams& params = {});
+
+}  // namespace daisy::vision
