@@ -53,7 +53,7 @@ TargetInImage projectTarget(const geometry::CameraModel& camera, const Pose& T_G
 struct CameraTruth {
   std::string camera_id;
   Pose T_G_C = Pose::Identity();
-  /// Targets in front of and facing the camera with at least one corner inside the image.
+  /// Targets in front of and facing the camera whose corner bounding box overlaps the image.
   std::vector<TargetInImage> targets;
 };
 

@@ -5,10 +5,13 @@ add_library(daisy_vision
   detector.cpp
   corner_refinement.cpp
   apriltag_detector.cpp
+  renderer.cpp
+  render_background.cpp
+  render_noise.cpp
 )
 target_include_directories(daisy_vision PUBLIC ${PROJECT_SOURCE_DIR}/common ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(daisy_vision
-  PUBLIC daisy_geometry ${OpenCV_LIBS}
+  PUBLIC daisy_geometry daisy_scenario ${OpenCV_LIBS}
   PRIVATE apriltag::apriltag
 )
 target_compile_options(daisy_vision PRIVATE ${DAISY_WARNINGS})

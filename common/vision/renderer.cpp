@@ -1,0 +1,392 @@
+#include "vision/renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <opencv2/aruco.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "scenario/truth.hpp"
+#include "vision/render_background.hpp"
+#include "vision/render_noise.hpp"
+
+namespace daisy::vision {
+namespace {
+
+using geometry::CameraModel;
+using geometry::Pose;
+using scenario::Target;
+using scenario::TargetFamily;
+
+constexpr int kAprilTagBits = 6;        // 36h11: 6 x 6 data bits
+constexpr int kAprilTagCells = 8;       // plus a one-cell black border: OpenCV's marker (side = size_m)
+constexpr int kBackgroundPeriodPx = 1024;
+constexpr double kBackgroundDistanceM = 3.0;  // nominal distance of the ceiling for its apparent motion
+constexpr int kBoundarySamplesPerEdge = 16;
+
+/// A target's printed face: a grid of cells over the target plane, each a palette entry or empty.
+struct Pattern {
+  double x_left = 0, y_top = 0;          // target-frame coordinates of the grid's top-left (seen from front)
+  double inv_cell_w = 0, inv_cell_h = 0;  // cells per metre
+  int nx = 0, ny = 0;
+  double width_m = 0, height_m = 0;       // extent of the grid, quiet zone included
+  std::vector<std::uint8_t> cells;        // row-major from the top-left, palette indices
+  // Palette: grey and BGR values of each index.
+  std::vector<double> grey;
+  std::vector<cv::Vec3d> bgr;
+};
+
+Pattern makePattern(const Target& target, const RenderOptions& options,
+                    const cv::Ptr<cv::aruco::Dictionary>& dictionary) {
+  Pattern p;
+  if (target.family == TargetFamily::kAprilTag36h11) {
+    const int q = options.quiet_zone_cells;
+    const double cell = target.width_m / kAprilTagCells;
+    p.nx = p.ny = kAprilTagCells + 2 * q;
+    p.width_m = p.height_m = cell * p.nx;
+    p.inv_cell_w = p.inv_cell_h = 1.0 / cell;
+    cv::Mat marker;
+    dictionary->drawMarker(target.code, kAprilTagCells, marker, 1);
+    p.cells.assign(static_cast<std::size_t>(p.nx * p.ny), 1);  // white quiet zone
+    for (int r = 0; r < kAprilTagCells; ++r)
+      for (int c = 0; c < kAprilTagCells; ++c)
+        p.cells[static_cast<std::size_t>((r + q) * p.nx + c + q)] = marker.at<uchar>(r, c) > 127 ? 1 : 0;
+    p.grey = {options.black_level, options.white_level};
+    p.bgr = {cv::Vec3d::all(options.black_level), cv::Vec3d::all(options.white_level)};
+  } else {
+    p.nx = p.ny = 1;
+    p.width_m = target.width_m;
+    p.height_m = target.height_m;
+    p.inv_cell_w = 1.0 / target.width_m;
+    p.inv_cell_h = 1.0 / target.height_m;
+    p.cells = {0};
+    const auto rgb = scenario::colourRgb(target.colour);
+    p.bgr = {cv::Vec3d(rgb[2], rgb[1], rgb[0])};
+    p.grey = {0.299 * rgb[0] + 0.587 * rgb[1] + 0.114 * rgb[2]};
+  }
+  p.x_left = -p.width_m / 2;
+  p.y_top = p.height_m / 2;
+  return p;
+}
+
+/// Palette index of the pattern at target-plane point (x, y); -1 outside the pattern.
+inline int cellAt(const Pattern& p, double x, double y) {
+  const double cx = (x - p.x_left) * p.inv_cell_w;
+  const double cy = (p.y_top - y) * p.inv_cell_h;
+  if (!(cx >= 0 && cy >= 0 && cx < p.nx && cy < p.ny)) return -1;
+  return static_cast<int>(cy) * p.nx + static_cast<int>(cx);
+}
+
+bool radialMonotonic(const CameraModel& camera, const Eigen::Vector2d& n) {
+  const double k1 = camera.distortion[0], k2 = camera.distortion[1], k3 = camera.distortion[4];
+  const double r2 = n.squaredNorm();
+  return 1 + r2 * (3 * k1 + r2 * (5 * k2 + r2 * 7 * k3)) > 0;
+}
+
+bool sameCamera(const CameraModel& a, const CameraModel& b) {
+  return a.width_px == b.width_px && a.height_px == b.height_px && a.fx == b.fx && a.fy == b.fy &&
+         a.cx == b.cx && a.cy == b.cy && a.distortion == b.distortion;
+}
+
+void checkOptions(const RenderOptions& o) {
+  auto finite_non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
+  if (!finite_non_negative(o.intensity_sigma)) throw std::invalid_argument("RenderOptions.intensity_sigma must be >= 0");
+  if (o.intensity_sigma > 100) throw std::invalid_argument("RenderOptions.intensity_sigma must be <= 100");
+  if (!finite_non_negative(o.blur_sigma_px)) throw std::invalid_argument("RenderOptions.blur_sigma_px must be >= 0");
+  if (!std::isfinite(o.exposure_gain) || o.exposure_gain < 0)
+    throw std::invalid_argument("RenderOptions.exposure_gain must be >= 0");
+  if (!std::isfinite(o.exposure_offset)) throw std::invalid_argument("RenderOptions.exposure_offset must be finite");
+  if (o.supersampling < 1 || o.supersampling > 16)
+    throw std::invalid_argument("RenderOptions.supersampling must be in 1..16");
+  if (o.quiet_zone_cells < 0) throw std::invalid_argument("RenderOptions.quiet_zone_cells must be >= 0");
+  const auto& b = o.occlusion;
+  if (b.left_px < 0 || b.top_px < 0 || b.right_px < 0 || b.bottom_px < 0)
+    throw std::invalid_argument("RenderOptions.occlusion bands must be >= 0");
+}
+
+void checkTarget(const Target& t) {
+  if (!(t.width_m > 0) || !(t.height_m > 0) || !std::isfinite(t.width_m) || !std::isfinite(t.height_m))
+    throw std::invalid_argument("target " + t.id + ": size must be > 0");
+  if (t.family == TargetFamily::kAprilTag36h11 && (t.code < 0 || t.code >= 587))
+    throw std::invalid_argument("target " + t.id + ": AprilTag 36h11 code must be in 0..586");
+}
+
+/// Inside an occluder band (pixel coordinates, OpenCV convention)?
+bool occluded(const BorderOcclusion& b, int width, int height, double x, double y) {
+  return x < b.left_px - 0.5 || y < b.top_px - 0.5 || x > width - b.right_px - 0.5 || y > height - b.bottom_px - 0.5;
+}
+
+}  // namespace
+
+RenderOptions renderOptionsFrom(const scenario::Noise& noise) {
+  RenderOptions options;
+  options.intensity_sigma = noise.intensity_sigma;
+  options.blur_sigma_px = noise.blur_sigma_px;
+  options.seed = noise.seed;
+  return options;
+}
+
+struct Renderer::Impl {
+  std::vector<Target> targets;
+  RenderOptions options;
+  cv::Ptr<cv::aruco::Dictionary> dictionary = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_APRILTAG_36h11);
+  std::vector<Pattern> patterns;
+  cv::Mat texture_bgr, texture_grey;
+  BackgroundKind texture_kind = BackgroundKind::kCeiling;
+  std::optional<NoiseTable> noise;
+  std::uint64_t noise_seed = 0;
+  // Undistorted normalized coordinates at pixel corners (u - 0.5, v - 0.5), (w + 1) x (h + 1).
+  std::optional<CameraModel> map_camera;
+  std::vector<cv::Vec2f> corner_map;
+
+  void prepare() {
+    checkOptions(options);
+    patterns.clear();
+    for (const Target& t : targets) {
+      checkTarget(t);
+      patterns.push_back(makePattern(t, options, dictionary));
+    }
+    if (texture_bgr.empty() || texture_kind != options.background) {
+      texture_kind = options.background;
+      texture_bgr = makeBackgroundTexture(texture_kind, kBackgroundPeriodPx, 0x5eed);
+      cv::cvtColor(texture_bgr, texture_grey, cv::COLOR_BGR2GRAY);
+    }
+    if (options.intensity_sigma <= 0) {
+      noise.reset();
+    } else if (!noise || noise->sigma() != options.intensity_sigma || noise_seed != options.seed) {
+      noise.emplace(options.intensity_sigma, options.seed);
+      noise_seed = options.seed;
+    }
+  }
+
+  void prepareCornerMap(const CameraModel& camera) {
+    if (map_camera && sameCamera(*map_camera, camera)) return;
+    const int w = camera.width_px + 1, h = camera.height_px + 1;
+    corner_map.resize(static_cast<std::size_t>(w) * h);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const Eigen::Vector2d n = camera.normalize({u - 0.5, v - 0.5});
+        corner_map[static_cast<std::size_t>(v) * w + u] = cv::Vec2f(static_cast<float>(n.x()), static_cast<float>(n.y()));
+      }
+    map_camera = camera;
+  }
+
+  template <int kChannels>
+  void drawTarget(cv::Mat& image, const CameraModel& camera, const Pattern& p, const Eigen::Matrix3d& H_T_n,
+                  const cv::Rect& box) const;
+
+  RenderedFrame render(const CameraModel& camera, const Pose& T_G_C, std::uint64_t frame_seed);
+};
+
+/// Area-samples one target over `box`: pixel corners are mapped to the target plane; a pixel whose
+/// four corners fall in one cell takes that cell's value, any other is supersampled N x N.
+template <int kChannels>
+void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const Pattern& p,
+                                const Eigen::Matrix3d& H_T_n, const cv::Rect& box) const {
+  const bool distorted = camera.hasDistortion();
+  const int map_w = camera.width_px + 1;
+  const double inv_fx = 1.0 / camera.fx, inv_fy = 1.0 / camera.fy;
+  // Normalized coordinates of a point given in pixel coordinates at the corner grid (cu, cv are
+  // indices of pixel corners, fu, fv in [0, 1] within that pixel).
+  auto normalizedAt = [&](int cu, int cv_, double fu, double fv) -> Eigen::Vector2d {
+    if (!distorted)
+      return {((cu - 0.5 + fu) - camera.cx) * inv_fx, ((cv_ - 0.5 + fv) - camera.cy) * inv_fy};
+    const cv::Vec2f& a = corner_map[static_cast<std::size_t>(cv_) * map_w + cu];
+    const cv::Vec2f& b = corner_map[static_cast<std::size_t>(cv_) * map_w + cu + 1];
+    const cv::Vec2f& c = corner_map[static_cast<std::size_t>(cv_ + 1) * map_w + cu];
+    const cv::Vec2f& d = corner_map[static_cast<std::size_t>(cv_ + 1) * map_w + cu + 1];
+    const double x = (1 - fv) * ((1 - fu) * a[0] + fu * b[0]) + fv * ((1 - fu) * c[0] + fu * d[0]);
+    const double y = (1 - fv) * ((1 - fu) * a[1] + fu * b[1]) + fv * ((1 - fu) * c[1] + fu * d[1]);
+    return {x, y};
+  };
+  auto cellOfNormalized = [&](const Eigen::Vector2d& n) {
+    const Eigen::Vector3d q = H_T_n * Eigen::Vector3d(n.x(), n.y(), 1.0);
+    if (!(q.z() > 0)) return -1;
+    return cellAt(p, q.x() / q.z(), q.y() / q.z());
+  };
+
+  const int corners_w = box.width + 1;
+  std::vector<int> upper(static_cast<std::size_t>(corners_w)), lower(static_cast<std::size_t>(corners_w));
+  auto fillCornerRow = [&](int corner_v, std::vector<int>& row) {
+    for (int i = 0; i < corners_w; ++i) row[static_cast<std::size_t>(i)] = cellOfNormalized(normalizedAt(box.x + i, corner_v, 0, 0));
+  };
+  fillCornerRow(box.y, upper);
+  const int n = options.supersampling;
+  const double inv_samples = 1.0 / (n * n);
+  for (int v = box.y; v < box.y + box.height; ++v) {
+    fillCornerRow(v + 1, lower);
+    uchar* row = image.ptr<uchar>(v);
+    for (int i = 0; i < box.width; ++i) {
+      const int u = box.x + i;
+      const int c00 = upper[static_cast<std::size_t>(i)], c01 = upper[static_cast<std::size_t>(i + 1)];
+      const int c10 = lower[static_cast<std::size_t>(i)], c11 = lower[static_cast<std::size_t>(i + 1)];
+      uchar* pixel = row + u * kChannels;
+      if (c00 == c01 && c00 == c10 && c00 == c11) {
+        if (c00 < 0) continue;  // background only
+        const int entry = p.cells[static_cast<std::size_t>(c00)];
+        if constexpr (kChannels == 1) {
+          pixel[0] = cv::saturate_cast<uchar>(p.grey[static_cast<std::size_t>(entry)]);
+        } else {
+          for (int k = 0; k < 3; ++k) pixel[k] = cv::saturate_cast<uchar>(p.bgr[static_cast<std::size_t>(entry)][k]);
+        }
+        continue;
+      }
+      // An edge crosses this pixel: average N x N sub-samples at ((s + 0.5) / N) within it.
+      double sum[3] = {0, 0, 0};
+      int background_samples = 0;
+      for (int sv = 0; sv < n; ++sv)
+        for (int su = 0; su < n; ++su) {
+          const int cell = cellOfNormalized(normalizedAt(u, v, (su + 0.5) / n, (sv + 0.5) / n));
+          if (cell < 0) {
+            ++background_samples;
+            continue;
+          }
+          const auto entry = static_cast<std::size_t>(p.cells[static_cast<std::size_t>(cell)]);
+          if constexpr (kChannels == 1) {
+            sum[0] += p.grey[entry];
+          } else {
+            for (int k = 0; k < 3; ++k) sum[k] += p.bgr[entry][k];
+          }
+        }
+      for (int k = 0; k < kChannels; ++k)
+        pixel[k] = cv::saturate_cast<uchar>((sum[k] + background_samples * pixel[k]) * inv_samples);
+    }
+    std::swap(upper, lower);
+  }
+}
+
+RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_C, std::uint64_t frame_seed) {
+  if (!camera.isValid()) throw std::invalid_argument("Renderer::render: invalid camera model");
+  const bool grey = options.format == PixelFormat::kGrey8;
+  const int width = camera.width_px, height = camera.height_px;
+  RenderedFrame frame;
+  frame.T_G_C = T_G_C;
+
+  // Background: the periodic texture shifted by the camera's motion as if the texture were a plane
+  // kBackgroundDistanceM away (an approximation: rotation does not move it).
+  const Eigen::Vector3d t_C = T_G_C.linear().transpose() * T_G_C.translation();
+  const int offset_x = static_cast<int>(std::lround(t_C.x() * camera.fx / kBackgroundDistanceM));
+  const int offset_y = static_cast<int>(std::lround(t_C.y() * camera.fy / kBackgroundDistanceM));
+  copyPeriodicWindow(grey ? texture_grey : texture_bgr, offset_x, offset_y, width, height, frame.image);
+
+  if (camera.hasDistortion()) prepareCornerMap(camera);
+  const Pose T_C_G = T_G_C.inverse();
+  const BorderOcclusion& bands = options.occlusion;
+  for (std::size_t index = 0; index < targets.size(); ++index) {
+    const Target& target = targets[index];
+    const Pattern& pattern = patterns[index];
+    const Pose T_C_T = T_C_G * target.T_G_T;
+    if (!(T_C_T.inverse().translation().z() > 0)) continue;  // seen from behind
+    // The pattern's boundary, quiet zone included, must be in front of the camera.
+    bool in_front = true;
+    double min_x = 1e300, max_x = -1e300, min_y = 1e300, max_y = -1e300;
+    bool boundary_visible = true;
+    const double xs[4] = {pattern.x_left, pattern.x_left + pattern.width_m, pattern.x_left + pattern.width_m, pattern.x_left};
+    const double ys[4] = {pattern.y_top, pattern.y_top, pattern.y_top - pattern.height_m, pattern.y_top - pattern.height_m};
+    const int samples = camera.hasDistortion() ? kBoundarySamplesPerEdge : 1;
+    for (int edge = 0; edge < 4 && in_front; ++edge)
+      for (int s = 0; s < samples; ++s) {
+        const double a = static_cast<double>(s) / samples;
+        const Eigen::Vector3d p_T((1 - a) * xs[edge] + a * xs[(edge + 1) % 4], (1 - a) * ys[edge] + a * ys[(edge + 1) % 4], 0);
+        const Eigen::Vector3d p_C = T_C_T * p_T;
+        if (!(p_C.z() > 0) || !radialMonotonic(camera, p_C.head<2>() / p_C.z())) {
+          in_front = false;
+          break;
+        }
+        const Eigen::Vector2d px = camera.pixelOf(p_C.head<2>() / p_C.z());
+        min_x = std::min(min_x, px.x());
+        max_x = std::max(max_x, px.x());
+        min_y = std::min(min_y, px.y());
+        max_y = std::max(max_y, px.y());
+        if (px.x() < -0.5 || px.y() < -0.5 || px.x() > width - 0.5 || px.y() > height - 0.5 ||
+            occluded(bands, width, height, px.x(), px.y()))
+          boundary_visible = false;
+      }
+    if (!in_front) continue;
+    const double margin = camera.hasDistortion() ? 2.0 : 1.0;
+    const int x0 = std::max(0, static_cast<int>(std::floor(min_x - margin)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(min_y - margin)));
+    const int x1 = std::min(width - 1, static_cast<int>(std::ceil(max_x + margin)));
+    const int y1 = std::min(height - 1, static_cast<int>(std::ceil(max_y + margin)));
+    if (x1 < x0 || y1 < y0) continue;  // entirely outside the image
+    const cv::Rect box(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+
+    // Plane homography: normalized image point n ~ [r1 r2 t] (x, y, 1) for target-plane (x, y).
+    Eigen::Matrix3d H_n_T;
+    H_n_T.col(0) = T_C_T.linear().col(0);
+    H_n_T.col(1) = T_C_T.linear().col(1);
+    H_n_T.col(2) = T_C_T.translation();
+    const Eigen::Matrix3d H_T_n = H_n_T.inverse();
+    if (grey) drawTarget<1>(frame.image, camera, pattern, H_T_n, box);
+    else drawTarget<3>(frame.image, camera, pattern, H_T_n, box);
+
+    RenderedTarget truth;
+    truth.target_index = index;
+    truth.target_id = target.id;
+    truth.family = target.family;
+    truth.code = target.code;
+    truth.colour = target.colour;
+    const scenario::TargetInImage seen = scenario::projectTarget(camera, T_G_C, target, index);
+    truth.corners_px = seen.corners_px;
+    truth.min_side_px = seen.min_side_px;
+    for (std::size_t i = 0; i < 4; ++i) {
+      const Eigen::Vector2d& c = seen.corners_px[i];
+      truth.corner_visible[i] = c.x() >= -0.5 && c.y() >= -0.5 && c.x() <= width - 0.5 && c.y() <= height - 0.5 &&
+                                !occluded(bands, width, height, c.x(), c.y());
+    }
+    truth.fully_visible = boundary_visible;
+    frame.targets.push_back(std::move(truth));
+  }
+
+  const cv::Scalar band_level = cv::Scalar::all(bands.level);
+  if (bands.left_px > 0) frame.image(cv::Rect(0, 0, std::min(bands.left_px, width), height)).setTo(band_level);
+  if (bands.top_px > 0) frame.image(cv::Rect(0, 0, width, std::min(bands.top_px, height))).setTo(band_level);
+  if (bands.right_px > 0) {
+    const int w = std::min(bands.right_px, width);
+    frame.image(cv::Rect(width - w, 0, w, height)).setTo(band_level);
+  }
+  if (bands.bottom_px > 0) {
+    const int h = std::min(bands.bottom_px, height);
+    frame.image(cv::Rect(0, height - h, width, h)).setTo(band_level);
+  }
+  if (options.blur_sigma_px > 0)
+    cv::GaussianBlur(frame.image, frame.image, cv::Size(0, 0), options.blur_sigma_px, options.blur_sigma_px,
+                     cv::BORDER_REFLECT_101);
+  if (noise) noise->apply(frame.image, options.exposure_gain, options.exposure_offset, mixSeed(options.seed, frame_seed));
+  else applyExposure(frame.image, options.exposure_gain, options.exposure_offset);
+  return frame;
+}
+
+Renderer::Renderer(std::vector<scenario::Target> targets, RenderOptions options) : impl_(std::make_unique<Impl>()) {
+  impl_->targets = std::move(targets);
+  impl_->options = options;
+  impl_->prepare();
+}
+
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+
+RenderedFrame Renderer::render(const CameraModel& camera, const Pose& T_G_C, std::uint64_t frame_seed) {
+  return impl_->render(camera, T_G_C, frame_seed);
+}
+
+RenderedFrame Renderer::render(const scenario::Vehicle& vehicle, const scenario::Camera& camera, double t_s) {
+  std::uint64_t camera_hash = 1469598103934665603ULL;  // FNV-1a of the camera id
+  for (char c : camera.id) camera_hash = (camera_hash ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
+  const auto t_ns = static_cast<std::uint64_t>(std::llround(t_s * 1e9));
+  return impl_->render(camera.intrinsics, scenario::cameraPoseAt(vehicle, camera, t_s), mixSeed(camera_hash, t_ns));
+}
+
+const RenderOptions& Renderer::options() const { return impl_->options; }
+
+void Renderer::setOptions(const RenderOptions& options) {
+  checkOptions(options);
+  impl_->options = options;
+  impl_->prepare();
+}
+
+const std::vector<scenario::Target>& Renderer::targets() const { return impl_->targets; }
+
+}  // namespace daisy::vision
