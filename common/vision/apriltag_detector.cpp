@@ -66,13 +66,14 @@ struct AprilTagDetector::Impl {
       d.id = det->id;
       d.hamming = det->hamming;
       d.quality = det->decision_margin;
-      // libapriltag wraps counter-clockwise from the tag's (-1, 1) corner (bottom left as printed);
-      // DESIGN.md starts at the top left and goes clockwise.
-      static constexpr int kFromLibAprilTag[4] = {3, 2, 1, 0};
+      // libapriltag's corner order, measured against drawMarker bitmaps: DESIGN.md's corner k is its
+      // corner kFromLibAprilTag[k].
+      static constexpr int kFromLibAprilTag[4] = {1, 0, 3, 2};
       for (int k = 0; k < 4; ++k) {
         const double* p = det->p[kFromLibAprilTag[k]];
-        // Pixel i of the reduced image covers full pixels factor*i .. factor*i + factor - 1.
-        d.corners_px[k] = {factor * p[0] + 0.5 * (factor - 1), factor * p[1] + 0.5 * (factor - 1)};
+        // libapriltag puts pixel centres at +0.5 (OpenCV at 0), and pixel i of the reduced image covers
+        // full pixels factor*i .. factor*i + factor - 1: x = factor * (p - 0.5) + (factor - 1) / 2.
+        d.corners_px[k] = {factor * p[0] - 0.5, factor * p[1] - 0.5};
       }
       out.push_back(d);
     }
