@@ -1,0 +1,319 @@
+// Cyclone DDS 0.10 backend (C API): one domain per domain id and process, configured from
+// ParticipantOptions; participant, topic, writer and reader entities over the idlc types.
+
+#include <dds/dds.h>
+
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "transport/backend.hpp"
+#include "transport/cyclonedds/cyclonedds_convert.hpp"
+
+namespace daisy::transport::detail {
+namespace {
+
+/// The Cyclone XML configuration daisy's options stand for (large-sample profile included).
+std::string cycloneConfig(const ParticipantOptions& options) {
+  std::ostringstream xml;
+  xml << "<CycloneDDS><Domain id=\"any\"><General>";
+  if (!options.interfaces.empty()) {
+    xml << "<Interfaces>";
+    for (const auto& address : options.interfaces) xml << "<NetworkInterface address=\"" << address << "\"/>";
+    xml << "</Interfaces>";
+  }
+  xml << "<AllowMulticast>" << (options.multicast ? "default" : "false") << "</AllowMulticast>";
+  xml << "<MaxMessageSize>" << options.large.max_message_bytes << "B</MaxMessageSize>";
+  xml << "<FragmentSize>" << options.large.fragment_bytes << "B</FragmentSize>";
+  xml << "</General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+      << "<MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>";
+  if (!options.peers.empty()) {
+    xml << "<Peers>";
+    for (const auto& address : options.peers) xml << "<Peer address=\"" << address << "\"/>";
+    xml << "</Peers>";
+  }
+  xml << "</Discovery><Internal>"
+      << "<SocketReceiveBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
+      << "<SocketSendBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
+      << "<Watermarks><WhcHigh>16MB</WhcHigh></Watermarks>"
+      << "</Internal></Domain></CycloneDDS>";
+  return xml.str();
+}
+
+/// Cyclone allows one domain object per domain id and process: participants of one process share it.
+class DomainRegistry {
+ public:
+  static DomainRegistry& instance() {
+    static DomainRegistry registry;
+    return registry;
+  }
+  void acquire(std::uint32_t domain_id, const std::string& config) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = domains_.find(domain_id);
+    if (it != domains_.end()) {
+      if (it->second.config != config) {
+        throw TransportError("cyclonedds: domain " + std::to_string(domain_id) +
+                             " already exists in this process with other options");
+      }
+      ++it->second.users;
+      return;
+    }
+    const dds_entity_t domain = dds_create_domain(domain_id, config.c_str());
+    if (domain < 0) {
+      throw TransportError("cyclonedds: dds_create_domain(" + std::to_string(domain_id) +
+                           ") failed: " + dds_strretcode(domain));
+    }
+    domains_.emplace(domain_id, Entry{domain, config, 1});
+  }
+  void release(std::uint32_t domain_id) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = domains_.find(domain_id);
+    if (it == domains_.end()) return;
+    if (--it->second.users == 0) {
+      dds_delete(it->second.domain);
+      domains_.erase(it);
+    }
+  }
+
+ private:
+  struct Entry {
+    dds_entity_t domain;
+    std::string config;
+    int users;
+  };
+  std::mutex mutex_;
+  std::map<std::uint32_t, Entry> domains_;
+};
+
+struct QosHandle {
+  dds_qos_t* qos = dds_create_qos();
+  ~QosHandle() { dds_delete_qos(qos); }
+};
+
+void applyQos(const Qos& qos, dds_qos_t* q, bool writer) {
+  dds_qset_reliability(q, qos.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE
+                                                                    : DDS_RELIABILITY_BEST_EFFORT,
+                       DDS_MSECS(qos.max_blocking_ms));
+  dds_qset_durability(q, qos.durability == Durability::kTransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL
+                                                                       : DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q, qos.history == History::kKeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
+                   qos.depth);
+  if (writer) dds_qset_writer_data_lifecycle(q, false);
+}
+
+InstanceState toInstanceState(dds_instance_state_t state) {
+  if (state == DDS_IST_NOT_ALIVE_DISPOSED) return InstanceState::kDisposed;
+  if (state == DDS_IST_NOT_ALIVE_NO_WRITERS) return InstanceState::kNoWriters;
+  return InstanceState::kAlive;
+}
+
+class CycloneParticipant;
+
+template <class T>
+class CycloneWriter final : public WriterBackend {
+ public:
+  using C = typename cyclonedds::CycloneTypes<T>::Type;
+  CycloneWriter(std::shared_ptr<CycloneParticipant> owner, dds_entity_t topic, dds_entity_t writer)
+      : owner_(std::move(owner)), topic_(topic), writer_(writer) {}
+  ~CycloneWriter() override {
+    dds_delete(writer_);
+    dds_delete(topic_);
+  }
+  bool write(void* message, bool) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    C sample{};
+    cyclonedds::toCyclone(*static_cast<const T*>(message), sample, scratch_);
+    return dds_write(writer_, &sample) == DDS_RETCODE_OK;
+  }
+  bool dispose(const void* message) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (MessageTraits<T>::kKeyCount == 0) return false;
+    C sample{};
+    cyclonedds::toCyclone(*static_cast<const T*>(message), sample, scratch_);
+    return dds_dispose(writer_, &sample) == DDS_RETCODE_OK;
+  }
+  bool unregisterInstance(const void* message) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (MessageTraits<T>::kKeyCount == 0) return false;
+    C sample{};
+    cyclonedds::toCyclone(*static_cast<const T*>(message), sample, scratch_);
+    return dds_unregister_instance(writer_, &sample) == DDS_RETCODE_OK;
+  }
+  int matchedReaders() const override {
+    dds_publication_matched_status_t status{};
+    if (dds_get_publication_matched_status(writer_, &status) != DDS_RETCODE_OK) return 0;
+    return static_cast<int>(status.current_count);
+  }
+
+ private:
+  std::shared_ptr<CycloneParticipant> owner_;
+  dds_entity_t topic_;
+  dds_entity_t writer_;
+  std::mutex mutex_;
+  cyclonedds::CycloneScratch scratch_;
+};
+
+template <class T>
+class CycloneReader final : public ReaderBackend {
+ public:
+  using C = typename cyclonedds::CycloneTypes<T>::Type;
+  CycloneReader(std::shared_ptr<CycloneParticipant> owner, SampleSink sink)
+      : owner_(std::move(owner)), sink_(std::move(sink)) {}
+  ~CycloneReader() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      closing_ = true;
+    }
+    if (reader_ > 0) dds_delete(reader_);  // waits for a running listener
+    if (topic_ > 0) dds_delete(topic_);
+  }
+  void attach(dds_entity_t topic, dds_entity_t reader) {
+    topic_ = topic;
+    reader_ = reader;
+  }
+  static void onDataAvailable(dds_entity_t reader, void* arg) {
+    static_cast<CycloneReader*>(arg)->drain(reader);
+  }
+  void drain(dds_entity_t reader) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (closing_) return;
+    constexpr int kBatch = 16;
+    void* samples[kBatch] = {nullptr};
+    dds_sample_info_t infos[kBatch];
+    for (;;) {
+      samples[0] = nullptr;
+      const dds_return_t n = dds_take(reader, samples, infos, kBatch, kBatch);
+      if (n <= 0) break;
+      for (dds_return_t i = 0; i < n; ++i) {
+        T message;
+        cyclonedds::fromCyclone(*static_cast<const C*>(samples[i]), message);
+        SampleInfo info;
+        info.valid_data = infos[i].valid_data;
+        info.instance_state = toInstanceState(infos[i].instance_state);
+        info.source_stamp_ns = infos[i].source_timestamp;
+        sink_(&message, info);
+      }
+      dds_return_loan(reader, samples, n);
+      if (n < kBatch) break;
+    }
+  }
+  int matchedWriters() const override {
+    dds_subscription_matched_status_t status{};
+    if (dds_get_subscription_matched_status(reader_, &status) != DDS_RETCODE_OK) return 0;
+    return static_cast<int>(status.current_count);
+  }
+
+ private:
+  std::shared_ptr<CycloneParticipant> owner_;
+  SampleSink sink_;
+  dds_entity_t topic_ = 0;
+  dds_entity_t reader_ = 0;
+  std::mutex mutex_;
+  bool closing_ = false;
+};
+
+class CycloneParticipant final : public ParticipantBackend,
+                                 public std::enable_shared_from_this<CycloneParticipant> {
+ public:
+  explicit CycloneParticipant(const ParticipantOptions& options) : domain_id_(options.domain_id) {
+    DomainRegistry::instance().acquire(domain_id_, cycloneConfig(options));
+    QosHandle qos;
+    dds_qset_entity_name(qos.qos, options.name.c_str());
+    participant_ = dds_create_participant(domain_id_, qos.qos, nullptr);
+    if (participant_ < 0) {
+      DomainRegistry::instance().release(domain_id_);
+      throw TransportError(std::string("cyclonedds: dds_create_participant failed: ") +
+                           dds_strretcode(participant_));
+    }
+  }
+  ~CycloneParticipant() override {
+    dds_delete(participant_);
+    DomainRegistry::instance().release(domain_id_);
+  }
+
+  std::unique_ptr<WriterBackend> createWriter(MessageType type, const std::string& topic,
+                                              const Qos& qos) override {
+    switch (type) {
+      case MessageType::kImage: return makeWriter<msg::Image>(topic, qos);
+      case MessageType::kCameraInfo: return makeWriter<msg::CameraInfo>(topic, qos);
+      case MessageType::kFrameFeatures: return makeWriter<msg::FrameFeatures>(topic, qos);
+      case MessageType::kHomographyEstimate: return makeWriter<msg::HomographyEstimate>(topic, qos);
+      case MessageType::kVehiclePose: return makeWriter<msg::VehiclePose>(topic, qos);
+      case MessageType::kTargetEstimate: return makeWriter<msg::TargetEstimate>(topic, qos);
+      case MessageType::kUavError: return makeWriter<msg::UavError>(topic, qos);
+      case MessageType::kSimTruth: return makeWriter<msg::SimTruth>(topic, qos);
+      case MessageType::kHeartbeat: return makeWriter<msg::Heartbeat>(topic, qos);
+    }
+    throw TransportError("cyclonedds: unknown message type");
+  }
+
+  std::unique_ptr<ReaderBackend> createReader(MessageType type, const std::string& topic, const Qos& qos,
+                                              SampleSink sink) override {
+    switch (type) {
+      case MessageType::kImage: return makeReader<msg::Image>(topic, qos, std::move(sink));
+      case MessageType::kCameraInfo: return makeReader<msg::CameraInfo>(topic, qos, std::move(sink));
+      case MessageType::kFrameFeatures: return makeReader<msg::FrameFeatures>(topic, qos, std::move(sink));
+      case MessageType::kHomographyEstimate:
+        return makeReader<msg::HomographyEstimate>(topic, qos, std::move(sink));
+      case MessageType::kVehiclePose: return makeReader<msg::VehiclePose>(topic, qos, std::move(sink));
+      case MessageType::kTargetEstimate: return makeReader<msg::TargetEstimate>(topic, qos, std::move(sink));
+      case MessageType::kUavError: return makeReader<msg::UavError>(topic, qos, std::move(sink));
+      case MessageType::kSimTruth: return makeReader<msg::SimTruth>(topic, qos, std::move(sink));
+      case MessageType::kHeartbeat: return makeReader<msg::Heartbeat>(topic, qos, std::move(sink));
+    }
+    throw TransportError("cyclonedds: unknown message type");
+  }
+
+ private:
+  template <class T>
+  dds_entity_t makeTopic(const std::string& name) {
+    const dds_entity_t topic =
+        dds_create_topic(participant_, cyclonedds::CycloneTypes<T>::descriptor(), name.c_str(), nullptr, nullptr);
+    if (topic < 0) {
+      throw TransportError("cyclonedds: dds_create_topic(" + name + ") failed: " + dds_strretcode(topic));
+    }
+    return topic;
+  }
+
+  template <class T>
+  std::unique_ptr<WriterBackend> makeWriter(const std::string& name, const Qos& qos) {
+    const dds_entity_t topic = makeTopic<T>(name);
+    QosHandle q;
+    applyQos(qos, q.qos, true);
+    const dds_entity_t writer = dds_create_writer(participant_, topic, q.qos, nullptr);
+    if (writer < 0) {
+      dds_delete(topic);
+      throw TransportError("cyclonedds: dds_create_writer(" + name + ") failed: " + dds_strretcode(writer));
+    }
+    return std::make_unique<CycloneWriter<T>>(shared_from_this(), topic, writer);
+  }
+
+  template <class T>
+  std::unique_ptr<ReaderBackend> makeReader(const std::string& name, const Qos& qos, SampleSink sink) {
+    const dds_entity_t topic = makeTopic<T>(name);
+    auto reader = std::make_unique<CycloneReader<T>>(shared_from_this(), std::move(sink));
+    QosHandle q;
+    applyQos(qos, q.qos, false);
+    dds_listener_t* listener = dds_create_listener(reader.get());
+    dds_lset_data_available(listener, &CycloneReader<T>::onDataAvailable);
+    const dds_entity_t dr = dds_create_reader(participant_, topic, q.qos, listener);
+    dds_delete_listener(listener);
+    if (dr < 0) {
+      dds_delete(topic);
+      throw TransportError("cyclonedds: dds_create_reader(" + name + ") failed: " + dds_strretcode(dr));
+    }
+    reader->attach(topic, dr);
+    return reader;
+  }
+
+  std::uint32_t domain_id_;
+  dds_entity_t participant_ = 0;
+};
+
+}  // namespace
+
+std::shared_ptr<ParticipantBackend> createCycloneDdsParticipant(const ParticipantOptions& options) {
+  return std::make_shared<CycloneParticipant>(options);
+}
+
+}  // namespace daisy::transport::detail

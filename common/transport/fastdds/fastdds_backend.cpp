@@ -1,0 +1,356 @@
+// Fast DDS 2.9 backend: DomainParticipant, DataWriter and DataReader over the fastddsgen types.
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <algorithm>
+#include <map>
+#include <mutex>
+
+#include "transport/backend.hpp"
+#include "transport/fastdds/fastdds_convert.hpp"
+
+namespace daisy::transport::detail {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+using eprosima::fastrtps::rtps::IPLocator;
+
+dds::DataWriterQos toWriterQos(const Qos& qos) {
+  dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = qos.reliability == Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
+                                                                   : dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.reliability().max_blocking_time =
+      eprosima::fastrtps::Duration_t(qos.max_blocking_ms / 1000, (qos.max_blocking_ms % 1000) * 1000000u);
+  q.durability().kind = qos.durability == Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                                      : dds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = qos.history == History::kKeepAll ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = qos.depth;
+  // The vendor default allows 10 instances; a map holds one instance per target and source.
+  q.resource_limits().max_instances = 1000;
+  q.resource_limits().max_samples_per_instance = qos.history == History::kKeepAll ? 400 : std::max(qos.depth, 1);
+  q.resource_limits().max_samples = 1000 * q.resource_limits().max_samples_per_instance;
+  q.resource_limits().allocated_samples = std::min(q.resource_limits().max_samples, 16);
+  // An unregister is an unregister; disposing is a separate, explicit act.
+  q.writer_data_lifecycle().autodispose_unregistered_instances = false;
+  q.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return q;
+}
+
+dds::DataReaderQos toReaderQos(const Qos& qos) {
+  dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = qos.reliability == Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
+                                                                   : dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = qos.durability == Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                                      : dds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = qos.history == History::kKeepAll ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = qos.depth;
+  q.resource_limits().max_instances = 1000;
+  q.resource_limits().max_samples_per_instance = qos.history == History::kKeepAll ? 400 : std::max(qos.depth, 1);
+  q.resource_limits().max_samples = 1000 * q.resource_limits().max_samples_per_instance;
+  q.resource_limits().allocated_samples = std::min(q.resource_limits().max_samples, 16);
+  q.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return q;
+}
+
+InstanceState toInstanceState(dds::InstanceStateKind kind) {
+  if (kind == dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE) return InstanceState::kDisposed;
+  if (kind == dds::NOT_ALIVE_NO_WRITERS_INSTANCE_STATE) return InstanceState::kNoWriters;
+  return InstanceState::kAlive;
+}
+
+/// Keys of at most 16 bytes travel as their big-endian CDR bytes in the instance handle
+/// (fastddsgen getKey); all daisy keys are uint64, so the handle gives the key back.
+KeyValue keyFromHandle(const dds::InstanceHandle_t& handle) {
+  KeyValue key{0, 0};
+  for (std::size_t k = 0; k < 2; ++k) {
+    std::uint64_t v = 0;
+    for (std::size_t b = 0; b < 8; ++b) v = (v << 8) | handle.value[8 * k + b];
+    key[k] = v;
+  }
+  return key;
+}
+
+class FastParticipant;
+
+template <class T>
+class FastWriter final : public WriterBackend {
+ public:
+  using Fast = typename fastdds::FastTypes<T>::Type;
+  FastWriter(std::shared_ptr<FastParticipant> owner, dds::Publisher* publisher, dds::DataWriter* writer)
+      : owner_(std::move(owner)), publisher_(publisher), writer_(writer) {}
+  ~FastWriter() override { publisher_->delete_datawriter(writer_); }
+
+  bool write(void* message, bool may_move) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    try {
+      T& m = *static_cast<T*>(message);
+      if (may_move) {
+        fastdds::toFast(std::move(m), sample_);
+      } else {
+        fastdds::toFast(static_cast<const T&>(m), sample_);
+      }
+      return writer_->write(&sample_);
+    } catch (...) {
+      return false;
+    }
+  }
+  bool dispose(const void* message) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (MessageTraits<T>::kKeyCount == 0) return false;
+    fastdds::toFast(*static_cast<const T*>(message), sample_);
+    return writer_->dispose(&sample_, dds::HANDLE_NIL) == ReturnCode_OK();
+  }
+  bool unregisterInstance(const void* message) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (MessageTraits<T>::kKeyCount == 0) return false;
+    fastdds::toFast(*static_cast<const T*>(message), sample_);
+    return writer_->unregister_instance(&sample_, dds::HANDLE_NIL) == ReturnCode_OK();
+  }
+  int matchedReaders() const override {
+    dds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+
+ private:
+  static eprosima::fastrtps::types::ReturnCode_t ReturnCode_OK() {
+    return eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+  std::shared_ptr<FastParticipant> owner_;
+  dds::Publisher* publisher_;
+  dds::DataWriter* writer_;
+  std::mutex mutex_;
+  Fast sample_;
+};
+
+template <class T>
+class FastReader final : public ReaderBackend, public dds::DataReaderListener {
+ public:
+  using Fast = typename fastdds::FastTypes<T>::Type;
+  FastReader(std::shared_ptr<FastParticipant> owner, dds::Subscriber* subscriber, SampleSink sink)
+      : owner_(std::move(owner)), subscriber_(subscriber), sink_(std::move(sink)) {}
+  ~FastReader() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      closing_ = true;
+    }
+    if (reader_ != nullptr) {
+      reader_->set_listener(nullptr);
+      subscriber_->delete_datareader(reader_);
+    }
+  }
+  void attach(dds::DataReader* reader) { reader_ = reader; }
+
+  void on_data_available(dds::DataReader* reader) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (closing_) return;
+    dds::SampleInfo info;
+    for (;;) {
+      try {
+        if (reader->take_next_sample(&sample_, &info) != ReturnCode_t::RETCODE_OK) break;
+      } catch (...) {
+        continue;  // a sample that fails to deserialise is lost, not fatal
+      }
+      T message;
+      SampleInfo out;
+      out.valid_data = info.valid_data;
+      out.instance_state = toInstanceState(info.instance_state);
+      out.source_stamp_ns = info.source_timestamp.to_ns();
+      if (info.valid_data) {
+        fastdds::fromFast(sample_, message);
+      } else {
+        MessageTraits<T>::setKey(message, keyFromHandle(info.instance_handle));
+      }
+      sink_(&message, out);
+    }
+  }
+
+  int matchedWriters() const override {
+    dds::SubscriptionMatchedStatus status;
+    reader_->get_subscription_matched_status(status);
+    return status.current_count;
+  }
+
+ private:
+  using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+  std::shared_ptr<FastParticipant> owner_;
+  dds::Subscriber* subscriber_;
+  dds::DataReader* reader_ = nullptr;
+  SampleSink sink_;
+  std::mutex mutex_;
+  bool closing_ = false;
+  Fast sample_;
+};
+
+class FastParticipant final : public ParticipantBackend,
+                              public std::enable_shared_from_this<FastParticipant> {
+ public:
+  explicit FastParticipant(const ParticipantOptions& options) {
+    dds::DomainParticipantQos pqos = dds::PARTICIPANT_QOS_DEFAULT;
+    pqos.name(options.name);
+    pqos.transport().use_builtin_transports = false;
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->sendBufferSize = options.large.socket_buffer_bytes;
+    udp->receiveBufferSize = options.large.socket_buffer_bytes;
+    udp->maxMessageSize = options.large.max_message_bytes;
+    for (const auto& address : options.interfaces) udp->interfaceWhiteList.push_back(address);
+    pqos.transport().user_transports.push_back(udp);
+    if (options.shared_memory) {
+      auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+      shm->segment_size(options.large.shm_segment_bytes);
+      pqos.transport().user_transports.push_back(shm);
+    }
+    auto& builtin = pqos.wire_protocol().builtin;
+    for (const auto& peer : options.peers) {
+      rtps::Locator_t locator;
+      locator.kind = LOCATOR_KIND_UDPv4;
+      IPLocator::setIPv4(locator, peer);
+      builtin.initialPeersList.push_back(locator);
+    }
+    builtin.avoid_builtin_multicast = true;
+    if (!options.multicast) {
+      // Explicit metatraffic unicast locators and no multicast ones: SPDP goes to the peers only.
+      const std::vector<std::string> addresses =
+          options.interfaces.empty() ? std::vector<std::string>{"0.0.0.0"} : options.interfaces;
+      for (const auto& address : addresses) {
+        rtps::Locator_t locator;
+        locator.kind = LOCATOR_KIND_UDPv4;
+        IPLocator::setIPv4(locator, address);
+        builtin.metatrafficUnicastLocatorList.push_back(locator);
+      }
+    }
+    if (!options.discovery_server.empty()) {
+      const auto colon = options.discovery_server.rfind(':');
+      rtps::RemoteServerAttributes server;
+      rtps::get_server_client_default_guidPrefix(0, server.guidPrefix);
+      rtps::Locator_t locator;
+      locator.kind = LOCATOR_KIND_UDPv4;
+      IPLocator::setIPv4(locator, options.discovery_server.substr(0, colon));
+      locator.port = static_cast<std::uint32_t>(std::stoul(options.discovery_server.substr(colon + 1)));
+      server.metatrafficUnicastLocatorList.push_back(locator);
+      builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+      builtin.discovery_config.m_DiscoveryServers.push_back(server);
+    }
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    participant_ = factory->create_participant(options.domain_id, pqos);
+    if (participant_ == nullptr) {
+      throw TransportError("fastdds: create_participant failed for domain " + std::to_string(options.domain_id));
+    }
+    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    if (publisher_ == nullptr || subscriber_ == nullptr) {
+      throw TransportError("fastdds: create_publisher/create_subscriber failed");
+    }
+  }
+
+  ~FastParticipant() override {
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+
+  std::unique_ptr<WriterBackend> createWriter(MessageType type, const std::string& topic,
+                                              const Qos& qos) override {
+    switch (type) {
+      case MessageType::kImage: return makeWriter<msg::Image>(topic, qos);
+      case MessageType::kCameraInfo: return makeWriter<msg::CameraInfo>(topic, qos);
+      case MessageType::kFrameFeatures: return makeWriter<msg::FrameFeatures>(topic, qos);
+      case MessageType::kHomographyEstimate: return makeWriter<msg::HomographyEstimate>(topic, qos);
+      case MessageType::kVehiclePose: return makeWriter<msg::VehiclePose>(topic, qos);
+      case MessageType::kTargetEstimate: return makeWriter<msg::TargetEstimate>(topic, qos);
+      case MessageType::kUavError: return makeWriter<msg::UavError>(topic, qos);
+      case MessageType::kSimTruth: return makeWriter<msg::SimTruth>(topic, qos);
+      case MessageType::kHeartbeat: return makeWriter<msg::Heartbeat>(topic, qos);
+    }
+    throw TransportError("fastdds: unknown message type");
+  }
+
+  std::unique_ptr<ReaderBackend> createReader(MessageType type, const std::string& topic, const Qos& qos,
+                                              SampleSink sink) override {
+    switch (type) {
+      case MessageType::kImage: return makeReader<msg::Image>(topic, qos, std::move(sink));
+      case MessageType::kCameraInfo: return makeReader<msg::CameraInfo>(topic, qos, std::move(sink));
+      case MessageType::kFrameFeatures: return makeReader<msg::FrameFeatures>(topic, qos, std::move(sink));
+      case MessageType::kHomographyEstimate:
+        return makeReader<msg::HomographyEstimate>(topic, qos, std::move(sink));
+      case MessageType::kVehiclePose: return makeReader<msg::VehiclePose>(topic, qos, std::move(sink));
+      case MessageType::kTargetEstimate: return makeReader<msg::TargetEstimate>(topic, qos, std::move(sink));
+      case MessageType::kUavError: return makeReader<msg::UavError>(topic, qos, std::move(sink));
+      case MessageType::kSimTruth: return makeReader<msg::SimTruth>(topic, qos, std::move(sink));
+      case MessageType::kHeartbeat: return makeReader<msg::Heartbeat>(topic, qos, std::move(sink));
+    }
+    throw TransportError("fastdds: unknown message type");
+  }
+
+ private:
+  template <class T>
+  dds::Topic* topicFor(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::string type_name = MessageTraits<T>::kTypeName;
+    if (types_.count(type_name) == 0) {
+      dds::TypeSupport support(new typename fastdds::FastTypes<T>::PubSubType());
+      if (support.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        throw TransportError("fastdds: register_type failed for " + type_name);
+      }
+      types_.emplace(type_name, support);
+    }
+    auto it = topics_.find(name);
+    if (it != topics_.end()) {
+      if (it->second->get_type_name() != type_name) {
+        throw TransportError("fastdds: topic " + name + " already has type " + it->second->get_type_name());
+      }
+      return it->second;
+    }
+    dds::Topic* topic = participant_->create_topic(name, type_name, dds::TOPIC_QOS_DEFAULT);
+    if (topic == nullptr) throw TransportError("fastdds: create_topic failed for " + name);
+    topics_.emplace(name, topic);
+    return topic;
+  }
+
+  template <class T>
+  std::unique_ptr<WriterBackend> makeWriter(const std::string& name, const Qos& qos) {
+    dds::Topic* topic = topicFor<T>(name);
+    dds::DataWriter* writer = publisher_->create_datawriter(topic, toWriterQos(qos));
+    if (writer == nullptr) throw TransportError("fastdds: create_datawriter failed for " + name);
+    return std::make_unique<FastWriter<T>>(shared_from_this(), publisher_, writer);
+  }
+
+  template <class T>
+  std::unique_ptr<ReaderBackend> makeReader(const std::string& name, const Qos& qos, SampleSink sink) {
+    dds::Topic* topic = topicFor<T>(name);
+    auto reader = std::make_unique<FastReader<T>>(shared_from_this(), subscriber_, std::move(sink));
+    dds::DataReader* dr = subscriber_->create_datareader(topic, toReaderQos(qos), reader.get(),
+                                                         dds::StatusMask::data_available());
+    if (dr == nullptr) throw TransportError("fastdds: create_datareader failed for " + name);
+    reader->attach(dr);
+    return reader;
+  }
+
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, dds::TypeSupport> types_;
+  std::map<std::string, dds::Topic*> topics_;
+};
+
+}  // namespace
+
+std::shared_ptr<ParticipantBackend> createFastDdsParticipant(const ParticipantOptions& options) {
+  return std::make_shared<FastParticipant>(options);
+}
+
+}  // namespace daisy::transport::detail

@@ -1,0 +1,282 @@
+#include "transport/fastdds/fastdds_convert.hpp"
+
+#include <utility>
+
+namespace daisy::transport::fastdds {
+namespace {
+
+void toFastPose(const msg::Pose& in, ::daisy::Pose& out) {
+  out.position_m(in.position_m);
+  out.quaternion_wxyz(in.quaternion_wxyz);
+}
+
+void fromFastPose(const ::daisy::Pose& in, msg::Pose& out) {
+  out.position_m = in.position_m();
+  out.quaternion_wxyz = in.quaternion_wxyz();
+}
+
+void toFastHeader(const msg::Image& in, ::daisy::Image& out) {
+  out.camera_id(in.camera_id);
+  out.vehicle_id(in.vehicle_id);
+  out.stamp_ns(in.stamp_ns);
+  out.sequence_number(in.sequence_number);
+  out.width_px(in.width_px);
+  out.height_px(in.height_px);
+  out.step_bytes(in.step_bytes);
+  out.encoding(in.encoding);
+}
+
+}  // namespace
+
+void toFast(const msg::Image& in, ::daisy::Image& out) {
+  toFastHeader(in, out);
+  out.pixels(in.pixels);
+}
+
+void toFast(msg::Image&& in, ::daisy::Image& out) {
+  toFastHeader(in, out);
+  out.pixels(std::move(in.pixels));
+}
+
+void fromFast(::daisy::Image& in, msg::Image& out) {
+  out.camera_id = in.camera_id();
+  out.vehicle_id = in.vehicle_id();
+  out.stamp_ns = in.stamp_ns();
+  out.sequence_number = in.sequence_number();
+  out.width_px = in.width_px();
+  out.height_px = in.height_px();
+  out.step_bytes = in.step_bytes();
+  out.encoding = std::move(in.encoding());
+  out.pixels = std::move(in.pixels());
+}
+
+void toFast(const msg::CameraInfo& in, ::daisy::CameraInfo& out) {
+  out.camera_id(in.camera_id);
+  out.vehicle_id(in.vehicle_id);
+  out.camera_name(in.camera_name);
+  out.stamp_ns(in.stamp_ns);
+  out.width_px(in.width_px);
+  out.height_px(in.height_px);
+  out.fx_px(in.fx_px);
+  out.fy_px(in.fy_px);
+  out.cx_px(in.cx_px);
+  out.cy_px(in.cy_px);
+  out.skew_px(in.skew_px);
+  out.distortion(in.distortion);
+  toFastPose(in.T_V_C, out.T_V_C());
+}
+
+void fromFast(::daisy::CameraInfo& in, msg::CameraInfo& out) {
+  out.camera_id = in.camera_id();
+  out.vehicle_id = in.vehicle_id();
+  out.camera_name = std::move(in.camera_name());
+  out.stamp_ns = in.stamp_ns();
+  out.width_px = in.width_px();
+  out.height_px = in.height_px();
+  out.fx_px = in.fx_px();
+  out.fy_px = in.fy_px();
+  out.cx_px = in.cx_px();
+  out.cy_px = in.cy_px();
+  out.skew_px = in.skew_px();
+  out.distortion = std::move(in.distortion());
+  fromFastPose(in.T_V_C(), out.T_V_C);
+}
+
+void toFast(const msg::FrameFeatures& in, ::daisy::FrameFeatures& out) {
+  out.camera_id(in.camera_id);
+  out.vehicle_id(in.vehicle_id);
+  out.stamp_ns(in.stamp_ns);
+  out.sequence_number(in.sequence_number);
+  auto& targets = out.targets();
+  targets.resize(in.targets.size());
+  for (std::size_t i = 0; i < in.targets.size(); ++i) {
+    const auto& t = in.targets[i];
+    targets[i].target_id(t.target_id);
+    targets[i].family(t.family);
+    targets[i].code(t.code);
+    targets[i].corners_px(t.corners_px);
+    targets[i].corner_covariance_px2(t.corner_covariance_px2);
+  }
+}
+
+void fromFast(::daisy::FrameFeatures& in, msg::FrameFeatures& out) {
+  out.camera_id = in.camera_id();
+  out.vehicle_id = in.vehicle_id();
+  out.stamp_ns = in.stamp_ns();
+  out.sequence_number = in.sequence_number();
+  out.targets.resize(in.targets().size());
+  for (std::size_t i = 0; i < out.targets.size(); ++i) {
+    auto& t = in.targets()[i];
+    out.targets[i].target_id = t.target_id();
+    out.targets[i].family = std::move(t.family());
+    out.targets[i].code = t.code();
+    out.targets[i].corners_px = t.corners_px();
+    out.targets[i].corner_covariance_px2 = t.corner_covariance_px2();
+  }
+}
+
+void toFast(const msg::HomographyEstimate& in, ::daisy::HomographyEstimate& out) {
+  out.camera_id(in.camera_id);
+  out.vehicle_id(in.vehicle_id);
+  out.target_id(in.target_id);
+  out.reference_camera_id(in.reference_camera_id);
+  out.stamp_ns(in.stamp_ns);
+  out.sequence_number(in.sequence_number);
+  out.G(in.G);
+  out.H(in.H);
+  out.alpha(in.alpha);
+  auto& candidates = out.candidates();
+  candidates.resize(in.candidates.size());
+  for (std::size_t i = 0; i < in.candidates.size(); ++i) {
+    const auto& c = in.candidates[i];
+    candidates[i].R(c.R);
+    candidates[i].x_h(c.x_h);
+    candidates[i].n(c.n);
+    candidates[i].reprojection_error_px(c.reprojection_error_px);
+    candidates[i].visible(c.visible);
+  }
+  out.chosen_index(in.chosen_index);
+  out.choice_reason(in.choice_reason);
+}
+
+void fromFast(::daisy::HomographyEstimate& in, msg::HomographyEstimate& out) {
+  out.camera_id = in.camera_id();
+  out.vehicle_id = in.vehicle_id();
+  out.target_id = in.target_id();
+  out.reference_camera_id = in.reference_camera_id();
+  out.stamp_ns = in.stamp_ns();
+  out.sequence_number = in.sequence_number();
+  out.G = in.G();
+  out.H = in.H();
+  out.alpha = in.alpha();
+  out.candidates.resize(in.candidates().size());
+  for (std::size_t i = 0; i < out.candidates.size(); ++i) {
+    const auto& c = in.candidates()[i];
+    out.candidates[i].R = c.R();
+    out.candidates[i].x_h = c.x_h();
+    out.candidates[i].n = c.n();
+    out.candidates[i].reprojection_error_px = c.reprojection_error_px();
+    out.candidates[i].visible = c.visible();
+  }
+  out.chosen_index = in.chosen_index();
+  out.choice_reason = std::move(in.choice_reason());
+}
+
+void toFast(const msg::VehiclePose& in, ::daisy::VehiclePose& out) {
+  out.vehicle_id(in.vehicle_id);
+  out.stamp_ns(in.stamp_ns);
+  toFastPose(in.T_G_V, out.T_G_V());
+  out.covariance(in.covariance);
+  auto& sources = out.sources();
+  sources.resize(in.sources.size());
+  for (std::size_t i = 0; i < in.sources.size(); ++i) {
+    sources[i].target_id(in.sources[i].target_id);
+    sources[i].camera_id(in.sources[i].camera_id);
+    sources[i].paper_case(in.sources[i].paper_case);
+  }
+}
+
+void fromFast(::daisy::VehiclePose& in, msg::VehiclePose& out) {
+  out.vehicle_id = in.vehicle_id();
+  out.stamp_ns = in.stamp_ns();
+  fromFastPose(in.T_G_V(), out.T_G_V);
+  out.covariance = in.covariance();
+  out.sources.resize(in.sources().size());
+  for (std::size_t i = 0; i < out.sources.size(); ++i) {
+    out.sources[i].target_id = in.sources()[i].target_id();
+    out.sources[i].camera_id = in.sources()[i].camera_id();
+    out.sources[i].paper_case = in.sources()[i].paper_case();
+  }
+}
+
+void toFast(const msg::TargetEstimate& in, ::daisy::TargetEstimate& out) {
+  out.target_id(in.target_id);
+  out.source_id(in.source_id);
+  out.target_name(in.target_name);
+  out.family(in.family);
+  out.code(in.code);
+  out.size_m(in.size_m);
+  out.stamp_ns(in.stamp_ns);
+  toFastPose(in.T_G_T, out.T_G_T());
+  out.covariance(in.covariance);
+  out.status(static_cast<::daisy::TargetStatus>(in.status));
+  out.observation_count(in.observation_count);
+  out.revision(in.revision);
+}
+
+void fromFast(::daisy::TargetEstimate& in, msg::TargetEstimate& out) {
+  out.target_id = in.target_id();
+  out.source_id = in.source_id();
+  out.target_name = std::move(in.target_name());
+  out.family = std::move(in.family());
+  out.code = in.code();
+  out.size_m = in.size_m();
+  out.stamp_ns = in.stamp_ns();
+  fromFastPose(in.T_G_T(), out.T_G_T);
+  out.covariance = in.covariance();
+  out.status = static_cast<msg::TargetStatus>(in.status());
+  out.observation_count = in.observation_count();
+  out.revision = in.revision();
+}
+
+void toFast(const msg::UavError& in, ::daisy::UavError& out) {
+  out.uav_id(in.uav_id);
+  out.stamp_ns(in.stamp_ns);
+  out.e_v(in.e_v);
+  out.e_omega(in.e_omega);
+  out.R_prime(in.R_prime);
+  out.depth_ratios(in.depth_ratios);
+}
+
+void fromFast(::daisy::UavError& in, msg::UavError& out) {
+  out.uav_id = in.uav_id();
+  out.stamp_ns = in.stamp_ns();
+  out.e_v = in.e_v();
+  out.e_omega = in.e_omega();
+  out.R_prime = in.R_prime();
+  out.depth_ratios = std::move(in.depth_ratios());
+}
+
+void toFast(const msg::SimTruth& in, ::daisy::SimTruth& out) {
+  out.entity_id(in.entity_id);
+  out.kind(static_cast<::daisy::EntityKind>(in.kind));
+  out.name(in.name);
+  out.stamp_ns(in.stamp_ns);
+  toFastPose(in.T_G_E, out.T_G_E());
+  out.linear_velocity_mps(in.linear_velocity_mps);
+  out.angular_velocity_radps(in.angular_velocity_radps);
+}
+
+void fromFast(::daisy::SimTruth& in, msg::SimTruth& out) {
+  out.entity_id = in.entity_id();
+  out.kind = static_cast<msg::EntityKind>(in.kind());
+  out.name = std::move(in.name());
+  out.stamp_ns = in.stamp_ns();
+  fromFastPose(in.T_G_E(), out.T_G_E);
+  out.linear_velocity_mps = in.linear_velocity_mps();
+  out.angular_velocity_radps = in.angular_velocity_radps();
+}
+
+void toFast(const msg::Heartbeat& in, ::daisy::Heartbeat& out) {
+  out.service_id(in.service_id);
+  out.service_name(in.service_name);
+  out.host(in.host);
+  out.pid(in.pid);
+  out.stamp_ns(in.stamp_ns);
+  out.sequence_number(in.sequence_number);
+  out.state(static_cast<::daisy::ServiceState>(in.state));
+  out.detail(in.detail);
+}
+
+void fromFast(::daisy::Heartbeat& in, msg::Heartbeat& out) {
+  out.service_id = in.service_id();
+  out.service_name = std::move(in.service_name());
+  out.host = std::move(in.host());
+  out.pid = in.pid();
+  out.stamp_ns = in.stamp_ns();
+  out.sequence_number = in.sequence_number();
+  out.state = static_cast<msg::ServiceState>(in.state());
+  out.detail = std::move(in.detail());
+}
+
+}  // namespace daisy::transport::fastdds

@@ -1,0 +1,77 @@
+#pragma once
+/// Compile-time facts about each message struct: its DDS type name, its key fields.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "transport/messages.hpp"
+
+namespace daisy::transport {
+
+/// Every topic type daisy sends; the backends dispatch on it.
+enum class MessageType : std::uint8_t {
+  kImage,
+  kCameraInfo,
+  kFrameFeatures,
+  kHomographyEstimate,
+  kVehiclePose,
+  kTargetEstimate,
+  kUavError,
+  kSimTruth,
+  kHeartbeat,
+};
+inline constexpr std::size_t kMessageTypeCount = 9;
+
+/// Key fields of a sample in IDL order (unused slots are zero). All daisy keys are uint64.
+using KeyValue = std::array<std::uint64_t, 2>;
+
+template <class T>
+struct MessageTraits;
+
+#define DAISY_TRAITS_0(T)                                          \
+  template <>                                                      \
+  struct MessageTraits<msg::T> {                                   \
+    static constexpr MessageType kType = MessageType::k##T;        \
+    static constexpr const char* kTypeName = "daisy::" #T;         \
+    static constexpr std::size_t kKeyCount = 0;                    \
+    static KeyValue key(const msg::T&) { return {0, 0}; }          \
+    static void setKey(msg::T&, const KeyValue&) {}                \
+  };
+#define DAISY_TRAITS_1(T, k0)                                                  \
+  template <>                                                                  \
+  struct MessageTraits<msg::T> {                                               \
+    static constexpr MessageType kType = MessageType::k##T;                    \
+    static constexpr const char* kTypeName = "daisy::" #T;                     \
+    static constexpr std::size_t kKeyCount = 1;                                \
+    static KeyValue key(const msg::T& m) { return {m.k0, 0}; }                 \
+    static void setKey(msg::T& m, const KeyValue& key) { m.k0 = key[0]; }      \
+  };
+#define DAISY_TRAITS_2(T, k0, k1)                                                            \
+  template <>                                                                                \
+  struct MessageTraits<msg::T> {                                                             \
+    static constexpr MessageType kType = MessageType::k##T;                                  \
+    static constexpr const char* kTypeName = "daisy::" #T;                                   \
+    static constexpr std::size_t kKeyCount = 2;                                              \
+    static KeyValue key(const msg::T& m) { return {m.k0, m.k1}; }                            \
+    static void setKey(msg::T& m, const KeyValue& key) { m.k0 = key[0]; m.k1 = key[1]; }     \
+  };
+
+DAISY_TRAITS_0(Image)
+DAISY_TRAITS_1(CameraInfo, camera_id)
+DAISY_TRAITS_1(FrameFeatures, camera_id)
+DAISY_TRAITS_1(HomographyEstimate, camera_id)
+DAISY_TRAITS_1(VehiclePose, vehicle_id)
+DAISY_TRAITS_2(TargetEstimate, target_id, source_id)
+DAISY_TRAITS_1(UavError, uav_id)
+DAISY_TRAITS_1(SimTruth, entity_id)
+DAISY_TRAITS_1(Heartbeat, service_id)
+
+#undef DAISY_TRAITS_0
+#undef DAISY_TRAITS_1
+#undef DAISY_TRAITS_2
+
+/// The DDS type name of a message type ("daisy::Image", ...).
+const char* typeName(MessageType type);
+
+}  // namespace daisy::transport

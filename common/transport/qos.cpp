@@ -1,0 +1,47 @@
+#include "transport/qos.hpp"
+
+namespace daisy::transport {
+
+Qos qosProfile(QosProfile profile) {
+  Qos qos;
+  switch (profile) {
+    case QosProfile::kSensorData:
+      qos.reliability = Reliability::kBestEffort;
+      qos.depth = 4;
+      break;
+    case QosProfile::kState:
+      break;
+    case QosProfile::kMap:
+      qos.durability = Durability::kTransientLocal;
+      break;
+    case QosProfile::kControl:
+      qos.depth = 32;
+      break;
+  }
+  return qos;
+}
+
+Qos defaultQos(MessageType type) {
+  switch (type) {
+    case MessageType::kImage: return qosProfile(QosProfile::kSensorData);
+    case MessageType::kCameraInfo:
+    case MessageType::kTargetEstimate: return qosProfile(QosProfile::kMap);
+    case MessageType::kFrameFeatures:
+    case MessageType::kHomographyEstimate: {
+      Qos qos = qosProfile(QosProfile::kState);
+      qos.depth = 16;
+      return qos;
+    }
+    case MessageType::kUavError: return qosProfile(QosProfile::kControl);
+    case MessageType::kVehiclePose:
+    case MessageType::kSimTruth:
+    case MessageType::kHeartbeat: return qosProfile(QosProfile::kState);
+  }
+  return Qos{};
+}
+
+namespace topics {
+std::string image(const std::string& camera_name) { return "daisy/camera/" + camera_name + "/image"; }
+}  // namespace topics
+
+}  // namespace daisy::transport
