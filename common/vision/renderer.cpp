@@ -84,6 +84,33 @@ bool radialMonotonic(const CameraModel& camera, const Eigen::Vector2d& n) {
   return 1 + r2 * (3 * k1 + r2 * (5 * k2 + r2 * 7 * k3)) > 0;
 }
 
+/// A rank-1 lattice of n points in the unit square, (i + 0.5) / n along x and ((i g) mod n + 0.5) / n
+/// along y, with the generator g that spreads the points furthest apart. Every point has its own x and
+/// its own y, so an edge along a pixel axis is resolved to 1/n of a pixel (a square grid of the same
+/// count resolves it to only 1/sqrt(n)).
+std::vector<Eigen::Vector2d> latticeSamples(int n) {
+  auto point = [n](int i, int g) {
+    return Eigen::Vector2d((i + 0.5) / n, ((i * g) % n + 0.5) / n);
+  };
+  int best_g = 1;
+  double best_distance = -1;
+  for (int g = 1; g < n; ++g) {
+    double min_distance = 1e9;
+    for (int i = 1; i < n; ++i) {  // distance from point 0 on the torus (a lattice: the same for all)
+      Eigen::Vector2d d = (point(i, g) - point(0, g)).cwiseAbs();
+      d = d.cwiseMin(Eigen::Vector2d::Ones() - d);
+      min_distance = std::min(min_distance, d.norm());
+    }
+    if (min_distance > best_distance + 1e-12) {
+      best_distance = min_distance;
+      best_g = g;
+    }
+  }
+  std::vector<Eigen::Vector2d> samples;
+  for (int i = 0; i < n; ++i) samples.push_back(point(i, best_g));
+  return samples;
+}
+
 bool sameCamera(const CameraModel& a, const CameraModel& b) {
   return a.width_px == b.width_px && a.height_px == b.height_px && a.fx == b.fx && a.fy == b.fy &&
          a.cx == b.cx && a.cy == b.cy && a.distortion == b.distortion;
@@ -135,6 +162,8 @@ struct Renderer::Impl {
   cv::Mat texture_bgr, texture_grey;
   BackgroundKind texture_kind = BackgroundKind::kCeiling;
   std::optional<NoiseTable> noise;
+  /// Sub-sample offsets within a pixel, in [0, 1)^2 from the pixel's top-left corner.
+  std::vector<Eigen::Vector2d> subsamples;
   std::uint64_t noise_seed = 0;
   // Undistorted normalized coordinates at pixel corners (u - 0.5, v - 0.5), (w + 1) x (h + 1).
   std::optional<CameraModel> map_camera;
@@ -152,6 +181,7 @@ struct Renderer::Impl {
       texture_bgr = makeBackgroundTexture(texture_kind, kBackgroundPeriodPx, 0x5eed);
       cv::cvtColor(texture_bgr, texture_grey, cv::COLOR_BGR2GRAY);
     }
+    subsamples = latticeSamples(options.supersampling * options.supersampling);
     if (options.intensity_sigma <= 0) {
       noise.reset();
     } else if (!noise || noise->sigma() != options.intensity_sigma || noise_seed != options.seed) {
@@ -174,7 +204,7 @@ struct Renderer::Impl {
 
   template <int kChannels>
   void drawTarget(cv::Mat& image, const CameraModel& camera, const Pattern& p, const Eigen::Matrix3d& H_T_n,
-                  const cv::Rect& box) const;
+                  const cv::Rect& box, bool compare_values) const;
 
   RenderedFrame render(const CameraModel& camera, const Pose& T_G_C, std::uint64_t frame_seed);
 };
@@ -183,7 +213,7 @@ struct Renderer::Impl {
 /// four corners fall in one cell takes that cell's value, any other is supersampled N x N.
 template <int kChannels>
 void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const Pattern& p,
-                                const Eigen::Matrix3d& H_T_n, const cv::Rect& box) const {
+                                const Eigen::Matrix3d& H_T_n, const cv::Rect& box, bool compare_values) const {
   const bool distorted = camera.hasDistortion();
   const int map_w = camera.width_px + 1;
   const double inv_fx = 1.0 / camera.fx, inv_fy = 1.0 / camera.fy;
@@ -206,14 +236,20 @@ void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const
     return cellAt(p, q.x() / q.z(), q.y() / q.z());
   };
 
+  // A pixel whose four corners fall in one cell lies inside it (cells are convex). When cells are at
+  // least 2 px wide, corners of equal value suffice: a different cell between them would have to be
+  // narrower than the pixel (only a cell's tip can slip in, a negligible area).
+  auto key = [&](int cell) {
+    if (cell < 0) return -1;
+    return compare_values ? static_cast<int>(p.cells[static_cast<std::size_t>(cell)]) : cell;
+  };
   const int corners_w = box.width + 1;
   std::vector<int> upper(static_cast<std::size_t>(corners_w)), lower(static_cast<std::size_t>(corners_w));
   auto fillCornerRow = [&](int corner_v, std::vector<int>& row) {
     for (int i = 0; i < corners_w; ++i) row[static_cast<std::size_t>(i)] = cellOfNormalized(normalizedAt(box.x + i, corner_v, 0, 0));
   };
   fillCornerRow(box.y, upper);
-  const int n = options.supersampling;
-  const double inv_samples = 1.0 / (n * n);
+  const double inv_samples = 1.0 / static_cast<double>(subsamples.size());
   for (int v = box.y; v < box.y + box.height; ++v) {
     fillCornerRow(v + 1, lower);
     uchar* row = image.ptr<uchar>(v);
@@ -222,7 +258,8 @@ void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const
       const int c00 = upper[static_cast<std::size_t>(i)], c01 = upper[static_cast<std::size_t>(i + 1)];
       const int c10 = lower[static_cast<std::size_t>(i)], c11 = lower[static_cast<std::size_t>(i + 1)];
       uchar* pixel = row + u * kChannels;
-      if (c00 == c01 && c00 == c10 && c00 == c11) {
+      const int k00 = key(c00), k01 = key(c01), k10 = key(c10), k11 = key(c11);
+      if (k00 == k01 && k00 == k10 && k00 == k11) {
         if (c00 < 0) continue;  // background only
         const int entry = p.cells[static_cast<std::size_t>(c00)];
         if constexpr (kChannels == 1) {
@@ -235,9 +272,8 @@ void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const
       // An edge crosses this pixel: average N x N sub-samples at ((s + 0.5) / N) within it.
       double sum[3] = {0, 0, 0};
       int background_samples = 0;
-      for (int sv = 0; sv < n; ++sv)
-        for (int su = 0; su < n; ++su) {
-          const int cell = cellOfNormalized(normalizedAt(u, v, (su + 0.5) / n, (sv + 0.5) / n));
+      for (const Eigen::Vector2d& offset : subsamples) {
+          const int cell = cellOfNormalized(normalizedAt(u, v, offset.x(), offset.y()));
           if (cell < 0) {
             ++background_samples;
             continue;
@@ -318,8 +354,11 @@ RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_
     H_n_T.col(1) = T_C_T.linear().col(1);
     H_n_T.col(2) = T_C_T.translation();
     const Eigen::Matrix3d H_T_n = H_n_T.inverse();
-    if (grey) drawTarget<1>(frame.image, camera, pattern, H_T_n, box);
-    else drawTarget<3>(frame.image, camera, pattern, H_T_n, box);
+    const scenario::TargetInImage seen = scenario::projectTarget(camera, T_G_C, target, index);
+    const double cell_px = seen.min_side_px / kAprilTagCells;
+    const bool compare_values = target.family == TargetFamily::kRectangle || cell_px >= 2.0;
+    if (grey) drawTarget<1>(frame.image, camera, pattern, H_T_n, box, compare_values);
+    else drawTarget<3>(frame.image, camera, pattern, H_T_n, box, compare_values);
 
     RenderedTarget truth;
     truth.target_index = index;
@@ -327,7 +366,6 @@ RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_
     truth.family = target.family;
     truth.code = target.code;
     truth.colour = target.colour;
-    const scenario::TargetInImage seen = scenario::projectTarget(camera, T_G_C, target, index);
     truth.corners_px = seen.corners_px;
     truth.min_side_px = seen.min_side_px;
     for (std::size_t i = 0; i < 4; ++i) {

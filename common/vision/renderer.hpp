@@ -60,7 +60,8 @@ struct RenderOptions {
   double black_level = 25.0;
   /// Width of the white quiet zone around an AprilTag's black square, in bit cells.
   int quiet_zone_cells = 1;
-  /// Sub-samples per axis in pixels crossed by an edge (area anti-aliasing); 1 disables it.
+  /// Pixels crossed by an edge are the mean of supersampling^2 sub-samples on a rank-1 lattice (area
+  /// anti-aliasing; axis-aligned edges resolved to 1/supersampling^2 px); 1 disables it.
   int supersampling = 4;
   BorderOcclusion occlusion;
   /// Seed of the noise; combined with the frame seed of each render call.
