@@ -1,0 +1,75 @@
+// Round trips of every message type through each vendor's generated type: plain -> vendor -> plain
+// must give back the same message, field by field. Fast DDS goes through real CDR bytes.
+
+#include <gtest/gtest.h>
+
+#include "test_samples.hpp"
+
+#ifdef DAISY_HAVE_FASTDDS
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+
+#include "transport/fastdds/fastdds_convert.hpp"
+#endif
+
+namespace daisy::transport {
+namespace {
+
+using testing::makeSample;
+
+template <class T>
+class Conversion : public ::testing::Test {};
+
+using AllMessages = ::testing::Types<msg::Image, msg::CameraInfo, msg::FrameFeatures, msg::HomographyEstimate,
+                                     msg::VehiclePose, msg::TargetEstimate, msg::UavError, msg::SimTruth,
+                                     msg::Heartbeat>;
+TYPED_TEST_SUITE(Conversion, AllMessages);
+
+TYPED_TEST(Conversion, SamplesDifferByKeyAndRevision) {
+  // Guards the round trips below against a factory that returns the same message every time.
+  EXPECT_NE(makeSample<TypeParam>(1, 1), makeSample<TypeParam>(2, 1));
+  EXPECT_NE(makeSample<TypeParam>(1, 1), makeSample<TypeParam>(1, 2));
+}
+
+#ifdef DAISY_HAVE_FASTDDS
+TYPED_TEST(Conversion, FastDdsRoundTripThroughCdrIsExact) {
+  using Fast = typename fastdds::FastTypes<TypeParam>::Type;
+  for (std::uint64_t key : {0ULL, 3ULL, 0xFFFFFFFFULL}) {
+    const TypeParam original = makeSample<TypeParam>(key, 7);
+    Fast fast;
+    fastdds::toFast(original, fast);
+
+    std::vector<char> bytes(Fast::getCdrSerializedSize(fast) + 64);
+    eprosima::fastcdr::FastBuffer out_buffer(bytes.data(), bytes.size());
+    eprosima::fastcdr::Cdr writer(out_buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
+                                  eprosima::fastcdr::Cdr::DDS_CDR);
+    writer.serialize_encapsulation();
+    fast.serialize(writer);
+
+    eprosima::fastcdr::FastBuffer in_buffer(bytes.data(), writer.getSerializedDataLength());
+    eprosima::fastcdr::Cdr reader(in_buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
+                                  eprosima::fastcdr::Cdr::DDS_CDR);
+    reader.read_encapsulation();
+    Fast decoded;
+    decoded.deserialize(reader);
+
+    TypeParam back;
+    fastdds::fromFast(decoded, back);
+    EXPECT_EQ(back, original) << "key " << key;
+  }
+}
+
+TEST(FastDdsConversion, MovingWriteHandsPixelsOverWithoutCopy) {
+  msg::Image image = makeSample<msg::Image>(1, 1);
+  const std::uint8_t* data = image.pixels.data();
+  ::daisy::Image fast;
+  fastdds::toFast(std::move(image), fast);
+  EXPECT_EQ(fast.pixels().data(), data);
+  msg::Image back;
+  fastdds::fromFast(fast, back);
+  EXPECT_EQ(back.pixels.data(), data);
+}
+#endif
+
+}  // namespace
+}  // namespace daisy::transport
