@@ -1,6 +1,13 @@
 # Eigen only: no OpenCV, DDS, I/O or logging.
 add_library(daisy_geometry
   camera.cpp
+  rotation.cpp
+  homography.cpp
+  homography_decomposition.cpp
+  pose_estimation.cpp
+  plane_pose.cpp
+  greenhouse_cases.cpp
+  uav_regulation.cpp
 )
 target_include_directories(daisy_geometry PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(daisy_geometry PUBLIC Eigen3::Eigen)

@@ -1,0 +1,60 @@
+#include "geometry/plane_pose.hpp"
+
+#include "geometry/rotation.hpp"
+
+namespace daisy::geometry {
+
+Pose poseFromPlaneHomography(const Eigen::Matrix3d& H_C_T) {
+  Eigen::Matrix3d H = H_C_T;
+  const double scale = 2.0 / (H.col(0).norm() + H.col(1).norm());
+  H *= scale;
+  if (H(2, 2) < 0) H = -H;  // the target's origin is in front: t_z > 0
+  Eigen::Matrix3d R;
+  R << H.col(0), H.col(1), H.col(0).cross(H.col(1));
+  Pose T_C_T = Pose::Identity();
+  T_C_T.linear() = nearestRotation(R);
+  T_C_T.translation() = H.col(2);
+  return T_C_T;
+}
+
+PlanePoseResult estimatePlanePose(const Points2& corners_T, const Points2& pixels_px, const Eigen::Matrix3d& K,
+                                  double sigma_px) {
+  PlanePoseResult result;
+  if (!K.allFinite() || !(K(0, 0) > 0) || !(K(1, 1) > 0) || !std::isfinite(sigma_px) || !(sigma_px > 0)) {
+    result.status = PoseStatus::kNonFinite;
+    return result;
+  }
+  const Eigen::Matrix3d K_inverse = K.inverse();
+  Points2 normalized;
+  normalized.reserve(pixels_px.size());
+  for (const auto& p : pixels_px) normalized.push_back((K_inverse * p.homogeneous()).hnormalized());
+  const HomographyResult homography = estimateHomography(corners_T, normalized);
+  if (!homography.ok()) {
+    result.homography_status = homography.status;
+    result.status = homography.status == HomographyStatus::kNonFinite ? PoseStatus::kNonFinite
+                    : homography.status == HomographyStatus::kTooFewPoints ||
+                            homography.status == HomographyStatus::kSizeMismatch
+                        ? PoseStatus::kTooFewPoints
+                        : PoseStatus::kDegenerate;
+    return result;
+  }
+  const Pose T_C_T_initial = poseFromPlaneHomography(homography.G);
+
+  // Refine as a body problem: the target frame plays G, the camera is the body with T_B_C = I.
+  std::vector<PoseObservation> observations(corners_T.size());
+  const Eigen::Matrix2d covariance = sigma_px * sigma_px * Eigen::Matrix2d::Identity();
+  for (size_t i = 0; i < corners_T.size(); ++i) {
+    observations[i].K = K;
+    observations[i].point = Eigen::Vector3d(corners_T[i].x(), corners_T[i].y(), 0.0);
+    observations[i].pixel_px = pixels_px[i];
+    observations[i].covariance_px = covariance;
+  }
+  const PoseEstimate refined = estimateBodyPose(observations, T_C_T_initial.inverse(), PoseModel::kFull6Dof);
+  result.status = refined.status;
+  result.T_C_T = refined.T_G_B.inverse();
+  result.covariance_T_T_C = refined.covariance;
+  result.rms_px = refined.rms_px;
+  return result;
+}
+
+}  // namespace daisy::geometry

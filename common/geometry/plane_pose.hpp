@@ -1,0 +1,34 @@
+#pragma once
+/// Pose of a planar target from one image of its corners: the plane-to-image homography, its closed
+/// form [r1 r2 t] ~ A⁻¹ G (Zhang 2000), then 6-DOF least squares on reprojection error.
+
+#include <Eigen/Core>
+
+#include "geometry/camera.hpp"
+#include "geometry/homography.hpp"
+#include "geometry/pose_estimation.hpp"
+
+namespace daisy::geometry {
+
+struct PlanePoseResult {
+  PoseStatus status = PoseStatus::kTooFewPoints;
+  /// Set when the homography failed (status is then kDegenerate or kNonFinite).
+  HomographyStatus homography_status = HomographyStatus::kOk;
+  /// Target in the camera: p_C = T_C_T * p_T.
+  Pose T_C_T = Pose::Identity();
+  /// Covariance of the camera pose in the target frame, T_T_C, over (δt, δθ) in T.
+  Eigen::Matrix<double, 6, 6> covariance_T_T_C = Eigen::Matrix<double, 6, 6>::Zero();
+  double rms_px = 0;
+  bool ok() const { return status == PoseStatus::kOk; }
+};
+
+/// T_C_T from homography H_C_T mapping plane coordinates (x, y, 1) to normalized image coordinates.
+/// The plane is in front of the camera (t_z > 0).
+Pose poseFromPlaneHomography(const Eigen::Matrix3d& H_C_T);
+
+/// T_C_T from >= 4 corners (x, y on the target plane z = 0, metres) and their undistorted pixels,
+/// with isotropic corner noise `sigma_px` for the covariance.
+PlanePoseResult estimatePlanePose(const Points2& corners_T, const Points2& pixels_px, const Eigen::Matrix3d& K,
+                                  double sigma_px = 1.0);
+
+}  // namespace daisy::geometry

@@ -1,0 +1,121 @@
+#include "geometry/uav_regulation.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "geometry/rotation.hpp"
+
+namespace daisy::geometry::uav {
+namespace {
+
+Points2 normalizedPoints(const Points2& pixels, const Eigen::Matrix3d& A_inverse) {
+  Points2 m;
+  m.reserve(pixels.size());
+  for (const auto& p : pixels) m.push_back((A_inverse * p.homogeneous()).hnormalized());
+  return m;
+}
+
+}  // namespace
+
+Eigen::Vector3d rotationError(const Eigen::Matrix3d& R_prime, const Eigen::Matrix3d& R_rd) {
+  return unitQuaternion(R_prime).vec() - unitQuaternion(R_rd).vec();  // eq. (38)
+}
+
+RegulationError regulationErrorFromImages(const UavImagePoints& points, const Eigen::Matrix3d& A,
+                                          const Eigen::Matrix3d& R_star_r, const Eigen::Vector3d& normal_prior_I) {
+  RegulationError e;
+  const Eigen::Matrix3d A_inverse = A.inverse();
+  const Points2 m = normalizedPoints(points.uav_px, A_inverse);
+  const Points2 m_star = normalizedPoints(points.reference_px, A_inverse);
+  const Points2 m_rd = normalizedPoints(points.desired_px, A_inverse);
+  const Points2 m_star_r = normalizedPoints(points.reference_apriori_px, A_inverse);
+
+  // Eqs. (32)-(33): p_i ~ G p*_i, p_rd,i ~ G_rd p*_r,i, p*_r,i ~ G_r p*_i.
+  const HomographyResult G = estimateHomography(points.reference_px, points.uav_px);
+  const HomographyResult G_rd = estimateHomography(points.reference_apriori_px, points.desired_px);
+  const HomographyResult G_r = estimateHomography(points.reference_px, points.reference_apriori_px);
+  for (const auto& [name, result] : {std::pair{"G", &G}, std::pair{"G_rd", &G_rd}, std::pair{"G_r", &G_r}}) {
+    if (!result->ok()) {
+      e.status = RegulationStatus::kBadHomography;
+      e.detail = std::string(name) + ": " + toString(result->status);
+      return e;
+    }
+  }
+  e.G = G.G;
+  e.G_rd = G_rd.G;
+  e.G_r = G_r.G;
+
+  // Eq. (24): H_r = R_r + x_hr n*ᵀ, from I to I_R; its normal is π*'s in I.
+  DecompositionOptions options;
+  options.normal_prior = normal_prior_I;
+  e.H_r = decomposeHomography(euclideanHomography(G_r.G, A, A), m_star, m_star_r, options);
+  if (!e.H_r.ok()) {
+    e.status = RegulationStatus::kBadDecomposition;
+    e.detail = std::string("H_r: ") + toString(e.H_r.status);
+    return e;
+  }
+  const HomographySolution& r = e.H_r.best();
+  const Eigen::Vector3d n_star = r.n;
+  // Eq. (22): H = R̄ + x_h n*ᵀ within I (π* to π, which share n*).
+  options.normal_prior = n_star;
+  e.H = decomposeHomography(euclideanHomography(G.G, A, A), m_star, m, options);
+  // Eq. (23): H_rd = R̄_rd + x_hrd n*_rᵀ within I_R, where π*'s normal is R_r n*.
+  options.normal_prior = r.R * n_star;
+  e.H_rd = decomposeHomography(euclideanHomography(G_rd.G, A, A), m_star_r, m_rd, options);
+  for (const auto& [name, d] : {std::pair{"H", &e.H}, std::pair{"H_rd", &e.H_rd}}) {
+    if (!d->ok()) {
+      e.status = RegulationStatus::kBadDecomposition;
+      e.detail = std::string(name) + ": " + toString(d->status);
+      return e;
+    }
+  }
+
+  // Eq. (11) with Remark 1: R_r = R*_r R*ᵀ gives R*; R̄ = R R*ᵀ gives R; R̄_rd = R_rd R*_rᵀ gives R_rd.
+  e.R_r = r.R;
+  e.R_bar = e.H.best().R;
+  e.R_bar_rd = e.H_rd.best().R;
+  e.R_star = e.R_r.transpose() * R_star_r;
+  e.R = e.R_bar * e.R_star;
+  e.R_rd = e.R_bar_rd * R_star_r;
+  e.R_prime = R_star_r * e.R_star.transpose() * e.R;  // R' = R*_r R*ᵀ R: F to I_R
+
+  // Depth ratios of point 1: α_1 = z*_1/z_1 (22), α_r1 = z*_1/z*_r1 (24), α_rd1 = z*_r1/z_rd1 (23).
+  const Eigen::Vector3d m1 = m.front().homogeneous(), m1_star = m_star.front().homogeneous();
+  e.alpha_1 = e.H.depth_ratios.front();
+  e.alpha_r1 = e.H_r.depth_ratios.front();
+  e.alpha_rd1 = e.H_rd.depth_ratios.front();
+
+  // Eq. (25) and the appendix (42)-(45): H̄_r = R_r + x_hr α_1 (n*ᵀ m*_1 / n*ᵀ m_1) n*ᵀ maps m_1 to m'_1.
+  e.H_bar_r = e.R_r + r.t * (e.alpha_1 * n_star.dot(m1_star) / n_star.dot(m1)) * n_star.transpose();
+  const Eigen::Vector3d carried = e.H_bar_r * m1;
+  e.depth_ratio_1 = carried.z();  // eq. (27): z'_1 / z_1
+  e.m_prime_1 = carried / carried.z();
+
+  // Eqs. (39)-(41). The composite depth ratio of (40) is z*_r1 / z'_1 = (z_1/z'_1)(α_1/α_r1).
+  const double alpha_prime_1 = e.alpha_1 / (e.depth_ratio_1 * e.alpha_r1);
+  e.m_e << e.m_prime_1.x(), e.m_prime_1.y(), -std::log(alpha_prime_1);
+  e.m_erd << m_rd.front().x(), m_rd.front().y(), -std::log(e.alpha_rd1);
+  e.e_v = e.m_e - e.m_erd;
+  e.e_w = rotationError(e.R_prime, e.R_rd);
+  e.status = RegulationStatus::kOk;
+  return e;
+}
+
+TrueRegulationError regulationErrorFromGeometry(const Pose& T_IR_F, const Pose& T_IR_Fd, const Pose& T_IR_Fstar,
+                                                const Eigen::Vector3d& s_11, const Eigen::Vector3d& s_21) {
+  TrueRegulationError truth;
+  truth.R_prime = T_IR_F.linear();
+  truth.R_rd = T_IR_Fd.linear();
+  const Eigen::Vector3d m_bar_prime = T_IR_F * s_11;  // m̄'_1
+  const Eigen::Vector3d m_bar_rd = T_IR_Fd * s_11;    // m̄_rd1
+  const double z_star_r = (T_IR_Fstar * s_21).z();    // z*_r1
+  const Eigen::Vector3d m_e(m_bar_prime.x() / m_bar_prime.z(), m_bar_prime.y() / m_bar_prime.z(),
+                            std::log(m_bar_prime.z() / z_star_r));
+  const Eigen::Vector3d m_erd(m_bar_rd.x() / m_bar_rd.z(), m_bar_rd.y() / m_bar_rd.z(),
+                              std::log(m_bar_rd.z() / z_star_r));
+  truth.e_v = m_e - m_erd;
+  truth.e_w = rotationError(truth.R_prime, truth.R_rd);
+  return truth;
+}
+
+}  // namespace daisy::geometry::uav
