@@ -5,6 +5,7 @@ add_library(daisy_vision
   detector.cpp
   corner_refinement.cpp
   apriltag_detector.cpp
+  detector_evaluation.cpp
   renderer.cpp
   render_background.cpp
   render_noise.cpp

@@ -30,8 +30,10 @@ struct AprilTagDetectorParams {
   /// libapriltag's Gaussian blur of the (reduced) image before thresholding [px]; 0 for none.
   double quad_sigma = 0.0;
   /// libapriltag's min_white_black_diff: tiles with less local contrast are not thresholded
-  /// [grey levels]. Raising it from libapriltag's 5 removes noise-only tiles, the main cost on noisy images.
-  int min_white_black_diff = 20;
+  /// [grey levels]. Raising it from libapriltag's 5 removes noise-only tiles, the main cost on noisy
+  /// images (measured on rendered VGA frames: 5.8 ms at 5, 1.9 at 20, 1.3 at 30 for sigma = 3); tags
+  /// need a printed contrast above it after exposure.
+  int min_white_black_diff = 30;
   /// Most bits corrected when decoding (libapriltag accepts at most 2).
   int max_hamming = 1;
   /// Detections with a lower libapriltag decision margin are dropped.

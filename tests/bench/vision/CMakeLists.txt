@@ -1,0 +1,13 @@
+# bench_vision: detector and renderer benchmarks (Google Benchmark); run by run.sh from `make bench`.
+if(NOT DAISY_BUILD_BENCHMARKS)
+  return()
+endif()
+find_package(benchmark REQUIRED)
+if(NOT TARGET apriltag::apriltag)  # its config fails when loaded twice
+  find_package(apriltag REQUIRED)
+endif()
+add_executable(bench_vision
+  detector_bench.cpp
+)
+target_link_libraries(bench_vision PRIVATE daisy_vision apriltag::apriltag benchmark::benchmark_main)
+target_compile_options(bench_vision PRIVATE ${DAISY_WARNINGS})

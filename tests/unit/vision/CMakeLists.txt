@@ -1,0 +1,1 @@
+daisy_test(vision_detector_apriltag_test SOURCES detector_apriltag_test.cpp LIBS daisy_vision LABELS unit)
