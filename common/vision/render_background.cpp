@@ -2,21 +2,26 @@
 
 #include <algorithm>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <opencv2/imgproc.hpp>
 
 namespace daisy::vision {
 namespace {
 
-/// Smooth periodic noise in [-1, 1]: random values on a coarse grid, tiled 3 x 3 and upscaled with
-/// bicubic interpolation; the centre tile is then exactly periodic.
+/// Smooth periodic noise in [-1, 1]: random values on a coarse grid x grid torus, padded by two cells
+/// of its own wrap-around and upscaled bicubically by an integer factor; the crop is exactly periodic.
 cv::Mat periodicNoise(int period_px, int grid, cv::RNG& rng) {
+  CV_Assert(period_px % grid == 0);
+  const int scale = period_px / grid;
+  constexpr int kPad = 2;  // bicubic reads two neighbours each side
   cv::Mat coarse(grid, grid, CV_32F);
   rng.fill(coarse, cv::RNG::UNIFORM, -1.0, 1.0);
-  cv::Mat tiled;
-  cv::repeat(coarse, 3, 3, tiled);
+  cv::Mat padded;
+  cv::copyMakeBorder(coarse, padded, kPad, kPad, kPad, kPad, cv::BORDER_WRAP);
   cv::Mat fine;
-  cv::resize(tiled, fine, cv::Size(3 * period_px, 3 * period_px), 0, 0, cv::INTER_CUBIC);
-  return fine(cv::Rect(period_px, period_px, period_px, period_px)).clone();
+  cv::resize(padded, fine, cv::Size(padded.cols * scale, padded.rows * scale), 0, 0, cv::INTER_CUBIC);
+  return fine(cv::Rect(kPad * scale, kPad * scale, period_px, period_px)).clone();
 }
 
 }  // namespace
@@ -59,6 +64,22 @@ cv::Mat makeBackgroundTexture(BackgroundKind kind, int period_px, unsigned seed)
     }
   }
   return texture;
+}
+
+const BackgroundTextures& sharedBackground(BackgroundKind kind) {
+  static std::mutex mutex;
+  static std::map<BackgroundKind, BackgroundTextures> cache;
+  constexpr int kPeriodPx = 1024;
+  constexpr unsigned kSeed = 0x5eed;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(kind);
+  if (it == cache.end()) {
+    BackgroundTextures textures;
+    textures.bgr = makeBackgroundTexture(kind, kPeriodPx, kSeed);
+    cv::cvtColor(textures.bgr, textures.grey, cv::COLOR_BGR2GRAY);
+    it = cache.emplace(kind, std::move(textures)).first;
+  }
+  return it->second;  // std::map nodes are stable
 }
 
 void copyPeriodicWindow(const cv::Mat& texture, int offset_x, int offset_y, int width, int height, cv::Mat& out) {

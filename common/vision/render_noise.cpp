@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <random>
 
 namespace daisy::vision {
@@ -54,6 +56,15 @@ void NoiseTable::apply(cv::Mat& image, double gain, double offset, std::uint64_t
       }
     }
   }
+}
+
+std::shared_ptr<const NoiseTable> sharedNoiseTable(double sigma, std::uint64_t seed) {
+  static std::mutex mutex;
+  static std::map<std::pair<double, std::uint64_t>, std::shared_ptr<const NoiseTable>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& table = cache[{sigma, seed}];
+  if (!table) table = std::make_shared<const NoiseTable>(sigma, seed);
+  return table;
 }
 
 void applyExposure(cv::Mat& image, double gain, double offset) {

@@ -3,6 +3,7 @@
 /// read at a random offset for every image row, so a VGA frame costs one pass of additions.
 
 #include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -24,6 +25,9 @@ class NoiseTable {
   /// sigma * z in 1/16 grey levels.
   std::vector<std::int16_t> table_;
 };
+
+/// The table for (sigma, seed), made once per process and shared (thread-safe).
+std::shared_ptr<const NoiseTable> sharedNoiseTable(double sigma, std::uint64_t seed);
 
 /// Exposure alone, without noise: I <- saturate(round(gain * I + offset)).
 void applyExposure(cv::Mat& image, double gain, double offset);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <optional>
 #include <opencv2/aruco.hpp>
 #include <opencv2/imgproc.hpp>
@@ -21,7 +22,6 @@ using scenario::TargetFamily;
 
 constexpr int kAprilTagBits = 6;        // 36h11: 6 x 6 data bits
 constexpr int kAprilTagCells = 8;       // plus a one-cell black border: OpenCV's marker (side = size_m)
-constexpr int kBackgroundPeriodPx = 1024;
 constexpr double kBackgroundDistanceM = 3.0;  // nominal distance of the ceiling for its apparent motion
 constexpr int kBoundarySamplesPerEdge = 16;
 
@@ -95,6 +95,7 @@ std::vector<Eigen::Vector2d> latticeSamples(int n) {
   int best_g = 1;
   double best_distance = -1;
   for (int g = 1; g < n; ++g) {
+    if (std::gcd(g, n) != 1) continue;  // otherwise the y values are not a permutation: biased
     double min_distance = 1e9;
     for (int i = 1; i < n; ++i) {  // distance from point 0 on the torus (a lattice: the same for all)
       Eigen::Vector2d d = (point(i, g) - point(0, g)).cwiseAbs();
@@ -159,12 +160,10 @@ struct Renderer::Impl {
   RenderOptions options;
   cv::Ptr<cv::aruco::Dictionary> dictionary = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_APRILTAG_36h11);
   std::vector<Pattern> patterns;
-  cv::Mat texture_bgr, texture_grey;
-  BackgroundKind texture_kind = BackgroundKind::kCeiling;
-  std::optional<NoiseTable> noise;
+  const BackgroundTextures* background = nullptr;
+  std::shared_ptr<const NoiseTable> noise;
   /// Sub-sample offsets within a pixel, in [0, 1)^2 from the pixel's top-left corner.
   std::vector<Eigen::Vector2d> subsamples;
-  std::uint64_t noise_seed = 0;
   // Undistorted normalized coordinates at pixel corners (u - 0.5, v - 0.5), (w + 1) x (h + 1).
   std::optional<CameraModel> map_camera;
   std::vector<cv::Vec2f> corner_map;
@@ -176,17 +175,12 @@ struct Renderer::Impl {
       checkTarget(t);
       patterns.push_back(makePattern(t, options, dictionary));
     }
-    if (texture_bgr.empty() || texture_kind != options.background) {
-      texture_kind = options.background;
-      texture_bgr = makeBackgroundTexture(texture_kind, kBackgroundPeriodPx, 0x5eed);
-      cv::cvtColor(texture_bgr, texture_grey, cv::COLOR_BGR2GRAY);
-    }
+    background = &sharedBackground(options.background);
     subsamples = latticeSamples(options.supersampling * options.supersampling);
     if (options.intensity_sigma <= 0) {
       noise.reset();
-    } else if (!noise || noise->sigma() != options.intensity_sigma || noise_seed != options.seed) {
-      noise.emplace(options.intensity_sigma, options.seed);
-      noise_seed = options.seed;
+    } else {
+      noise = sharedNoiseTable(options.intensity_sigma, options.seed);
     }
   }
 
@@ -304,7 +298,7 @@ RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_
   const Eigen::Vector3d t_C = T_G_C.linear().transpose() * T_G_C.translation();
   const int offset_x = static_cast<int>(std::lround(t_C.x() * camera.fx / kBackgroundDistanceM));
   const int offset_y = static_cast<int>(std::lround(t_C.y() * camera.fy / kBackgroundDistanceM));
-  copyPeriodicWindow(grey ? texture_grey : texture_bgr, offset_x, offset_y, width, height, frame.image);
+  copyPeriodicWindow(grey ? background->grey : background->bgr, offset_x, offset_y, width, height, frame.image);
 
   if (camera.hasDistortion()) prepareCornerMap(camera);
   const Pose T_C_G = T_G_C.inverse();
