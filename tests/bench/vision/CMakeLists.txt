@@ -8,6 +8,7 @@ if(NOT TARGET apriltag::apriltag)  # its config fails when loaded twice
 endif()
 add_executable(bench_vision
   detector_bench.cpp
+  render_bench.cpp
 )
 target_link_libraries(bench_vision PRIVATE daisy_vision apriltag::apriltag benchmark::benchmark_main)
 target_compile_options(bench_vision PRIVATE ${DAISY_WARNINGS})
