@@ -23,7 +23,8 @@ enum class MessageType : std::uint8_t {
 };
 inline constexpr std::size_t kMessageTypeCount = 9;
 
-/// Key fields of a sample in IDL order (unused slots are zero). All daisy keys are uint64.
+/// Key fields of a sample in IDL order (unused slots are zero). Every keyed daisy type has two
+/// uint64 keys (see idl/daisy.idl for why).
 using KeyValue = std::array<std::uint64_t, 2>;
 
 template <class T>
@@ -38,15 +39,6 @@ struct MessageTraits;
     static KeyValue key(const msg::T&) { return {0, 0}; }          \
     static void setKey(msg::T&, const KeyValue&) {}                \
   };
-#define DAISY_TRAITS_1(T, k0)                                                  \
-  template <>                                                                  \
-  struct MessageTraits<msg::T> {                                               \
-    static constexpr MessageType kType = MessageType::k##T;                    \
-    static constexpr const char* kTypeName = "daisy::" #T;                     \
-    static constexpr std::size_t kKeyCount = 1;                                \
-    static KeyValue key(const msg::T& m) { return {m.k0, 0}; }                 \
-    static void setKey(msg::T& m, const KeyValue& key) { m.k0 = key[0]; }      \
-  };
 #define DAISY_TRAITS_2(T, k0, k1)                                                            \
   template <>                                                                                \
   struct MessageTraits<msg::T> {                                                             \
@@ -58,17 +50,16 @@ struct MessageTraits;
   };
 
 DAISY_TRAITS_0(Image)
-DAISY_TRAITS_1(CameraInfo, camera_id)
-DAISY_TRAITS_1(FrameFeatures, camera_id)
-DAISY_TRAITS_1(HomographyEstimate, camera_id)
-DAISY_TRAITS_1(VehiclePose, vehicle_id)
+DAISY_TRAITS_2(CameraInfo, camera_id, vehicle_id)
+DAISY_TRAITS_2(FrameFeatures, camera_id, vehicle_id)
+DAISY_TRAITS_2(HomographyEstimate, camera_id, target_id)
+DAISY_TRAITS_2(VehiclePose, vehicle_id, source_id)
 DAISY_TRAITS_2(TargetEstimate, target_id, source_id)
-DAISY_TRAITS_1(UavError, uav_id)
-DAISY_TRAITS_1(SimTruth, entity_id)
-DAISY_TRAITS_1(Heartbeat, service_id)
+DAISY_TRAITS_2(UavError, uav_id, source_id)
+DAISY_TRAITS_2(SimTruth, entity_id, source_id)
+DAISY_TRAITS_2(Heartbeat, service_id, instance_id)
 
 #undef DAISY_TRAITS_0
-#undef DAISY_TRAITS_1
 #undef DAISY_TRAITS_2
 
 /// The DDS type name of a message type ("daisy::Image", ...).

@@ -38,8 +38,8 @@ struct Image {
 
 /// Intrinsics, distortion, mounting T_V_C and image size of one camera (topic daisy/camera/info).
 struct CameraInfo {
-  std::uint64_t camera_id = 0;  ///< key
-  std::uint64_t vehicle_id = 0;
+  std::uint64_t camera_id = 0;   ///< key
+  std::uint64_t vehicle_id = 0;  ///< key
   std::string camera_name;
   std::int64_t stamp_ns = 0;
   std::uint32_t width_px = 0;
@@ -69,8 +69,8 @@ struct TargetObservation {
 
 /// Every target seen in one frame of one camera (topic daisy/features).
 struct FrameFeatures {
-  std::uint64_t camera_id = 0;  ///< key
-  std::uint64_t vehicle_id = 0;
+  std::uint64_t camera_id = 0;   ///< key
+  std::uint64_t vehicle_id = 0;  ///< key
   std::int64_t stamp_ns = 0;
   std::uint64_t sequence_number = 0;
   std::vector<TargetObservation> targets;
@@ -90,8 +90,8 @@ struct DecompositionCandidate {
 /// Homographies of one target in one frame (topic daisy/homography).
 struct HomographyEstimate {
   std::uint64_t camera_id = 0;  ///< key
+  std::uint64_t target_id = 0;  ///< key
   std::uint64_t vehicle_id = 0;
-  std::uint64_t target_id = 0;
   std::uint64_t reference_camera_id = 0;
   std::int64_t stamp_ns = 0;
   std::uint64_t sequence_number = 0;
@@ -102,7 +102,7 @@ struct HomographyEstimate {
   std::int32_t chosen_index = -1;
   std::string choice_reason;
   auto tie() const {
-    return std::tie(camera_id, vehicle_id, target_id, reference_camera_id, stamp_ns, sequence_number, G,
+    return std::tie(camera_id, target_id, vehicle_id, reference_camera_id, stamp_ns, sequence_number, G,
                     H, alpha, candidates, chosen_index, choice_reason);
   }
 };
@@ -118,11 +118,12 @@ struct PoseSource {
 /// T_G_V with its 6x6 covariance (x, y, z, rx, ry, rz; m^2, rad^2) (topic daisy/vehicle/pose).
 struct VehiclePose {
   std::uint64_t vehicle_id = 0;  ///< key
+  std::uint64_t source_id = 0;   ///< key: the estimator (service instance) that produced the pose
   std::int64_t stamp_ns = 0;
   Pose T_G_V;
   std::array<double, 36> covariance{};
   std::vector<PoseSource> sources;
-  auto tie() const { return std::tie(vehicle_id, stamp_ns, T_G_V, covariance, sources); }
+  auto tie() const { return std::tie(vehicle_id, source_id, stamp_ns, T_G_V, covariance, sources); }
 };
 
 enum class TargetStatus : std::uint32_t { kUnknown, kSurveyed, kChained, kCalibrated, kRetired };
@@ -149,13 +150,14 @@ struct TargetEstimate {
 
 /// Regulation errors of one drone (UAV paper eqs. (36)-(41)) (topic daisy/uav/error).
 struct UavError {
-  std::uint64_t uav_id = 0;  ///< key
+  std::uint64_t uav_id = 0;     ///< key
+  std::uint64_t source_id = 0;  ///< key: the mothership that computed the errors
   std::int64_t stamp_ns = 0;
   std::array<double, 3> e_v{};
   std::array<double, 3> e_omega{};
   std::array<double, 9> R_prime{};
   std::vector<double> depth_ratios;  ///< at most 8
-  auto tie() const { return std::tie(uav_id, stamp_ns, e_v, e_omega, R_prime, depth_ratios); }
+  auto tie() const { return std::tie(uav_id, source_id, stamp_ns, e_v, e_omega, R_prime, depth_ratios); }
 };
 
 enum class EntityKind : std::uint32_t { kVehicle, kCamera, kTarget, kUav };
@@ -163,6 +165,7 @@ enum class EntityKind : std::uint32_t { kVehicle, kCamera, kTarget, kUav };
 /// Simulator ground truth of one entity (topic daisy/sim/truth).
 struct SimTruth {
   std::uint64_t entity_id = 0;  ///< key
+  std::uint64_t source_id = 0;  ///< key: the simulator instance
   EntityKind kind = EntityKind::kVehicle;
   std::string name;
   std::int64_t stamp_ns = 0;
@@ -170,7 +173,7 @@ struct SimTruth {
   std::array<double, 3> linear_velocity_mps{};
   std::array<double, 3> angular_velocity_radps{};
   auto tie() const {
-    return std::tie(entity_id, kind, name, stamp_ns, T_G_E, linear_velocity_mps, angular_velocity_radps);
+    return std::tie(entity_id, source_id, kind, name, stamp_ns, T_G_E, linear_velocity_mps, angular_velocity_radps);
   }
 };
 
@@ -178,7 +181,8 @@ enum class ServiceState : std::uint32_t { kStarting, kRunning, kDegraded, kStopp
 
 /// Liveliness and health of one service instance (topic daisy/heartbeat).
 struct Heartbeat {
-  std::uint64_t service_id = 0;  ///< key
+  std::uint64_t service_id = 0;   ///< key
+  std::uint64_t instance_id = 0;  ///< key: one run of the service
   std::string service_name;
   std::string host;
   std::uint32_t pid = 0;
@@ -187,7 +191,7 @@ struct Heartbeat {
   ServiceState state = ServiceState::kStarting;
   std::string detail;
   auto tie() const {
-    return std::tie(service_id, service_name, host, pid, stamp_ns, sequence_number, state, detail);
+    return std::tie(service_id, instance_id, service_name, host, pid, stamp_ns, sequence_number, state, detail);
   }
 };
 

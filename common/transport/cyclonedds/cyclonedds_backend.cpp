@@ -3,6 +3,7 @@
 
 #include <dds/dds.h>
 
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -36,7 +37,14 @@ std::string cycloneConfig(const ParticipantOptions& options) {
       << "<SocketReceiveBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
       << "<SocketSendBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
       << "<Watermarks><WhcHigh>16MB</WhcHigh></Watermarks>"
-      << "</Internal></Domain></CycloneDDS>";
+      // Fast DDS finds the instance of a dispose or unregister by its key hash only.
+      << "<GenerateKeyhash>true</GenerateKeyhash>"
+      << "</Internal>";
+  // DAISY_CYCLONEDDS_TRACE=<file>: Cyclone's own protocol trace, for debugging interop.
+  if (const char* trace = std::getenv("DAISY_CYCLONEDDS_TRACE"); trace != nullptr && *trace != '\0') {
+    xml << "<Tracing><Verbosity>finest</Verbosity><OutputFile>" << trace << "</OutputFile></Tracing>";
+  }
+  xml << "</Domain></CycloneDDS>";
   return xml.str();
 }
 

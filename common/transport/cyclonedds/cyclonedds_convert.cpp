@@ -191,6 +191,7 @@ void fromCyclone(const daisy_HomographyEstimate& in, msg::HomographyEstimate& ou
 
 void toCyclone(const msg::VehiclePose& in, daisy_VehiclePose& out, CycloneScratch& scratch) {
   out.vehicle_id = in.vehicle_id;
+  out.source_id = in.source_id;
   out.stamp_ns = in.stamp_ns;
   toCPose(in.T_G_V, out.T_G_V);
   toC(in.covariance, out.covariance);
@@ -205,6 +206,7 @@ void toCyclone(const msg::VehiclePose& in, daisy_VehiclePose& out, CycloneScratc
 
 void fromCyclone(const daisy_VehiclePose& in, msg::VehiclePose& out) {
   out.vehicle_id = in.vehicle_id;
+  out.source_id = in.source_id;
   out.stamp_ns = in.stamp_ns;
   fromCPose(in.T_G_V, out.T_G_V);
   toArray(in.covariance, out.covariance);
@@ -249,6 +251,7 @@ void fromCyclone(const daisy_TargetEstimate& in, msg::TargetEstimate& out) {
 
 void toCyclone(const msg::UavError& in, daisy_UavError& out, CycloneScratch&) {
   out.uav_id = in.uav_id;
+  out.source_id = in.source_id;
   out.stamp_ns = in.stamp_ns;
   toC(in.e_v, out.e_v);
   toC(in.e_omega, out.e_omega);
@@ -258,6 +261,7 @@ void toCyclone(const msg::UavError& in, daisy_UavError& out, CycloneScratch&) {
 
 void fromCyclone(const daisy_UavError& in, msg::UavError& out) {
   out.uav_id = in.uav_id;
+  out.source_id = in.source_id;
   out.stamp_ns = in.stamp_ns;
   toArray(in.e_v, out.e_v);
   toArray(in.e_omega, out.e_omega);
@@ -267,6 +271,7 @@ void fromCyclone(const daisy_UavError& in, msg::UavError& out) {
 
 void toCyclone(const msg::SimTruth& in, daisy_SimTruth& out, CycloneScratch&) {
   out.entity_id = in.entity_id;
+  out.source_id = in.source_id;
   out.kind = static_cast<daisy_EntityKind>(in.kind);
   out.name = view(in.name);
   out.stamp_ns = in.stamp_ns;
@@ -277,6 +282,7 @@ void toCyclone(const msg::SimTruth& in, daisy_SimTruth& out, CycloneScratch&) {
 
 void fromCyclone(const daisy_SimTruth& in, msg::SimTruth& out) {
   out.entity_id = in.entity_id;
+  out.source_id = in.source_id;
   out.kind = static_cast<msg::EntityKind>(in.kind);
   out.name = copyString(in.name);
   out.stamp_ns = in.stamp_ns;
@@ -287,6 +293,7 @@ void fromCyclone(const daisy_SimTruth& in, msg::SimTruth& out) {
 
 void toCyclone(const msg::Heartbeat& in, daisy_Heartbeat& out, CycloneScratch&) {
   out.service_id = in.service_id;
+  out.instance_id = in.instance_id;
   out.service_name = view(in.service_name);
   out.host = view(in.host);
   out.pid = in.pid;
@@ -298,6 +305,7 @@ void toCyclone(const msg::Heartbeat& in, daisy_Heartbeat& out, CycloneScratch&) 
 
 void fromCyclone(const daisy_Heartbeat& in, msg::Heartbeat& out) {
   out.service_id = in.service_id;
+  out.instance_id = in.instance_id;
   out.service_name = copyString(in.service_name);
   out.host = copyString(in.host);
   out.pid = in.pid;

@@ -164,6 +164,7 @@ void fromFast(::daisy::HomographyEstimate& in, msg::HomographyEstimate& out) {
 
 void toFast(const msg::VehiclePose& in, ::daisy::VehiclePose& out) {
   out.vehicle_id(in.vehicle_id);
+  out.source_id(in.source_id);
   out.stamp_ns(in.stamp_ns);
   toFastPose(in.T_G_V, out.T_G_V());
   out.covariance(in.covariance);
@@ -178,6 +179,7 @@ void toFast(const msg::VehiclePose& in, ::daisy::VehiclePose& out) {
 
 void fromFast(::daisy::VehiclePose& in, msg::VehiclePose& out) {
   out.vehicle_id = in.vehicle_id();
+  out.source_id = in.source_id();
   out.stamp_ns = in.stamp_ns();
   fromFastPose(in.T_G_V(), out.T_G_V);
   out.covariance = in.covariance();
@@ -221,6 +223,7 @@ void fromFast(::daisy::TargetEstimate& in, msg::TargetEstimate& out) {
 
 void toFast(const msg::UavError& in, ::daisy::UavError& out) {
   out.uav_id(in.uav_id);
+  out.source_id(in.source_id);
   out.stamp_ns(in.stamp_ns);
   out.e_v(in.e_v);
   out.e_omega(in.e_omega);
@@ -230,6 +233,7 @@ void toFast(const msg::UavError& in, ::daisy::UavError& out) {
 
 void fromFast(::daisy::UavError& in, msg::UavError& out) {
   out.uav_id = in.uav_id();
+  out.source_id = in.source_id();
   out.stamp_ns = in.stamp_ns();
   out.e_v = in.e_v();
   out.e_omega = in.e_omega();
@@ -239,6 +243,7 @@ void fromFast(::daisy::UavError& in, msg::UavError& out) {
 
 void toFast(const msg::SimTruth& in, ::daisy::SimTruth& out) {
   out.entity_id(in.entity_id);
+  out.source_id(in.source_id);
   out.kind(static_cast<::daisy::EntityKind>(in.kind));
   out.name(in.name);
   out.stamp_ns(in.stamp_ns);
@@ -249,6 +254,7 @@ void toFast(const msg::SimTruth& in, ::daisy::SimTruth& out) {
 
 void fromFast(::daisy::SimTruth& in, msg::SimTruth& out) {
   out.entity_id = in.entity_id();
+  out.source_id = in.source_id();
   out.kind = static_cast<msg::EntityKind>(in.kind());
   out.name = std::move(in.name());
   out.stamp_ns = in.stamp_ns();
@@ -259,6 +265,7 @@ void fromFast(::daisy::SimTruth& in, msg::SimTruth& out) {
 
 void toFast(const msg::Heartbeat& in, ::daisy::Heartbeat& out) {
   out.service_id(in.service_id);
+  out.instance_id(in.instance_id);
   out.service_name(in.service_name);
   out.host(in.host);
   out.pid(in.pid);
@@ -270,6 +277,7 @@ void toFast(const msg::Heartbeat& in, ::daisy::Heartbeat& out) {
 
 void fromFast(::daisy::Heartbeat& in, msg::Heartbeat& out) {
   out.service_id = in.service_id();
+  out.instance_id = in.instance_id();
   out.service_name = std::move(in.service_name());
   out.host = std::move(in.host());
   out.pid = in.pid();

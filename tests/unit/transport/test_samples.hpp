@@ -139,6 +139,7 @@ template <>
 inline msg::VehiclePose makeSample<msg::VehiclePose>(std::uint64_t key, std::uint64_t revision) {
   msg::VehiclePose m;
   m.vehicle_id = key;
+  m.source_id = 0xB000000000000000ULL + key;
   m.stamp_ns = stampFor(key, revision);
   m.T_G_V = makePose(key, revision);
   m.covariance = makeCovariance(key, revision);
@@ -168,6 +169,7 @@ template <>
 inline msg::UavError makeSample<msg::UavError>(std::uint64_t key, std::uint64_t revision) {
   msg::UavError m;
   m.uav_id = key;
+  m.source_id = 0xC0000000000000F0ULL + key;
   m.stamp_ns = stampFor(key, revision);
   for (int i = 0; i < 3; ++i) {
     m.e_v[i] = value(key, revision, i);
@@ -182,6 +184,7 @@ template <>
 inline msg::SimTruth makeSample<msg::SimTruth>(std::uint64_t key, std::uint64_t revision) {
   msg::SimTruth m;
   m.entity_id = key;
+  m.source_id = 0xD000000000000000ULL + 5 * key;
   m.kind = static_cast<msg::EntityKind>(key % 4);
   m.name = "entity-" + std::to_string(key);
   m.stamp_ns = stampFor(key, revision);
@@ -195,6 +198,7 @@ template <>
 inline msg::Heartbeat makeSample<msg::Heartbeat>(std::uint64_t key, std::uint64_t revision) {
   msg::Heartbeat m;
   m.service_id = key;
+  m.instance_id = 0xE000000000000000ULL + 7 * key;
   m.service_name = "service-" + std::to_string(key);
   m.host = "host-a";
   m.pid = static_cast<std::uint32_t>(4000 + key);

@@ -1,0 +1,322 @@
+// transport_peer: one side of the interop tests, in its own process, through daisy's API.
+//
+//   transport_peer --role writer|reader --dds fastdds|cyclonedds --domain N --scenario live|late
+//                  [--instances K] [--timeout-s S] [--interface IP] [--peer IP] [--multicast]
+//                  [--discovery-server IP:PORT]
+//
+// live: the reader announces itself on daisy/test/ready once every reader matched; the writer then
+//       writes K keyed instances of every type, disposes instance 0 and unregisters instance 1.
+//       The reader checks each sample field by field and that it saw the dispose and the unregister.
+// late: the writer writes revisions 1..3 of K instances of every type on TRANSIENT_LOCAL topics and
+//       prints READY; a reader started afterwards must get exactly revision 3 of every instance.
+// The reader prints "RESULT <type> ok|FAIL <why>" per type and exits 0 only if all are ok.
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "test_samples.hpp"
+#include "transport/participant.hpp"
+
+namespace {
+
+using namespace daisy::transport;
+using daisy::transport::testing::keyOf;
+using daisy::transport::testing::makeSample;
+using daisy::transport::testing::revisionOfStamp;
+using Clock = std::chrono::steady_clock;
+namespace msg = daisy::msg;
+
+struct Args {
+  std::string role;
+  Backend backend = Backend::kFastDds;
+  std::uint32_t domain = 0;
+  std::string scenario = "live";
+  std::uint64_t instances = 3;
+  int timeout_s = 40;
+  ParticipantOptions options;
+};
+
+std::string shortName(const char* type_name) { return std::string(type_name).substr(std::strlen("daisy::")); }
+
+Qos scenarioQos(const std::string& scenario) {
+  if (scenario == "late") return qosProfile(QosProfile::kMap);
+  Qos qos = qosProfile(QosProfile::kState);
+  qos.depth = 16;
+  return qos;
+}
+
+template <class T>
+std::string topicOf() {
+  return "daisy/test/" + shortName(MessageTraits<T>::kTypeName);
+}
+
+// ---- writer side --------------------------------------------------------------------------------
+
+class AnyWriter {
+ public:
+  virtual ~AnyWriter() = default;
+  virtual int matched() const = 0;
+  virtual bool writeLive(std::uint64_t instances) = 0;
+  virtual bool writeLate(std::uint64_t instances) = 0;
+};
+
+template <class T>
+class TypedWriter final : public AnyWriter {
+ public:
+  TypedWriter(Participant& p, const Qos& qos) : writer_(p.createWriter<T>(topicOf<T>(), qos)) {}
+  int matched() const override { return writer_.matchedReaders(); }
+  bool writeLive(std::uint64_t instances) override {
+    bool ok = true;
+    for (std::uint64_t k = 0; k < instances; ++k) ok = writer_.write(makeSample<T>(k, 1)) && ok;
+    if (MessageTraits<T>::kKeyCount > 0) {
+      ok = writer_.dispose(makeSample<T>(0, 1)) && ok;
+      ok = writer_.unregisterInstance(makeSample<T>(1, 1)) && ok;
+    }
+    return ok;
+  }
+  bool writeLate(std::uint64_t instances) override {
+    bool ok = true;
+    for (std::uint64_t revision = 1; revision <= 3; ++revision) {
+      for (std::uint64_t k = 0; k < instances; ++k) ok = writer_.write(makeSample<T>(k, revision)) && ok;
+    }
+    return ok;
+  }
+
+ private:
+  Writer<T> writer_;
+};
+
+template <class... Ts>
+std::vector<std::unique_ptr<AnyWriter>> makeWriters(Participant& p, const Qos& qos) {
+  std::vector<std::unique_ptr<AnyWriter>> out;
+  (out.push_back(std::make_unique<TypedWriter<Ts>>(p, qos)), ...);
+  return out;
+}
+
+bool waitAll(const std::function<bool()>& condition, Clock::time_point deadline) {
+  while (!condition()) {
+    if (Clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+int runWriter(const Args& args) {
+  Participant participant(args.options);
+  auto writers = makeWriters<msg::Image, msg::CameraInfo, msg::FrameFeatures, msg::HomographyEstimate,
+                             msg::VehiclePose, msg::TargetEstimate, msg::UavError, msg::SimTruth,
+                             msg::Heartbeat>(participant, scenarioQos(args.scenario));
+  const auto deadline = Clock::now() + std::chrono::seconds(args.timeout_s);
+  auto all_matched = [&] {
+    for (auto& w : writers) if (w->matched() < 1) return false;
+    return true;
+  };
+  auto none_matched = [&] {
+    for (auto& w : writers) if (w->matched() > 0) return false;
+    return true;
+  };
+  if (args.scenario == "late") {
+    bool ok = true;
+    for (auto& w : writers) ok = w->writeLate(args.instances) && ok;
+    if (!ok) {
+      std::printf("WRITE FAILED\n");
+      return 2;
+    }
+    std::printf("READY\n");
+    std::fflush(stdout);
+    if (!waitAll(all_matched, deadline)) {
+      std::printf("TIMEOUT waiting for the late reader\n");
+      return 3;
+    }
+    waitAll(none_matched, deadline);
+    return 0;
+  }
+  // live: wait for the reader's announcement, so both sides matched before anything is written.
+  auto ready = participant.createReader<msg::Heartbeat>("daisy/test/ready", {}, qosProfile(QosProfile::kMap));
+  if (!waitAll(all_matched, deadline) || !ready.waitForSample(std::chrono::seconds(args.timeout_s))) {
+    std::printf("TIMEOUT waiting for the reader\n");
+    return 3;
+  }
+  bool ok = true;
+  for (auto& w : writers) ok = w->writeLive(args.instances) && ok;
+  std::printf(ok ? "WRITTEN\n" : "WRITE FAILED\n");
+  std::fflush(stdout);
+  waitAll(none_matched, deadline);  // the reader leaves when it has checked everything
+  return ok ? 0 : 2;
+}
+
+// ---- reader side --------------------------------------------------------------------------------
+
+class AnyReader {
+ public:
+  virtual ~AnyReader() = default;
+  virtual int matched() const = 0;
+  /// Empty when everything expected arrived and nothing unexpected did; else what is wrong.
+  virtual std::string problems() const = 0;
+  virtual std::string name() const = 0;
+};
+
+template <class T>
+class TypedReader final : public AnyReader {
+ public:
+  TypedReader(Participant& p, const Qos& qos, std::string scenario, std::uint64_t instances)
+      : scenario_(std::move(scenario)), instances_(instances) {
+    reader_ = std::make_unique<Reader<T>>(p.createReader<T>(
+        topicOf<T>(), [this](Sample<T>&& s) { onSample(std::move(s)); }, qos));
+  }
+  int matched() const override { return reader_->matchedWriters(); }
+  std::string name() const override { return shortName(MessageTraits<T>::kTypeName); }
+
+  std::string problems() const override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::ostringstream why;
+    if (!unexpected_.empty()) why << unexpected_ << "; ";
+    const bool keyed = MessageTraits<T>::kKeyCount > 0;
+    if (scenario_ == "live") {
+      for (std::uint64_t k = 0; k < instances_; ++k) {
+        if (valid_.count(k) == 0) why << "instance " << k << " missing; ";
+      }
+      if (keyed && disposed_.count(0) == 0) why << "dispose of instance 0 not seen; ";
+      if (keyed && no_writers_.count(1) == 0) why << "unregister of instance 1 not seen; ";
+    } else if (keyed) {
+      for (std::uint64_t k = 0; k < instances_; ++k) {
+        if (valid_.count(k) == 0) why << "instance " << k << " missing; ";
+      }
+    } else if (valid_.count(instances_ - 1) == 0 || valid_.size() != 1) {
+      why << "expected only the last image, got " << valid_.size() << " images; ";
+    }
+    return why.str();
+  }
+
+ private:
+  void onSample(Sample<T>&& s) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::uint64_t key = keyOf(s.data);
+    if (s.info.instance_state == InstanceState::kDisposed) disposed_.insert(key);
+    if (s.info.instance_state == InstanceState::kNoWriters) no_writers_.insert(key);
+    if (!s.info.valid_data) return;
+    const std::uint64_t revision = revisionOfStamp(s.data.stamp_ns);
+    const std::uint64_t expected_revision = scenario_ == "live" ? 1 : 3;
+    if (revision != expected_revision) {
+      unexpected_ += "revision " + std::to_string(revision) + " of instance " + std::to_string(key) + " arrived";
+      return;
+    }
+    if (!(s.data == makeSample<T>(key, revision))) {
+      unexpected_ += "instance " + std::to_string(key) + " differs field by field";
+      return;
+    }
+    if (!valid_.insert(key).second) unexpected_ += "instance " + std::to_string(key) + " twice";
+  }
+
+  std::string scenario_;
+  std::uint64_t instances_;
+  mutable std::mutex mutex_;
+  std::set<std::uint64_t> valid_, disposed_, no_writers_;
+  std::string unexpected_;
+  std::unique_ptr<Reader<T>> reader_;  // last: destroyed first, before the state it calls into
+};
+
+template <class... Ts>
+std::vector<std::unique_ptr<AnyReader>> makeReaders(Participant& p, const Args& args) {
+  std::vector<std::unique_ptr<AnyReader>> out;
+  (out.push_back(std::make_unique<TypedReader<Ts>>(p, scenarioQos(args.scenario), args.scenario, args.instances)),
+   ...);
+  return out;
+}
+
+int runReader(const Args& args) {
+  Participant participant(args.options);
+  auto readers = makeReaders<msg::Image, msg::CameraInfo, msg::FrameFeatures, msg::HomographyEstimate,
+                             msg::VehiclePose, msg::TargetEstimate, msg::UavError, msg::SimTruth,
+                             msg::Heartbeat>(participant, args);
+  const auto deadline = Clock::now() + std::chrono::seconds(args.timeout_s);
+  std::unique_ptr<Writer<msg::Heartbeat>> ready;
+  if (args.scenario == "live") {
+    ready = std::make_unique<Writer<msg::Heartbeat>>(
+        participant.createWriter<msg::Heartbeat>("daisy/test/ready", qosProfile(QosProfile::kMap)));
+    waitAll([&] {
+      for (auto& r : readers) if (r->matched() < 1) return false;
+      return true;
+    }, deadline);
+    msg::Heartbeat hello = makeSample<msg::Heartbeat>(99, 1);
+    ready->write(hello);
+  }
+  waitAll([&] {
+    for (auto& r : readers) if (!r->problems().empty()) return false;
+    return true;
+  }, deadline);
+  // Linger briefly: a duplicate or a stale revision arriving late is a failure too.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  int failures = 0;
+  for (auto& r : readers) {
+    const std::string why = r->problems();
+    std::printf("RESULT %s %s%s\n", r->name().c_str(), why.empty() ? "ok" : "FAIL ", why.c_str());
+    failures += why.empty() ? 0 : 1;
+  }
+  std::fflush(stdout);
+  return failures == 0 ? 0 : 1;
+}
+
+bool parse(int argc, char** argv, Args& args) {
+  std::vector<std::string> interfaces, peers;
+  bool multicast = false;
+  std::string discovery_server;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
+    if (a == "--role") args.role = next();
+    else if (a == "--dds") {
+      auto b = parseBackend(next());
+      if (!b) return false;
+      args.backend = *b;
+    } else if (a == "--domain") args.domain = static_cast<std::uint32_t>(std::stoul(next()));
+    else if (a == "--scenario") args.scenario = next();
+    else if (a == "--instances") args.instances = std::stoull(next());
+    else if (a == "--timeout-s") args.timeout_s = std::stoi(next());
+    else if (a == "--interface") interfaces.push_back(next());
+    else if (a == "--peer") peers.push_back(next());
+    else if (a == "--multicast") multicast = true;
+    else if (a == "--discovery-server") discovery_server = next();
+    else return false;
+  }
+  args.options = ParticipantOptions::loopback(args.backend, args.domain);
+  if (!interfaces.empty() || multicast || !discovery_server.empty()) {
+    args.options.interfaces = interfaces;
+    args.options.peers = peers;
+    args.options.multicast = multicast;
+    args.options.discovery_server = discovery_server;
+  }
+  args.options.name = "transport_peer-" + args.role;
+  return (args.role == "writer" || args.role == "reader") && (args.scenario == "live" || args.scenario == "late") &&
+         args.instances >= 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  if (!parse(argc, argv, args)) {
+    std::fprintf(stderr, "usage: transport_peer --role writer|reader --dds fastdds|cyclonedds --domain N "
+                         "--scenario live|late [--instances K>=2] [--timeout-s S]\n");
+    return 64;
+  }
+  alarm(static_cast<unsigned>(args.timeout_s + 20));  // never outlive a test that lost track of us
+  try {
+    return args.role == "writer" ? runWriter(args) : runReader(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "transport_peer: %s\n", e.what());
+    return 70;
+  }
+}
