@@ -98,7 +98,7 @@ bool locateStep(const cv::Mat& grey, const Eigen::Vector2d& origin, const Eigen:
   int best = -1;
   double best_rise = 0;
   for (int j = n_pad; j < n - n_pad; ++j) {
-    const double rise = profile[j + 1] - profile[j - 1];
+    const double rise = profile[j + 2] + profile[j + 1] - profile[j - 1] - profile[j - 2];
     if (rise > best_rise) {
       best_rise = rise;
       best = j;
@@ -185,19 +185,26 @@ bool refineEdge(const cv::Mat& grey, const PixelMap& map, const Eigen::Vector2d&
   if (inliers.size() != points.size() && !fitLine(inliers, centroid, direction)) return false;
 
   const Eigen::Vector2d inlier_normal(-direction.y(), direction.x());
-  double sum_r2 = 0, sum_t2 = 0;
-  for (const auto& p : inliers) {
-    const double r = inlier_normal.dot(p - centroid);
-    const double t = direction.dot(p - centroid);
+  double sum_r2 = 0, sum_t2 = 0, sum_lag1 = 0, previous = 0;
+  for (size_t i = 0; i < inliers.size(); ++i) {
+    const double r = inlier_normal.dot(inliers[i] - centroid);
+    const double t = direction.dot(inliers[i] - centroid);
     sum_r2 += r * r;
     sum_t2 += t * t;
+    if (i > 0) sum_lag1 += r * previous;
+    previous = r;
   }
   const double n = static_cast<double>(inliers.size());
   const double sigma2 = std::max(sum_r2 / (n - 2), params.min_edge_sigma_px * params.min_edge_sigma_px);
+  // Neighbouring edge points share pixels and interpolation error, so their residuals are correlated:
+  // with lag-1 correlation rho the line carries the information of n (1 - rho) / (1 + rho)
+  // independent points (AR(1) effective sample size).
+  const double rho = std::clamp(sum_r2 > 0 ? sum_lag1 / sum_r2 : 0.0, 0.0, 0.9);
+  const double inflation = (1 + rho) / (1 - rho);
   line.centroid = centroid;
   line.direction = direction;
-  line.offset_variance = sigma2 / n;
-  line.angle_variance = sigma2 / std::max(sum_t2, 1e-9);
+  line.offset_variance = inflation * sigma2 / n;
+  line.angle_variance = inflation * sigma2 / std::max(sum_t2, 1e-9);
   return true;
 }
 
@@ -273,6 +280,7 @@ RefinedQuad refineQuadCorners(const cv::Mat& grey, const geometry::CameraModel& 
         result.failure = "edges " + std::to_string((k + 3) % 4) + " and " + std::to_string(k) + " are parallel";
         return result;
       }
+      covariances_u[k] += params.corner_floor_sigma_px * params.corner_floor_sigma_px * Eigen::Matrix2d::Identity();
     }
     half_width = std::min(half_width, 1.5);
   }

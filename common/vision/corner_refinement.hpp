@@ -10,7 +10,9 @@
 ///
 /// Uncertainty: per edge the residual variance sigma^2 gives var(offset) = sigma^2 / N and
 /// var(angle) = sigma^2 / sum(t_i^2) (t_i the positions along the edge); both are propagated to each
-/// corner through the intersection's Jacobian, then to distorted pixels through the lens model's.
+/// corner through the intersection's Jacobian, then to distorted pixels through the lens model's. The
+/// variances are inflated by (1 + rho) / (1 - rho) for the lag-1 correlation rho of neighbouring
+/// residuals, and a floor (corner_floor_sigma_px) is added; tests compare them with measured errors.
 
 #include <Eigen/Core>
 #include <array>
@@ -42,6 +44,10 @@ struct CornerRefinementParams {
   /// Lower bound on the per-point edge noise used in the covariance [px]; keeps noise-free images from
   /// producing covariances far below what quantisation allows.
   double min_edge_sigma_px = 0.02;
+  /// Isotropic standard deviation added to every corner [px]: the part of the error that does not
+  /// average out along an edge (interpolation and anti-aliasing bias). Measured on noise-free renders:
+  /// corner RMSE about 0.045 px whatever the edge length.
+  double corner_floor_sigma_px = 0.02;
 };
 
 /// Refined corners of one quadrilateral, or a failure reason.
