@@ -106,7 +106,13 @@ void applyQos(const Qos& qos, dds_qos_t* q, bool writer) {
                                                                        : DDS_DURABILITY_VOLATILE);
   dds_qset_history(q, qos.history == History::kKeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
                    qos.depth);
-  if (writer) dds_qset_writer_data_lifecycle(q, false);
+  if (writer) {
+    dds_qset_writer_data_lifecycle(q, false);
+    // Cyclone serves late joiners from the durability-service history (default: keep last 1);
+    // make it the writer's history, as Fast DDS does.
+    dds_qset_durability_service(q, 0, qos.history == History::kKeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
+                                qos.depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  }
 }
 
 InstanceState toInstanceState(dds_instance_state_t state) {

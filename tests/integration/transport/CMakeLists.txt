@@ -9,3 +9,21 @@ set_target_properties(transport_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE
 daisy_test(transport_interop_test SOURCES interop_test.cpp LIBS daisy_transport LABELS integration TIMEOUT 400)
 target_compile_definitions(transport_interop_test PRIVATE DAISY_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>")
 add_dependencies(transport_interop_test transport_peer)
+
+# Raw vendor writers (the vendor API and generated types, no daisy writer) for receive validation.
+add_executable(transport_raw_writer raw_writer_main.cpp)
+target_compile_options(transport_raw_writer PRIVATE ${DAISY_WARNINGS})
+set_target_properties(transport_raw_writer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+foreach(vendor fastdds cyclonedds)
+  add_library(transport_raw_${vendor} STATIC raw_${vendor}_writer.cpp)
+  target_include_directories(transport_raw_${vendor} PRIVATE ${CMAKE_BINARY_DIR}/common/transport/generated/${vendor})
+  target_link_libraries(transport_raw_${vendor} PUBLIC daisy_transport daisy_transport_test_samples)
+  target_compile_options(transport_raw_${vendor} PRIVATE ${DAISY_WARNINGS})
+  target_link_libraries(transport_raw_writer PRIVATE transport_raw_${vendor})
+endforeach()
+
+daisy_test(transport_receive_validation_test SOURCES receive_validation_test.cpp
+  LIBS daisy_transport daisy_transport_test_samples LABELS integration TIMEOUT 300)
+target_compile_definitions(transport_receive_validation_test PRIVATE
+  DAISY_TRANSPORT_RAW_WRITER="$<TARGET_FILE:transport_raw_writer>")
+add_dependencies(transport_receive_validation_test transport_raw_writer)

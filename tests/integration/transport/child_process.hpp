@@ -68,6 +68,11 @@ class ChildProcess {
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
 
+  /// Asks the child to end (SIGTERM).
+  void terminate() {
+    if (running()) ::kill(pid_, SIGTERM);
+  }
+
   bool started() const { return pid_ > 0; }
   bool running() const { return pid_ > 0 && !exit_code_.has_value() && !signalled_; }
 
