@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <opencv2/aruco.hpp>
@@ -184,21 +185,28 @@ struct Renderer::Impl {
     }
   }
 
+  /// Starts a lazily filled corner map for `camera` (kept while the camera stays the same).
   void prepareCornerMap(const CameraModel& camera) {
     if (map_camera && sameCamera(*map_camera, camera)) return;
-    const int w = camera.width_px + 1, h = camera.height_px + 1;
-    corner_map.resize(static_cast<std::size_t>(w) * h);
-    for (int v = 0; v < h; ++v)
-      for (int u = 0; u < w; ++u) {
-        const Eigen::Vector2d n = camera.normalize({u - 0.5, v - 0.5});
-        corner_map[static_cast<std::size_t>(v) * w + u] = cv::Vec2f(static_cast<float>(n.x()), static_cast<float>(n.y()));
-      }
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    corner_map.assign(static_cast<std::size_t>(camera.width_px + 1) * (camera.height_px + 1), cv::Vec2f(nan, nan));
     map_camera = camera;
+  }
+
+  /// Undistorted normalized coordinates of the pixel corner (cu - 0.5, cv - 0.5), computed on first use:
+  /// only the corners inside target bounding boxes are ever needed.
+  const cv::Vec2f& cornerMapAt(int cu, int cv_) {
+    cv::Vec2f& entry = corner_map[static_cast<std::size_t>(cv_) * (map_camera->width_px + 1) + cu];
+    if (std::isnan(entry[0])) {
+      const Eigen::Vector2d n = map_camera->normalize({cu - 0.5, cv_ - 0.5});
+      entry = cv::Vec2f(static_cast<float>(n.x()), static_cast<float>(n.y()));
+    }
+    return entry;
   }
 
   template <int kChannels>
   void drawTarget(cv::Mat& image, const CameraModel& camera, const Pattern& p, const Eigen::Matrix3d& H_T_n,
-                  const cv::Rect& box, bool compare_values) const;
+                  const cv::Rect& box, bool compare_values);
 
   RenderedFrame render(const CameraModel& camera, const Pose& T_G_C, std::uint64_t frame_seed);
 };
@@ -207,19 +215,19 @@ struct Renderer::Impl {
 /// four corners fall in one cell takes that cell's value, any other is supersampled N x N.
 template <int kChannels>
 void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const Pattern& p,
-                                const Eigen::Matrix3d& H_T_n, const cv::Rect& box, bool compare_values) const {
+                                const Eigen::Matrix3d& H_T_n, const cv::Rect& box, bool compare_values) {
   const bool distorted = camera.hasDistortion();
-  const int map_w = camera.width_px + 1;
   const double inv_fx = 1.0 / camera.fx, inv_fy = 1.0 / camera.fy;
-  // Normalized coordinates of a point given in pixel coordinates at the corner grid (cu, cv are
-  // indices of pixel corners, fu, fv in [0, 1] within that pixel).
+  // Normalized coordinates of the point (fu, fv) in [0, 1)^2 of the pixel whose top-left corner has
+  // corner indices (cu, cv); with distortion, bilinear between the pixel's four corner-map entries.
   auto normalizedAt = [&](int cu, int cv_, double fu, double fv) -> Eigen::Vector2d {
     if (!distorted)
       return {((cu - 0.5 + fu) - camera.cx) * inv_fx, ((cv_ - 0.5 + fv) - camera.cy) * inv_fy};
-    const cv::Vec2f& a = corner_map[static_cast<std::size_t>(cv_) * map_w + cu];
-    const cv::Vec2f& b = corner_map[static_cast<std::size_t>(cv_) * map_w + cu + 1];
-    const cv::Vec2f& c = corner_map[static_cast<std::size_t>(cv_ + 1) * map_w + cu];
-    const cv::Vec2f& d = corner_map[static_cast<std::size_t>(cv_ + 1) * map_w + cu + 1];
+    const cv::Vec2f& a = cornerMapAt(cu, cv_);
+    if (fu == 0 && fv == 0) return {a[0], a[1]};
+    const cv::Vec2f& b = cornerMapAt(cu + 1, cv_);
+    const cv::Vec2f& c = cornerMapAt(cu, cv_ + 1);
+    const cv::Vec2f& d = cornerMapAt(cu + 1, cv_ + 1);
     const double x = (1 - fv) * ((1 - fu) * a[0] + fu * b[0]) + fv * ((1 - fu) * c[0] + fu * d[0]);
     const double y = (1 - fv) * ((1 - fu) * a[1] + fu * b[1]) + fv * ((1 - fu) * c[1] + fu * d[1]);
     return {x, y};
