@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "scenario.pb.h"
 
@@ -331,13 +332,28 @@ ScenarioLoadResult parseScenario(const std::string& json_text, const std::string
   ScenarioLoadResult result;
   result.file = source_name;
   Json json;
+  // JSON allows repeated keys and parsers disagree on which one wins: reject them.
+  std::vector<std::set<std::string>> keys_per_object;
+  std::string duplicate_key;
+  const Json::parser_callback_t find_duplicates = [&](int, Json::parse_event_t event, Json& parsed) {
+    if (event == Json::parse_event_t::object_start) keys_per_object.emplace_back();
+    else if (event == Json::parse_event_t::object_end && !keys_per_object.empty()) keys_per_object.pop_back();
+    else if (event == Json::parse_event_t::key && !keys_per_object.empty() &&
+             !keys_per_object.back().insert(parsed.get<std::string>()).second && duplicate_key.empty())
+      duplicate_key = parsed.get<std::string>();
+    return true;
+  };
   try {
-    json = Json::parse(json_text);
+    json = Json::parse(json_text, find_duplicates);
   } catch (const Json::parse_error& error) {
     // nlohmann's text names line and column: "[json.exception.parse_error.101] parse error at line 3, ..."
     const std::string what = error.what();
     const auto pos = what.find("] ");
     result.problem = "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2));
+    return result;
+  }
+  if (!duplicate_key.empty()) {
+    result.problem = "invalid JSON: key \"" + duplicate_key + "\" appears twice in one object";
     return result;
   }
   try {

@@ -390,6 +390,12 @@ TEST(ScenarioLoader, ReportsJsonSyntaxErrorWithLine) {
   EXPECT_EQ(result.message().rfind("bad.json: invalid JSON: parse error at line 4", 0), 0u) << result.message();
 }
 
+TEST(ScenarioLoader, RejectsRepeatedKey) {
+  const ScenarioLoadResult result = parseScenario(R"({"name": "a", "targets": [{"id": "x", "id": "y"}]})", "dup.json");
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.message(), "dup.json: invalid JSON: key \"id\" appears twice in one object");
+}
+
 TEST(ScenarioLoader, RejectsTopLevelArray) {
   const ScenarioLoadResult result = parseScenario("[1, 2]", "array.json");
   ASSERT_FALSE(result.ok());
