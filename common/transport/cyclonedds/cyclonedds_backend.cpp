@@ -33,7 +33,8 @@ std::string cycloneConfig(const ParticipantOptions& options) {
     for (const auto& address : options.peers) xml << "<Peer address=\"" << address << "\"/>";
     xml << "</Peers>";
   }
-  xml << "</Discovery><Internal>"
+  // A 720p RGB frame is 2.7 MB: defragmentation needs receive buffers well above the 1 MiB default.
+  xml << "</Discovery><Sizing><ReceiveBufferSize>16MiB</ReceiveBufferSize></Sizing><Internal>"
       << "<SocketReceiveBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
       << "<SocketSendBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
       << "<Watermarks><WhcHigh>16MB</WhcHigh></Watermarks>"

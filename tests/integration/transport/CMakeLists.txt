@@ -27,3 +27,7 @@ daisy_test(transport_receive_validation_test SOURCES receive_validation_test.cpp
 target_compile_definitions(transport_receive_validation_test PRIVATE
   DAISY_TRANSPORT_RAW_WRITER="$<TARGET_FILE:transport_raw_writer>")
 add_dependencies(transport_receive_validation_test transport_raw_writer)
+
+daisy_test(transport_large_image_test SOURCES large_image_test.cpp LIBS daisy_transport LABELS integration TIMEOUT 400)
+target_compile_definitions(transport_large_image_test PRIVATE DAISY_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>")
+add_dependencies(transport_large_image_test transport_peer)

@@ -9,6 +9,9 @@
 //       The reader checks each sample field by field and that it saw the dispose and the unregister.
 // late: the writer writes revisions 1..3 of K instances of every type on TRANSIENT_LOCAL topics and
 //       prints READY; a reader started afterwards must get exactly revision 3 of every instance.
+// images: the writer streams --frames RGB images of --width x --height at --rate-hz with the
+//       sensor-data QoS (best effort); the reader checks every frame's size and content and
+//       prints "RESULT images received R of N" (exit 0 only if R == N: no loss).
 // The reader prints "RESULT <type> ok|FAIL <why>" per type and exits 0 only if all are ok.
 
 #include <unistd.h>
@@ -45,6 +48,10 @@ struct Args {
   std::string scenario = "live";
   std::uint64_t instances = 3;
   int timeout_s = 40;
+  std::uint32_t width = 640;
+  std::uint32_t height = 480;
+  std::uint64_t frames = 60;
+  double rate_hz = 30.0;
   ParticipantOptions options;
 };
 
@@ -269,6 +276,107 @@ int runReader(const Args& args) {
   return failures == 0 ? 0 : 1;
 }
 
+
+// ---- image stream ---------------------------------------------------------------------------------
+
+constexpr const char* kImageTopic = "daisy/test/images";
+
+/// Frame `seq`: every byte is (seq + row) mod 251, so a frame mixed from two others is caught.
+void fillFrame(msg::Image& image, std::uint64_t seq, std::uint32_t width, std::uint32_t height) {
+  image.camera_id = 1;
+  image.vehicle_id = 2;
+  image.stamp_ns = daisy::transport::testing::kStampBase + static_cast<std::int64_t>(seq);
+  image.sequence_number = seq;
+  image.width_px = width;
+  image.height_px = height;
+  image.step_bytes = width * 3;
+  image.encoding = "rgb8";
+  image.pixels.resize(std::size_t{image.step_bytes} * height);
+  for (std::uint32_t row = 0; row < height; ++row) {
+    std::memset(image.pixels.data() + std::size_t{row} * image.step_bytes, static_cast<int>((seq + row) % 251),
+                image.step_bytes);
+  }
+}
+
+bool frameIsIntact(const msg::Image& image, std::uint32_t width, std::uint32_t height) {
+  if (image.width_px != width || image.height_px != height || image.pixels.size() != std::size_t{width} * height * 3) {
+    return false;
+  }
+  const std::uint64_t seq = image.sequence_number;
+  for (std::uint32_t row = 0; row < height; ++row) {
+    const std::uint8_t* p = image.pixels.data() + std::size_t{row} * image.step_bytes;
+    const auto expected = static_cast<std::uint8_t>((seq + row) % 251);
+    if (p[0] != expected || p[image.step_bytes - 1] != expected || p[image.step_bytes / 2] != expected) return false;
+  }
+  return true;
+}
+
+int runImageWriter(const Args& args) {
+  Participant participant(args.options);
+  auto writer = participant.createWriter<msg::Image>(kImageTopic, defaultQos<msg::Image>());
+  auto ready = participant.createReader<msg::Heartbeat>("daisy/test/ready", {}, qosProfile(QosProfile::kMap));
+  const auto deadline = Clock::now() + std::chrono::seconds(args.timeout_s);
+  if (!waitAll([&] { return writer.matchedReaders() >= 1; }, deadline) ||
+      !ready.waitForSample(std::chrono::seconds(args.timeout_s))) {
+    std::printf("TIMEOUT waiting for the reader\n");
+    return 3;
+  }
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / args.rate_hz));
+  if (const char* w = std::getenv("DAISY_TEST_WARMUP_MS")) std::this_thread::sleep_for(std::chrono::milliseconds(std::atoi(w)));
+  auto next = Clock::now();
+  std::uint64_t failed = 0;
+  for (std::uint64_t seq = 1; seq <= args.frames; ++seq) {
+    msg::Image image;
+    fillFrame(image, seq, args.width, args.height);
+    std::this_thread::sleep_until(next);
+    if (!writer.write(std::move(image))) ++failed;
+    next += period;
+  }
+  std::printf("WRITTEN %llu frames, %llu write failures\n", static_cast<unsigned long long>(args.frames),
+              static_cast<unsigned long long>(failed));
+  std::fflush(stdout);
+  waitAll([&] { return writer.matchedReaders() == 0; }, deadline);
+  return failed == 0 ? 0 : 2;
+}
+
+int runImageReader(const Args& args) {
+  Participant participant(args.options);
+  std::mutex mutex;
+  std::set<std::uint64_t> seen;
+  std::uint64_t corrupt = 0;
+  auto reader = participant.createReader<msg::Image>(
+      kImageTopic,
+      [&](Sample<msg::Image>&& s) {
+        if (!s.info.valid_data) return;
+        const bool intact = frameIsIntact(s.data, args.width, args.height);
+        std::lock_guard<std::mutex> lock(mutex);
+        if (intact) seen.insert(s.data.sequence_number); else ++corrupt;
+      },
+      defaultQos<msg::Image>());
+  auto ready = participant.createWriter<msg::Heartbeat>("daisy/test/ready", qosProfile(QosProfile::kMap));
+  const auto deadline = Clock::now() + std::chrono::seconds(args.timeout_s);
+  waitAll([&] { return reader.matchedWriters() >= 1; }, deadline);
+  ready.write(makeSample<msg::Heartbeat>(99, 1));
+  const auto stream_end = deadline;
+  waitAll([&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return seen.size() >= args.frames;
+  }, stream_end);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::lock_guard<std::mutex> lock(mutex);
+  const ReaderStats stats = reader.stats();
+  std::printf("RESULT images received %zu of %llu, corrupt %llu, dropped by validation %llu\n", seen.size(),
+              static_cast<unsigned long long>(args.frames), static_cast<unsigned long long>(corrupt),
+              static_cast<unsigned long long>(stats.dropped));
+  std::string missing;
+  for (std::uint64_t seq = 1; seq <= args.frames; ++seq) {
+    if (seen.count(seq) == 0) missing += " " + std::to_string(seq);
+  }
+  if (!missing.empty()) std::printf("MISSING%s\n", missing.c_str());
+  std::fflush(stdout);
+  return seen.size() == args.frames && corrupt == 0 && stats.dropped == 0 ? 0 : 1;
+}
+
 bool parse(int argc, char** argv, Args& args) {
   std::vector<std::string> interfaces, peers;
   bool multicast = false;
@@ -285,6 +393,10 @@ bool parse(int argc, char** argv, Args& args) {
     else if (a == "--scenario") args.scenario = next();
     else if (a == "--instances") args.instances = std::stoull(next());
     else if (a == "--timeout-s") args.timeout_s = std::stoi(next());
+    else if (a == "--width") args.width = static_cast<std::uint32_t>(std::stoul(next()));
+    else if (a == "--height") args.height = static_cast<std::uint32_t>(std::stoul(next()));
+    else if (a == "--frames") args.frames = std::stoull(next());
+    else if (a == "--rate-hz") args.rate_hz = std::stod(next());
     else if (a == "--interface") interfaces.push_back(next());
     else if (a == "--peer") peers.push_back(next());
     else if (a == "--multicast") multicast = true;
@@ -299,7 +411,7 @@ bool parse(int argc, char** argv, Args& args) {
     args.options.discovery_server = discovery_server;
   }
   args.options.name = "transport_peer-" + args.role;
-  return (args.role == "writer" || args.role == "reader") && (args.scenario == "live" || args.scenario == "late") &&
+  return (args.role == "writer" || args.role == "reader") && (args.scenario == "live" || args.scenario == "late" || args.scenario == "images") &&
          args.instances >= 2;
 }
 
@@ -309,11 +421,12 @@ int main(int argc, char** argv) {
   Args args;
   if (!parse(argc, argv, args)) {
     std::fprintf(stderr, "usage: transport_peer --role writer|reader --dds fastdds|cyclonedds --domain N "
-                         "--scenario live|late [--instances K>=2] [--timeout-s S]\n");
+                         "--scenario live|late|images [--instances K>=2] [--timeout-s S] [--width W --height H --frames N --rate-hz R]\n");
     return 64;
   }
   alarm(static_cast<unsigned>(args.timeout_s + 20));  // never outlive a test that lost track of us
   try {
+    if (args.scenario == "images") return args.role == "writer" ? runImageWriter(args) : runImageReader(args);
     return args.role == "writer" ? runWriter(args) : runReader(args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "transport_peer: %s\n", e.what());
