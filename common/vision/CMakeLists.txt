@@ -6,6 +6,7 @@ add_library(daisy_vision
   corner_refinement.cpp
   apriltag_detector.cpp
   detector_evaluation.cpp
+  rectangle_detector.cpp
   renderer.cpp
   render_background.cpp
   render_noise.cpp

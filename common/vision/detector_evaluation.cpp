@@ -103,15 +103,25 @@ void scoreFrame(const RenderedFrame& frame, const DetectionResult& result, Detec
       const bool tag = truth.family == scenario::TargetFamily::kAprilTag36h11;
       if (tag != (detection.family == TargetFamily::kAprilTag36h11)) continue;
       if (detection.id != (tag ? truth.code : rectangleId(truth.colour))) continue;
-      double mean_distance = 0;
-      for (int k = 0; k < 4; ++k) mean_distance += (detection.corners_px[k] - truth.corners_px[k]).norm() / 4;
+      // A detection flagged rotation_ambiguous may start at the opposite corner (the truth turned by 180 deg).
+      int shift = 0;
+      double mean_distance = 1e300;
+      for (int s = 0; s < (detection.rotation_ambiguous ? 4 : 1); s += 2) {
+        double distance = 0;
+        for (int k = 0; k < 4; ++k)
+          distance += (detection.corners_px[k] - truth.corners_px[(k + s) % 4]).norm() / 4;
+        if (distance < mean_distance) {
+          mean_distance = distance;
+          shift = s;
+        }
+      }
       if (!(mean_distance < match_distance_px)) continue;
       matched = true;
       if (found[i] || !truth.fully_visible || truth.min_side_px < min_side_px) break;
       found[i] = true;
       ++score.matched;
       for (int k = 0; k < 4; ++k) {
-        const Eigen::Vector2d e = detection.corners_px[k] - truth.corners_px[k];
+        const Eigen::Vector2d e = detection.corners_px[k] - truth.corners_px[(k + shift) % 4];
         score.sum_squared_error_px2 += e.squaredNorm();
         score.max_error_px = std::max(score.max_error_px, e.norm());
         score.sum_mahalanobis2 += e.dot(detection.corner_covariances_px2[k].inverse() * e);

@@ -64,7 +64,8 @@ struct DetectionScore {
 };
 
 /// Adds one frame to `score`. A detection matches a drawn target of the same family and id (AprilTag
-/// code; rectangle colour index) when its mean corner distance is below `match_distance_px`; only
+/// code; rectangle colour index) when its mean corner distance is below `match_distance_px` (for a
+/// detection flagged rotation_ambiguous, in the better of the two orders turned by 180 deg); only
 /// fully visible targets with min_side_px >= `min_side_px` count as expected and contribute errors.
 void scoreFrame(const RenderedFrame& frame, const DetectionResult& result, DetectionScore& score,
                 double min_side_px = 0, double match_distance_px = 5.0);
