@@ -146,6 +146,18 @@ bool occluded(const BorderOcclusion& b, int width, int height, double x, double 
   return x < b.left_px - 0.5 || y < b.top_px - 0.5 || x > width - b.right_px - 0.5 || y > height - b.bottom_px - 0.5;
 }
 
+/// Crossing-number test of a point against a closed polygon.
+bool insidePolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
+  bool inside = false;
+  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+      inside = !inside;
+  }
+  return inside;
+}
+
 }  // namespace
 
 RenderOptions renderOptionsFrom(const scenario::Noise& noise) {
@@ -311,15 +323,33 @@ RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_
   if (camera.hasDistortion()) prepareCornerMap(camera);
   const Pose T_C_G = T_G_C.inverse();
   const BorderOcclusion& bands = options.occlusion;
+  auto insideImage = [&](const Eigen::Vector2d& px) {
+    return px.x() >= -0.5 && px.y() >= -0.5 && px.x() <= width - 0.5 && px.y() <= height - 0.5 &&
+           !occluded(bands, width, height, px.x(), px.y());
+  };
+
+  // Where each target falls in the image.
+  struct Placement {
+    std::size_t index = 0;
+    Eigen::Matrix3d H_T_n;
+    cv::Rect box;
+    std::vector<Eigen::Vector2d> outline_px;  // the printed area's boundary, quiet zone included
+    bool outline_visible = true;
+    double depth_m = 0;
+    scenario::TargetInImage seen;
+  };
+  std::vector<Placement> placements;
   for (std::size_t index = 0; index < targets.size(); ++index) {
     const Target& target = targets[index];
     const Pattern& pattern = patterns[index];
     const Pose T_C_T = T_C_G * target.T_G_T;
     if (!(T_C_T.inverse().translation().z() > 0)) continue;  // seen from behind
-    // The pattern's boundary, quiet zone included, must be in front of the camera.
+    // The pattern's boundary, quiet zone included, must be in front of the camera (targets that
+    // cross the camera's plane are not drawn).
+    Placement placement;
+    placement.index = index;
+    placement.depth_m = T_C_T.translation().z();
     bool in_front = true;
-    double min_x = 1e300, max_x = -1e300, min_y = 1e300, max_y = -1e300;
-    bool boundary_visible = true;
     const double xs[4] = {pattern.x_left, pattern.x_left + pattern.width_m, pattern.x_left + pattern.width_m, pattern.x_left};
     const double ys[4] = {pattern.y_top, pattern.y_top, pattern.y_top - pattern.height_m, pattern.y_top - pattern.height_m};
     const int samples = camera.hasDistortion() ? kBoundarySamplesPerEdge : 1;
@@ -332,50 +362,69 @@ RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_
           in_front = false;
           break;
         }
-        const Eigen::Vector2d px = camera.pixelOf(p_C.head<2>() / p_C.z());
-        min_x = std::min(min_x, px.x());
-        max_x = std::max(max_x, px.x());
-        min_y = std::min(min_y, px.y());
-        max_y = std::max(max_y, px.y());
-        if (px.x() < -0.5 || px.y() < -0.5 || px.x() > width - 0.5 || px.y() > height - 0.5 ||
-            occluded(bands, width, height, px.x(), px.y()))
-          boundary_visible = false;
+        placement.outline_px.push_back(camera.pixelOf(p_C.head<2>() / p_C.z()));
+        if (!insideImage(placement.outline_px.back())) placement.outline_visible = false;
       }
     if (!in_front) continue;
+    double min_x = 1e300, max_x = -1e300, min_y = 1e300, max_y = -1e300;
+    for (const Eigen::Vector2d& px : placement.outline_px) {
+      min_x = std::min(min_x, px.x());
+      max_x = std::max(max_x, px.x());
+      min_y = std::min(min_y, px.y());
+      max_y = std::max(max_y, px.y());
+    }
     const double margin = camera.hasDistortion() ? 2.0 : 1.0;
     const int x0 = std::max(0, static_cast<int>(std::floor(min_x - margin)));
     const int y0 = std::max(0, static_cast<int>(std::floor(min_y - margin)));
     const int x1 = std::min(width - 1, static_cast<int>(std::ceil(max_x + margin)));
     const int y1 = std::min(height - 1, static_cast<int>(std::ceil(max_y + margin)));
     if (x1 < x0 || y1 < y0) continue;  // entirely outside the image
-    const cv::Rect box(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
-
+    placement.box = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
     // Plane homography: normalized image point n ~ [r1 r2 t] (x, y, 1) for target-plane (x, y).
     Eigen::Matrix3d H_n_T;
     H_n_T.col(0) = T_C_T.linear().col(0);
     H_n_T.col(1) = T_C_T.linear().col(1);
     H_n_T.col(2) = T_C_T.translation();
-    const Eigen::Matrix3d H_T_n = H_n_T.inverse();
-    const scenario::TargetInImage seen = scenario::projectTarget(camera, T_G_C, target, index);
-    const double cell_px = seen.min_side_px / kAprilTagCells;
-    const bool compare_values = target.family == TargetFamily::kRectangle || cell_px >= 2.0;
-    if (grey) drawTarget<1>(frame.image, camera, pattern, H_T_n, box, compare_values);
-    else drawTarget<3>(frame.image, camera, pattern, H_T_n, box, compare_values);
+    placement.H_T_n = H_n_T.inverse();
+    placement.seen = scenario::projectTarget(camera, T_G_C, target, index);
+    placements.push_back(std::move(placement));
+  }
 
+  // Painter's order: the farthest first, so nearer targets hide what is behind them.
+  std::vector<const Placement*> draw_order;
+  for (const Placement& placement : placements) draw_order.push_back(&placement);
+  std::stable_sort(draw_order.begin(), draw_order.end(),
+                   [](const Placement* a, const Placement* b) { return a->depth_m > b->depth_m; });
+  for (const Placement* placement : draw_order) {
+    const Target& target = targets[placement->index];
+    const double cell_px = placement->seen.min_side_px / kAprilTagCells;
+    const bool compare_values = target.family == TargetFamily::kRectangle || cell_px >= 2.0;
+    if (grey) drawTarget<1>(frame.image, camera, patterns[placement->index], placement->H_T_n, placement->box, compare_values);
+    else drawTarget<3>(frame.image, camera, patterns[placement->index], placement->H_T_n, placement->box, compare_values);
+  }
+
+  // Truth, in scenario order: a corner is visible when inside the image, clear of the occluder bands
+  // and not under a nearer target.
+  auto hiddenByNearer = [&](const Placement& self, const Eigen::Vector2d& px) {
+    for (const Placement& other : placements)
+      if (&other != &self && other.depth_m < self.depth_m && insidePolygon(other.outline_px, px)) return true;
+    return false;
+  };
+  for (const Placement& placement : placements) {
+    const Target& target = targets[placement.index];
     RenderedTarget truth;
-    truth.target_index = index;
+    truth.target_index = placement.index;
     truth.target_id = target.id;
     truth.family = target.family;
     truth.code = target.code;
     truth.colour = target.colour;
-    truth.corners_px = seen.corners_px;
-    truth.min_side_px = seen.min_side_px;
-    for (std::size_t i = 0; i < 4; ++i) {
-      const Eigen::Vector2d& c = seen.corners_px[i];
-      truth.corner_visible[i] = c.x() >= -0.5 && c.y() >= -0.5 && c.x() <= width - 0.5 && c.y() <= height - 0.5 &&
-                                !occluded(bands, width, height, c.x(), c.y());
-    }
-    truth.fully_visible = boundary_visible;
+    truth.corners_px = placement.seen.corners_px;
+    truth.min_side_px = placement.seen.min_side_px;
+    for (std::size_t i = 0; i < 4; ++i)
+      truth.corner_visible[i] = insideImage(truth.corners_px[i]) && !hiddenByNearer(placement, truth.corners_px[i]);
+    truth.fully_visible = placement.outline_visible;
+    for (const Eigen::Vector2d& px : placement.outline_px)
+      if (truth.fully_visible && hiddenByNearer(placement, px)) truth.fully_visible = false;
     frame.targets.push_back(std::move(truth));
   }
 

@@ -82,9 +82,10 @@ struct RenderedTarget {
   /// Exact projections of the corners s_i (DESIGN.md order), distortion applied, OpenCV's pixel
   /// convention. Also given for corners outside the image.
   std::array<Eigen::Vector2d, 4> corners_px;
-  /// Corner inside the image and not under an occluder band.
+  /// Corner inside the image, not under an occluder band and not behind a nearer target.
   std::array<bool, 4> corner_visible{false, false, false, false};
-  /// The whole target, quiet zone included, is inside the image and clear of occluders.
+  /// The whole target, quiet zone included, is inside the image, clear of the occluder bands and of
+  /// nearer targets.
   bool fully_visible = false;
   /// Shortest side of the projected corner quadrilateral, pixels.
   double min_side_px = 0;
@@ -95,7 +96,8 @@ struct RenderedFrame {
   /// CV_8UC1 (kGrey8) or CV_8UC3 (kBgr8), camera width x height.
   cv::Mat image;
   geometry::Pose T_G_C = geometry::Pose::Identity();
-  /// Targets drawn (in front of and facing the camera, at least partly in the image), scenario order.
+  /// Targets drawn (entirely in front of and facing the camera, at least partly in the image), in
+  /// scenario order. Overlapping targets are drawn far to near.
   std::vector<RenderedTarget> targets;
 };
 

@@ -364,6 +364,26 @@ TEST(Renderer, TargetCutByImageBorderIsDrawnAndFlagged) {
   EXPECT_EQ(frame.image.at<uchar>(240 - 38, 639), 25);  // the black border reaches the image edge
 }
 
+TEST(Renderer, NearerTargetHidesTheOneBehind) {
+  // A large far tag and a small near one in front of its top-left corner, listed near first: the
+  // far one must still be drawn first.
+  const Target near_tag = facingTarget({-0.1, -0.1, 1.0}, 0.1, 0, 0, 0, 1);  // centre (259.5, 179.5)
+  const Target far_tag = facingTarget({0, 0, 2.0}, 0.4, 0, 0, 0, 2);        // 120 px, corner 0 (259.5, 179.5)
+  Renderer renderer({near_tag, far_tag});
+  const RenderedFrame frame = renderer.render(vga(), Pose::Identity());
+  ASSERT_EQ(frame.targets.size(), 2u);
+  EXPECT_EQ(frame.targets[0].target_id, "tag1");
+  EXPECT_TRUE(frame.targets[0].fully_visible);
+  EXPECT_FALSE(frame.targets[1].fully_visible);
+  EXPECT_FALSE(frame.targets[1].corner_visible[0]);
+  EXPECT_TRUE(frame.targets[1].corner_visible[2]);
+  // The near tag's white quiet zone (cell 7.5 px) covers the far tag's black corner cell.
+  EXPECT_EQ(frame.image.at<uchar>(179 - 33, 259 - 33), 230);
+  Renderer far_only({far_tag});
+  EXPECT_EQ(far_only.render(vga(), Pose::Identity()).image.at<uchar>(182, 262), 25);
+  EXPECT_NE(frame.image.at<uchar>(182, 262), 25);
+}
+
 TEST(Renderer, SkipsTargetsBehindOrSeenFromTheBack) {
   Target behind = facingTarget({0, 0, -1.5}, 0.2);
   Target back = facingTarget({0, 0, 1.5}, 0.2);
