@@ -11,9 +11,30 @@ namespace {
 
 constexpr int kColourCount = 7;  // scenario::Colour
 
-/// Clockwise (on screen, y down) order starting with a long edge, and of the two such starts the one
-/// whose first edge points more to +x, then +y.
-std::array<Eigen::Vector2d, 4> orderRectangle(std::array<Eigen::Vector2d, 4> c) {
+/// How far the plane-to-image map of a width_to_height : 1 rectangle with its corners at `normalized`
+/// (undistorted normalized coordinates, in the target's corner order) is from K^-1 H = s [r1 r2 t] with
+/// r1, r2 orthonormal: 0 for the right assignment of the target's sides to the image's.
+double rectangleMisfit(const std::array<Eigen::Vector2d, 4>& normalized, double width_to_height) {
+  const float a = static_cast<float>(width_to_height / 2);
+  const std::array<cv::Point2f, 4> plane = {cv::Point2f(-a, 0.5f), cv::Point2f(a, 0.5f), cv::Point2f(a, -0.5f),
+                                            cv::Point2f(-a, -0.5f)};
+  std::array<cv::Point2f, 4> image;
+  for (int k = 0; k < 4; ++k)
+    image[k] = cv::Point2f(static_cast<float>(normalized[k].x()), static_cast<float>(normalized[k].y()));
+  const cv::Mat H = cv::getPerspectiveTransform(plane.data(), image.data());
+  const Eigen::Vector3d h1(H.at<double>(0, 0), H.at<double>(1, 0), H.at<double>(2, 0));
+  const Eigen::Vector3d h2(H.at<double>(0, 1), H.at<double>(1, 1), H.at<double>(2, 1));
+  const double n1 = h1.norm(), n2 = h2.norm();
+  if (!(n1 > 0 && n2 > 0)) return 1e9;
+  return std::abs(n1 - n2) / (n1 + n2) + std::abs(h1.dot(h2)) / (n1 * n2);
+}
+
+/// Clockwise (on screen, y down) order starting with a long side of the target: of the two ways to
+/// assign the target's sides to the quadrilateral's, the one whose homography is a rotation with the
+/// known aspect ratio (the image lengths mislead under strong perspective); of its two starts, the
+/// one whose first edge points more to +x, then +y.
+std::array<Eigen::Vector2d, 4> orderRectangle(std::array<Eigen::Vector2d, 4> c, const geometry::CameraModel& camera,
+                                              double width_to_height) {
   double twice_area = 0;
   for (int k = 0; k < 4; ++k) {
     const Eigen::Vector2d& a = c[k];
@@ -21,9 +42,10 @@ std::array<Eigen::Vector2d, 4> orderRectangle(std::array<Eigen::Vector2d, 4> c) 
     twice_area += a.x() * b.y() - b.x() * a.y();
   }
   if (twice_area < 0) std::swap(c[1], c[3]);  // now clockwise on screen
-  const double even = (c[1] - c[0]).norm() + (c[3] - c[2]).norm();
-  const double odd = (c[2] - c[1]).norm() + (c[0] - c[3]).norm();
-  int start = even >= odd ? 0 : 1;
+  std::array<Eigen::Vector2d, 4> normalized;
+  for (int k = 0; k < 4; ++k) normalized[k] = camera.normalize(c[k]);
+  std::array<Eigen::Vector2d, 4> shifted = {normalized[1], normalized[2], normalized[3], normalized[0]};
+  int start = rectangleMisfit(normalized, width_to_height) <= rectangleMisfit(shifted, width_to_height) ? 0 : 1;
   const Eigen::Vector2d first = c[(start + 1) % 4] - c[start];
   if (first.x() < 0 || (first.x() == 0 && first.y() < 0)) start += 2;
   std::array<Eigen::Vector2d, 4> out;
@@ -128,7 +150,7 @@ DetectionResult RectangleDetector::detect(const cv::Mat& image, const geometry::
         corner += 0.7 * (corner - centre).normalized();
         corner = {kFactor * corner.x() + 0.5 * (kFactor - 1), kFactor * corner.y() + 0.5 * (kFactor - 1)};
       }
-      d.corners_px = orderRectangle(corners);
+      d.corners_px = orderRectangle(corners, camera, params_.width_to_height);
 
       if (params_.refine) {
         // One channel in which the rectangle is dark and its surroundings bright: the projection of

@@ -5,9 +5,11 @@
 /// quadrilateral fit, then sub-pixel corners on the full image (refineQuadCorners on each pixel's
 /// colour distance from the rectangle's colour).
 ///
-/// Corner order: DESIGN.md's, with the target's x along its long side (width >= height, as in the
-/// paper): edge 0 -> 1 is a long edge, corners clockwise in the image. A plain rectangle looks the same
-/// turned by 180 degrees, so of the two orders that fit, the one whose edge 0 -> 1 points more to the
+/// Corner order: DESIGN.md's, with the target's x along its long side (width_to_height >= 1, 2 in the
+/// paper): edge 0 -> 1 images a long side, corners clockwise in the image. Which image edges are the
+/// long sides is decided by the camera: the assignment whose homography K^-1 H has orthogonal columns
+/// of equal length (image lengths alone mislead under strong perspective). A plain rectangle looks the
+/// same turned by 180 degrees, so of the two orders left, the one whose edge 0 -> 1 points more to the
 /// image's +x (then +y) is reported and `rotation_ambiguous` is set; callers that know the target's
 /// orientation (e.g. from the previous pose) resolve it.
 
@@ -34,6 +36,8 @@ std::vector<RectangleColour> defaultRectanglePalette();
 /// Parameters of RectangleDetector with their defaults.
 struct RectangleDetectorParams {
   std::vector<RectangleColour> palette = defaultRectanglePalette();
+  /// Printed width over height of the rectangles (the paper's 300 mm x 150 mm).
+  double width_to_height = 2.0;
   /// A pixel belongs to a colour when its hue is within this of the colour's hue [deg].
   double max_hue_difference_deg = 12.0;
   /// Pixels less saturated (HSV S in 0..1) or darker (V in 0..255) are background. The sky texture

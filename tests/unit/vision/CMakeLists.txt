@@ -3,3 +3,4 @@ target_compile_definitions(vision_renderer_test PRIVATE DAISY_SCENARIO_DIR="${PR
 daisy_test(vision_detector_apriltag_test SOURCES detector_apriltag_test.cpp LIBS daisy_vision LABELS unit)
 daisy_test(vision_detector_apriltag_accuracy_test SOURCES detector_apriltag_accuracy_test.cpp LIBS daisy_vision LABELS accuracy TIMEOUT 900)
 daisy_test(vision_detector_rectangle_test SOURCES detector_rectangle_test.cpp LIBS daisy_vision LABELS unit)
+daisy_test(vision_detector_rectangle_accuracy_test SOURCES detector_rectangle_accuracy_test.cpp LIBS daisy_vision LABELS accuracy TIMEOUT 900)
