@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "geometry/rotation.hpp"
+
 namespace daisy::geometry {
 namespace {
 
@@ -78,6 +80,23 @@ std::vector<HomographySolution> homographySolutions(const Eigen::Matrix3d& H, do
   return solutions;
 }
 
+HomographySolution decomposeHomographyWithNormal(const Eigen::Matrix3d& H_b_a, const Eigen::Vector3d& n,
+                                                 const Points2& m_a) {
+  Eigen::Matrix3d H = scaleToUnitMiddleSingularValue(H_b_a);
+  if (!m_a.empty() && H.row(2).dot(m_a.front().homogeneous()) < 0) H = -H;
+  HomographySolution solution;
+  solution.n = n.normalized();
+  const Eigen::Vector3d u = solution.n.unitOrthogonal(), v = solution.n.cross(u);
+  const Eigen::Vector3d Hu = H * u, Hv = H * v;
+  Eigen::Matrix3d in_b, in_a;
+  in_b << Hu, Hv, Hu.cross(Hv);
+  in_a << u, v, solution.n;
+  solution.R = nearestRotation(in_b * in_a.transpose());
+  solution.t = (H - solution.R) * solution.n;
+  solution.positive_depth = true;
+  return solution;
+}
+
 std::vector<double> depthRatios(const Eigen::Matrix3d& H, const Points2& m_a) {
   std::vector<double> ratios;
   ratios.reserve(m_a.size());
@@ -114,7 +133,7 @@ HomographyDecomposition decomposeHomography(const Eigen::Matrix3d& H_b_a, const 
     for (size_t i = 0; i < m_a.size() && in_front; ++i)
       in_front = s.n.dot(m_a[i].homogeneous()) > 0 && n_b.dot(m_b[i].homogeneous()) > 0;
     s.positive_depth = in_front;
-    s.normal_error_rad = angleBetween(s.n, prior);
+    s.normal_error_rad = angleBetween(options.prior_in_b ? n_b : s.n, prior);
     if (!in_front) continue;
     if (s.normal_error_rad < best) {
       runner_up = best;

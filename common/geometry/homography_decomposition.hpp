@@ -27,7 +27,7 @@ struct HomographySolution {
   Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
   /// Every reference point in front of camera a and every current point in front of camera b.
   bool positive_depth = false;
-  /// Angle between n and the normal prior (rad).
+  /// Angle between the normal and the prior, in the prior's camera (rad).
   double normal_error_rad = 0;
 };
 
@@ -42,8 +42,10 @@ enum class DecompositionStatus {
 const char* toString(DecompositionStatus status);
 
 struct DecompositionOptions {
-  /// Normal prior in camera a (unit); e.g. the optical axis when the camera faces the plane.
+  /// Normal prior (unit); e.g. the optical axis when the camera faces the plane.
   Eigen::Vector3d normal_prior = Eigen::Vector3d::UnitZ();
+  /// Whether `normal_prior` is in camera b (compared with R n) rather than in camera a (compared with n).
+  bool prior_in_b = false;
   /// Below this margin between the chosen normal's and the runner-up's angle to the prior: kAmbiguous.
   double min_margin_rad = 0.0;
   /// Relative gap of singular values below which H counts as a pure rotation.
@@ -72,6 +74,14 @@ struct HomographyDecomposition {
 /// whose normal is closest to the prior.
 HomographyDecomposition decomposeHomography(const Eigen::Matrix3d& H_b_a, const Points2& m_a,
                                             const Points2& m_b, const DecompositionOptions& options = {});
+
+/// The solution of H_b_a = R + t nᵀ for a known unit normal n (in a): R maps every direction in the plane
+/// as H does, R n = (H u) x (H v) for an orthonormal pair u, v ⊥ n; with noise, the nearest rotation.
+/// H's scale and sign are fixed from m_a as in `decomposeHomography`. Used where the plane's normal is
+/// known better than a four-point decomposition gives it: parallel planes, or a translation along the
+/// normal, where the two physical solutions merge and a free decomposition is ill-conditioned.
+HomographySolution decomposeHomographyWithNormal(const Eigen::Matrix3d& H_b_a, const Eigen::Vector3d& n,
+                                                 const Points2& m_a);
 
 /// Every solution {R, t, n} of a Euclidean homography already scaled to middle singular value 1.
 std::vector<HomographySolution> homographySolutions(const Eigen::Matrix3d& H, double pure_rotation_tolerance);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 
 #include "geometry/rotation.hpp"
 
@@ -22,7 +23,7 @@ Eigen::Vector3d rotationError(const Eigen::Matrix3d& R_prime, const Eigen::Matri
 }
 
 RegulationError regulationErrorFromImages(const UavImagePoints& points, const Eigen::Matrix3d& A,
-                                          const Eigen::Matrix3d& R_star_r, const Eigen::Vector3d& normal_prior_I) {
+                                          const Eigen::Matrix3d& R_star_r) {
   RegulationError e;
   const Eigen::Matrix3d A_inverse = A.inverse();
   const Points2 m = normalizedPoints(points.uav_px, A_inverse);
@@ -45,30 +46,44 @@ RegulationError regulationErrorFromImages(const UavImagePoints& points, const Ei
   e.G_rd = G_rd.G;
   e.G_r = G_r.G;
 
-  // Eq. (24): H_r = R_r + x_hr n*ᵀ, from I to I_R; its normal is π*'s in I.
-  DecompositionOptions options;
-  options.normal_prior = normal_prior_I;
-  e.H_r = decomposeHomography(euclideanHomography(G_r.G, A, A), m_star, m_star_r, options);
-  if (!e.H_r.ok()) {
-    e.status = RegulationStatus::kBadDecomposition;
-    e.detail = std::string("H_r: ") + toString(e.H_r.status);
-    return e;
-  }
-  const HomographySolution& r = e.H_r.best();
+  // Eq. (24): H_r = R_r + x_hr n*ᵀ, from I to I_R. R*_r (Remark 1) gives π*'s normal in I_R, n*_r; the
+  // inverse H_r⁻¹ = R_rᵀ + t' n*_rᵀ is then decomposed with that known normal, which stays well posed when
+  // the camera is near I_R (a free decomposition's normal degrades as the translation shrinks). Then
+  // n* = R_rᵀ n*_r and x_hr = (H_r - R_r) n*.
+  Eigen::Vector3d n_star_r = R_star_r.col(2);
+  if (n_star_r.dot(m_star_r.front().homogeneous()) < 0) n_star_r = -n_star_r;  // toward the plane
+  Eigen::Matrix3d H_r = euclideanHomography(G_r.G, A, A);
+  if (H_r.row(2).dot(m_star.front().homogeneous()) < 0) H_r = -H_r;
+  const HomographySolution inverse = decomposeHomographyWithNormal(H_r.inverse(), n_star_r, m_star_r);
+  HomographySolution r;
+  r.R = inverse.R.transpose();
+  r.n = r.R.transpose() * n_star_r;
+  r.t = (H_r - r.R) * r.n;
+  r.positive_depth = true;
+  e.H_r.H = H_r;
+  e.H_r.solutions = {r};
+  e.H_r.chosen = 0;
+  e.H_r.margin_rad = std::numeric_limits<double>::infinity();
+  e.H_r.depth_ratios = depthRatios(H_r, m_star);
+  e.H_r.status = DecompositionStatus::kOk;
   const Eigen::Vector3d n_star = r.n;
-  // Eq. (22): H = R̄ + x_h n*ᵀ within I (π* to π, which share n*).
-  options.normal_prior = n_star;
-  e.H = decomposeHomography(euclideanHomography(G.G, A, A), m_star, m, options);
-  // Eq. (23): H_rd = R̄_rd + x_hrd n*_rᵀ within I_R, where π*'s normal is R_r n*.
-  options.normal_prior = r.R * n_star;
-  e.H_rd = decomposeHomography(euclideanHomography(G_rd.G, A, A), m_star_r, m_rd, options);
-  for (const auto& [name, d] : {std::pair{"H", &e.H}, std::pair{"H_rd", &e.H_rd}}) {
-    if (!d->ok()) {
-      e.status = RegulationStatus::kBadDecomposition;
-      e.detail = std::string(name) + ": " + toString(d->status);
-      return e;
-    }
-  }
+
+  // Eq. (22): H = R̄ + x_h n*ᵀ within I (π* to π, which share n*), and eq. (23): H_rd = R̄_rd + x_hrd n*_rᵀ
+  // within I_R. The normals are known (n* from H_r, n*_r from R*_r), and the shift between the parallel
+  // planes runs mostly along that normal, where a free decomposition's two solutions merge: decompose
+  // with the known normal instead.
+  const auto decomposeKnownNormal = [](const Eigen::Matrix3d& H, const Eigen::Vector3d& n, const Points2& m_a) {
+    HomographyDecomposition d;
+    d.solutions = {decomposeHomographyWithNormal(H, n, m_a)};
+    d.H = d.solutions.front().R + d.solutions.front().t * d.solutions.front().n.transpose();
+    d.depth_ratios = depthRatios(d.H, m_a);
+    d.chosen = 0;
+    d.margin_rad = std::numeric_limits<double>::infinity();
+    d.status = DecompositionStatus::kOk;
+    return d;
+  };
+  e.H = decomposeKnownNormal(euclideanHomography(G.G, A, A), n_star, m_star);
+  e.H_rd = decomposeKnownNormal(euclideanHomography(G_rd.G, A, A), n_star_r, m_star_r);
 
   // Eq. (11) with Remark 1: R_r = R*_r R*ᵀ gives R*; R̄ = R R*ᵀ gives R; R̄_rd = R_rd R*_rᵀ gives R_rd.
   e.R_r = r.R;

@@ -50,11 +50,10 @@ struct RegulationError {
   bool ok() const { return status == RegulationStatus::kOk; }
 };
 
-/// e_v, e_ω from the four images' points, intrinsics A, the known R*_r (F* → I_R) and a prior on π*'s
-/// normal in the current camera I (e.g. the optical axis for a camera looking down at level ground).
+/// e_v, e_ω from the four images' points, intrinsics A and the known R*_r (F* → I_R). R*_r also gives
+/// π*'s normal in I_R, which picks the physical solution of every decomposition.
 RegulationError regulationErrorFromImages(const UavImagePoints& points, const Eigen::Matrix3d& A,
-                                          const Eigen::Matrix3d& R_star_r,
-                                          const Eigen::Vector3d& normal_prior_I = Eigen::Vector3d::UnitZ());
+                                          const Eigen::Matrix3d& R_star_r);
 
 /// e_v, e_ω from the true geometry: the drone T_IR_F, its desired pose T_IR_Fd and the reference
 /// object T_IR_Fstar in I_R, and point 1 of the drone's (s_11) and the reference object's (s_21) corners.

@@ -2,3 +2,4 @@ daisy_test(geometry_camera_test SOURCES camera_test.cpp LIBS daisy_geometry LABE
 daisy_test(geometry_homography_test SOURCES homography_test.cpp LIBS daisy_geometry LABELS unit)
 daisy_test(geometry_homography_decomposition_test SOURCES homography_decomposition_test.cpp LIBS daisy_geometry LABELS unit)
 daisy_test(geometry_pose_estimation_test SOURCES pose_estimation_test.cpp LIBS daisy_geometry LABELS unit)
+daisy_test(geometry_uav_regulation_test SOURCES uav_regulation_test.cpp LIBS daisy_geometry LABELS unit)
