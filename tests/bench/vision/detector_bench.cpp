@@ -1,6 +1,6 @@
 // Detector benchmarks on one rendered sequence: VGA grey, 4 AprilTags (shortest side 30..120 px),
-// intensity noise sigma = 3. Each benchmark reports its detection rate and corner RMSE against the
-// renderer's truth (counters), so speed and accuracy are compared in the same run.
+// intensity noise sigma = 3, 48 frames of random layouts. Each benchmark reports its detection rate and
+// corner RMSE against the renderer's truth (counters), so speed and accuracy are compared in one run.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/aruco.hpp>
@@ -8,6 +8,7 @@
 
 #include "vision/apriltag_detector.hpp"
 #include "vision/detector_evaluation.hpp"
+#include "vision/rectangle_detector.hpp"
 #include "vision/renderer.hpp"
 
 extern "C" {
@@ -141,9 +142,41 @@ void BM_Detect_AprilTag3(benchmark::State& state) {
   tag36h11_destroy(family);
 }
 
+/// The coloured rectangle detector on its own BGR sequence: 4 rectangles (shortest side 30..100 px), sigma 3.
+void BM_Detect_Rectangles(benchmark::State& state) {
+  static const std::vector<RenderedFrame> frames = [] {
+    TargetLayoutParams layout;
+    layout.family = daisy::scenario::TargetFamily::kRectangle;
+    layout.min_side_px = 30;
+    layout.max_side_px = 100;
+    RenderOptions options;
+    options.format = PixelFormat::kBgr8;
+    options.intensity_sigma = 3.0;
+    return renderRandomFrames(vgaCamera(), layout, options, kFrames, 2025);
+  }();
+  const CameraModel camera = vgaCamera();
+  RectangleDetector detector;
+  std::vector<DetectionResult> first_pass;
+  size_t i = 0;
+  for (auto _ : state) {
+    DetectionResult result = detector.detect(frames[i % frames.size()].image, camera);
+    benchmark::DoNotOptimize(result);
+    if (first_pass.size() < frames.size()) first_pass.push_back(std::move(result));
+    ++i;
+  }
+  DetectionScore score;
+  for (size_t f = 0; f < first_pass.size(); ++f) scoreFrame(frames[f], first_pass[f], score);
+  state.counters["detection_rate"] = score.detectionRate();
+  state.counters["corner_rmse_px"] = score.cornerRmsePx();
+  state.counters["false_detections"] = score.false_detections;
+}
+
 }  // namespace
 
-BENCHMARK(BM_Detect_Daisy)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_Detect_DaisyArucoBackend)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_Detect_OpenCVAruco)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_Detect_AprilTag3)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+// OpenCV's detectMarkers runs parallel loops: CPU time is that of the whole process, so the columns
+// compare total work (CPU) and latency (Time) alike.
+BENCHMARK(BM_Detect_Daisy)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_Detect_DaisyArucoBackend)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_Detect_OpenCVAruco)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_Detect_AprilTag3)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_Detect_Rectangles)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
