@@ -1,6 +1,7 @@
 // AprilTag detector: bad input, ids, corner order and accuracy on a few rendered frames (both backends).
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 
@@ -139,6 +140,35 @@ INSTANTIATE_TEST_SUITE_P(Backends, AprilTagDetectorOnRenderedFrames,
                            return info.param == AprilTagDetectorParams::Backend::kLibAprilTag ? "LibAprilTag"
                                                                                                : "OpenCVAruco";
                          });
+
+TEST(AprilTagDetector, FindsATagEnteringTheViewInItsFirstFullyVisibleFrame) {
+  const geometry::CameraModel camera = vgaCamera();
+  scenario::Target target;
+  target.id = "entering";
+  target.code = 42;
+  target.width_m = target.height_m = 0.2;
+  target.T_G_T.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  target.T_G_T.translation() = Eigen::Vector3d(0, 0, 2.0);  // about 60 px
+  RenderOptions options;
+  options.intensity_sigma = 3.0;
+  Renderer renderer({target}, options);
+  AprilTagDetector detector;  // one detector for the whole sequence, as a service uses it
+  int first_visible = -1;
+  for (int i = 0; i < 60 && first_visible < 0; ++i) {
+    // The camera moves 1 cm (3 px) a frame along +x: the tag enters at the right border.
+    geometry::Pose T_G_C = geometry::Pose::Identity();
+    T_G_C.translation().x() = -1.2 + 0.01 * i;
+    const RenderedFrame frame = renderer.render(camera, T_G_C, static_cast<std::uint64_t>(i));
+    const DetectionResult result = detector.detect(frame.image, camera);
+    if (frame.targets.empty() || !frame.targets[0].fully_visible) continue;
+    first_visible = i;
+    ASSERT_EQ(result.detections.size(), 1u) << "frame " << i;
+    EXPECT_EQ(result.detections[0].id, 42);
+    for (int k = 0; k < 4; ++k)
+      EXPECT_LT((result.detections[0].corners_px[k] - frame.targets[0].corners_px[k]).norm(), 0.5);
+  }
+  EXPECT_GT(first_visible, 0);  // not visible at the start: the tag really entered
+}
 
 TEST(AprilTagDetector, WithoutRefinementReportsCoarseCornersAsUnrefined) {
   AprilTagDetectorParams params;
