@@ -6,48 +6,13 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
-#include <sstream>
 
 #include "transport/backend.hpp"
 #include "transport/cyclonedds/cyclonedds_convert.hpp"
+#include "transport/cyclonedds/cyclonedds_qos.hpp"
 
 namespace daisy::transport::detail {
 namespace {
-
-/// The Cyclone XML configuration daisy's options stand for (large-sample profile included).
-std::string cycloneConfig(const ParticipantOptions& options) {
-  std::ostringstream xml;
-  xml << "<CycloneDDS><Domain id=\"any\"><General>";
-  if (!options.interfaces.empty()) {
-    xml << "<Interfaces>";
-    for (const auto& address : options.interfaces) xml << "<NetworkInterface address=\"" << address << "\"/>";
-    xml << "</Interfaces>";
-  }
-  xml << "<AllowMulticast>" << (options.multicast ? "default" : "false") << "</AllowMulticast>";
-  xml << "<MaxMessageSize>" << options.large.max_message_bytes << "B</MaxMessageSize>";
-  xml << "<FragmentSize>" << options.large.fragment_bytes << "B</FragmentSize>";
-  xml << "</General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-      << "<MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>";
-  if (!options.peers.empty()) {
-    xml << "<Peers>";
-    for (const auto& address : options.peers) xml << "<Peer address=\"" << address << "\"/>";
-    xml << "</Peers>";
-  }
-  // A 720p RGB frame is 2.7 MB: defragmentation needs receive buffers well above the 1 MiB default.
-  xml << "</Discovery><Sizing><ReceiveBufferSize>16MiB</ReceiveBufferSize></Sizing><Internal>"
-      << "<SocketReceiveBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
-      << "<SocketSendBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
-      << "<Watermarks><WhcHigh>16MB</WhcHigh></Watermarks>"
-      // Fast DDS finds the instance of a dispose or unregister by its key hash only.
-      << "<GenerateKeyhash>true</GenerateKeyhash>"
-      << "</Internal>";
-  // DAISY_CYCLONEDDS_TRACE=<file>: Cyclone's own protocol trace, for debugging interop.
-  if (const char* trace = std::getenv("DAISY_CYCLONEDDS_TRACE"); trace != nullptr && *trace != '\0') {
-    xml << "<Tracing><Verbosity>finest</Verbosity><OutputFile>" << trace << "</OutputFile></Tracing>";
-  }
-  xml << "</Domain></CycloneDDS>";
-  return xml.str();
-}
 
 /// Cyclone allows one domain object per domain id and process: participants of one process share it.
 class DomainRegistry {
@@ -98,23 +63,6 @@ struct QosHandle {
   dds_qos_t* qos = dds_create_qos();
   ~QosHandle() { dds_delete_qos(qos); }
 };
-
-void applyQos(const Qos& qos, dds_qos_t* q, bool writer) {
-  dds_qset_reliability(q, qos.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE
-                                                                    : DDS_RELIABILITY_BEST_EFFORT,
-                       DDS_MSECS(qos.max_blocking_ms));
-  dds_qset_durability(q, qos.durability == Durability::kTransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL
-                                                                       : DDS_DURABILITY_VOLATILE);
-  dds_qset_history(q, qos.history == History::kKeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
-                   qos.depth);
-  if (writer) {
-    dds_qset_writer_data_lifecycle(q, false);
-    // Cyclone serves late joiners from the durability-service history (default: keep last 1);
-    // make it the writer's history, as Fast DDS does.
-    dds_qset_durability_service(q, 0, qos.history == History::kKeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
-                                qos.depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
-  }
-}
 
 InstanceState toInstanceState(dds_instance_state_t state) {
   if (state == DDS_IST_NOT_ALIVE_DISPOSED) return InstanceState::kDisposed;
@@ -231,7 +179,7 @@ class CycloneParticipant final : public ParticipantBackend,
                                  public std::enable_shared_from_this<CycloneParticipant> {
  public:
   explicit CycloneParticipant(const ParticipantOptions& options) : domain_id_(options.domain_id) {
-    DomainRegistry::instance().acquire(domain_id_, cycloneConfig(options));
+    DomainRegistry::instance().acquire(domain_id_, cyclonedds::configXml(options));
     QosHandle qos;
     dds_qset_entity_name(qos.qos, options.name.c_str());
     participant_ = dds_create_participant(domain_id_, qos.qos, nullptr);
@@ -294,7 +242,7 @@ class CycloneParticipant final : public ParticipantBackend,
   std::unique_ptr<WriterBackend> makeWriter(const std::string& name, const Qos& qos) {
     const dds_entity_t topic = makeTopic<T>(name);
     QosHandle q;
-    applyQos(qos, q.qos, true);
+    cyclonedds::applyQos(qos, q.qos, true);
     const dds_entity_t writer = dds_create_writer(participant_, topic, q.qos, nullptr);
     if (writer < 0) {
       dds_delete(topic);
@@ -308,7 +256,7 @@ class CycloneParticipant final : public ParticipantBackend,
     const dds_entity_t topic = makeTopic<T>(name);
     auto reader = std::make_unique<CycloneReader<T>>(shared_from_this(), std::move(sink));
     QosHandle q;
-    applyQos(qos, q.qos, false);
+    cyclonedds::applyQos(qos, q.qos, false);
     dds_listener_t* listener = dds_create_listener(reader.get());
     dds_lset_data_available(listener, &CycloneReader<T>::onDataAvailable);
     const dds_entity_t dr = dds_create_reader(participant_, topic, q.qos, listener);

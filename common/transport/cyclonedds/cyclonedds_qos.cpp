@@ -1,0 +1,60 @@
+#include "transport/cyclonedds/cyclonedds_qos.hpp"
+
+#include <cstdlib>
+#include <sstream>
+
+namespace daisy::transport::cyclonedds {
+
+/// The Cyclone XML configuration daisy's options stand for (large-sample profile included).
+std::string configXml(const ParticipantOptions& options) {
+  std::ostringstream xml;
+  xml << "<CycloneDDS><Domain id=\"any\"><General>";
+  if (!options.interfaces.empty()) {
+    xml << "<Interfaces>";
+    for (const auto& address : options.interfaces) xml << "<NetworkInterface address=\"" << address << "\"/>";
+    xml << "</Interfaces>";
+  }
+  xml << "<AllowMulticast>" << (options.multicast ? "default" : "false") << "</AllowMulticast>";
+  xml << "<MaxMessageSize>" << options.large.max_message_bytes << "B</MaxMessageSize>";
+  xml << "<FragmentSize>" << options.large.fragment_bytes << "B</FragmentSize>";
+  xml << "</General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+      << "<MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>";
+  if (!options.peers.empty()) {
+    xml << "<Peers>";
+    for (const auto& address : options.peers) xml << "<Peer address=\"" << address << "\"/>";
+    xml << "</Peers>";
+  }
+  // A 720p RGB frame is 2.7 MB: defragmentation needs receive buffers well above the 1 MiB default.
+  xml << "</Discovery><Sizing><ReceiveBufferSize>16MiB</ReceiveBufferSize></Sizing><Internal>"
+      << "<SocketReceiveBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
+      << "<SocketSendBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
+      << "<Watermarks><WhcHigh>16MB</WhcHigh></Watermarks>"
+      // Fast DDS finds the instance of a dispose or unregister by its key hash only.
+      << "<GenerateKeyhash>true</GenerateKeyhash>"
+      << "</Internal>";
+  // DAISY_CYCLONEDDS_TRACE=<file>: Cyclone's own protocol trace, for debugging interop.
+  if (const char* trace = std::getenv("DAISY_CYCLONEDDS_TRACE"); trace != nullptr && *trace != '\0') {
+    xml << "<Tracing><Verbosity>finest</Verbosity><OutputFile>" << trace << "</OutputFile></Tracing>";
+  }
+  xml << "</Domain></CycloneDDS>";
+  return xml.str();
+}
+
+void applyQos(const Qos& qos, dds_qos_t* q, bool writer) {
+  dds_qset_reliability(q, qos.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE
+                                                                    : DDS_RELIABILITY_BEST_EFFORT,
+                       DDS_MSECS(qos.max_blocking_ms));
+  dds_qset_durability(q, qos.durability == Durability::kTransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL
+                                                                       : DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q, qos.history == History::kKeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
+                   qos.depth);
+  if (writer) {
+    dds_qset_writer_data_lifecycle(q, false);
+    // Cyclone serves late joiners from the durability-service history (default: keep last 1);
+    // make it the writer's history, as Fast DDS does.
+    dds_qset_durability_service(q, 0, qos.history == History::kKeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
+                                qos.depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  }
+}
+
+}  // namespace daisy::transport::cyclonedds

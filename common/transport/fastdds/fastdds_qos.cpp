@@ -1,0 +1,103 @@
+#include "transport/fastdds/fastdds_qos.hpp"
+
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <algorithm>
+#include <string>
+
+namespace daisy::transport::fastdds {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+using eprosima::fastrtps::rtps::IPLocator;
+
+dds::DomainParticipantQos participantQos(const ParticipantOptions& options) {
+  dds::DomainParticipantQos pqos = dds::PARTICIPANT_QOS_DEFAULT;
+  pqos.name(options.name);
+  pqos.transport().use_builtin_transports = false;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->sendBufferSize = options.large.socket_buffer_bytes;
+  udp->receiveBufferSize = options.large.socket_buffer_bytes;
+  udp->maxMessageSize = options.large.max_message_bytes;
+  for (const auto& address : options.interfaces) udp->interfaceWhiteList.push_back(address);
+  pqos.transport().user_transports.push_back(udp);
+  if (options.shared_memory) {
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(options.large.shm_segment_bytes);
+    pqos.transport().user_transports.push_back(shm);
+  }
+  auto& builtin = pqos.wire_protocol().builtin;
+  for (const auto& peer : options.peers) {
+    rtps::Locator_t locator;
+    locator.kind = LOCATOR_KIND_UDPv4;
+    IPLocator::setIPv4(locator, peer);
+    builtin.initialPeersList.push_back(locator);
+  }
+  builtin.avoid_builtin_multicast = true;
+  if (!options.multicast) {
+    // Explicit metatraffic unicast locators and no multicast ones: SPDP goes to the peers only.
+    const std::vector<std::string> addresses =
+        options.interfaces.empty() ? std::vector<std::string>{"0.0.0.0"} : options.interfaces;
+    for (const auto& address : addresses) {
+      rtps::Locator_t locator;
+      locator.kind = LOCATOR_KIND_UDPv4;
+      IPLocator::setIPv4(locator, address);
+      builtin.metatrafficUnicastLocatorList.push_back(locator);
+    }
+  }
+  if (!options.discovery_server.empty()) {
+    const auto colon = options.discovery_server.rfind(':');
+    rtps::RemoteServerAttributes server;
+    rtps::get_server_client_default_guidPrefix(0, server.guidPrefix);
+    rtps::Locator_t locator;
+    locator.kind = LOCATOR_KIND_UDPv4;
+    IPLocator::setIPv4(locator, options.discovery_server.substr(0, colon));
+    locator.port = static_cast<std::uint32_t>(std::stoul(options.discovery_server.substr(colon + 1)));
+    server.metatrafficUnicastLocatorList.push_back(locator);
+    builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+    builtin.discovery_config.m_DiscoveryServers.push_back(server);
+  }
+  return pqos;
+}
+
+dds::DataWriterQos writerQos(const Qos& qos) {
+  dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = qos.reliability == Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
+                                                                   : dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.reliability().max_blocking_time =
+      eprosima::fastrtps::Duration_t(qos.max_blocking_ms / 1000, (qos.max_blocking_ms % 1000) * 1000000u);
+  q.durability().kind = qos.durability == Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                                      : dds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = qos.history == History::kKeepAll ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = qos.depth;
+  // The vendor default allows 10 instances; a map holds one instance per target and source.
+  q.resource_limits().max_instances = 1000;
+  q.resource_limits().max_samples_per_instance = qos.history == History::kKeepAll ? 400 : std::max(qos.depth, 1);
+  q.resource_limits().max_samples = 1000 * q.resource_limits().max_samples_per_instance;
+  q.resource_limits().allocated_samples = std::min(q.resource_limits().max_samples, 16);
+  // An unregister is an unregister; disposing is a separate, explicit act.
+  q.writer_data_lifecycle().autodispose_unregistered_instances = false;
+  q.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return q;
+}
+
+dds::DataReaderQos readerQos(const Qos& qos) {
+  dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = qos.reliability == Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
+                                                                   : dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = qos.durability == Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                                      : dds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = qos.history == History::kKeepAll ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = qos.depth;
+  q.resource_limits().max_instances = 1000;
+  q.resource_limits().max_samples_per_instance = qos.history == History::kKeepAll ? 400 : std::max(qos.depth, 1);
+  q.resource_limits().max_samples = 1000 * q.resource_limits().max_samples_per_instance;
+  q.resource_limits().allocated_samples = std::min(q.resource_limits().max_samples, 16);
+  q.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return q;
+}
+
+}  // namespace daisy::transport::fastdds
