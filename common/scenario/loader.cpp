@@ -17,7 +17,8 @@ namespace daisy::scenario {
 namespace {
 
 namespace pb = google::protobuf;
-using Json = nlohmann::ordered_json;  // keeps the file's key order, so the first error is the first in the file
+using Json =
+    nlohmann::ordered_json;  // keeps the file's key order, so the first error is the first in the file
 
 constexpr double kUnitQuaternionTolerance = 1e-6;
 constexpr int kAprilTag36h11Codes = 587;
@@ -36,9 +37,7 @@ std::string join(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
 
-std::string indexed(const std::string& path, std::size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
+std::string indexed(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 std::string number(double value) {
   std::ostringstream out;
@@ -150,8 +149,8 @@ Target toTarget(const proto::Target& in, const std::string& path) {
     if (!in.has_colour()) fail(join(path, "colour"), "missing (required for family rectangle)");
     const auto colour = colourFromName(in.colour());
     if (!colour)
-      fail(join(path, "colour"), "unknown colour \"" + in.colour() +
-                                     "\" (red, green, blue, yellow, cyan, magenta, orange)");
+      fail(join(path, "colour"),
+           "unknown colour \"" + in.colour() + "\" (red, green, blue, yellow, cyan, magenta, orange)");
     out.colour = *colour;
     if (!in.has_width_m()) fail(join(path, "width_m"), "missing (required for family rectangle)");
     requirePositive(in.width_m(), join(path, "width_m"));
@@ -160,7 +159,8 @@ Target toTarget(const proto::Target& in, const std::string& path) {
     out.width_m = in.width_m();
     out.height_m = in.height_m();
     if (in.has_code()) fail(join(path, "code"), "not allowed for family rectangle");
-    if (in.has_size_m()) fail(join(path, "size_m"), "not allowed for family rectangle (use width_m, height_m)");
+    if (in.has_size_m())
+      fail(join(path, "size_m"), "not allowed for family rectangle (use width_m, height_m)");
   } else if (in.family().empty()) {
     fail(family, "missing (apriltag36h11 or rectangle)");
   } else {
@@ -266,8 +266,8 @@ Vehicle toVehicle(const proto::Vehicle& in, const std::string& path, std::set<st
     if (!out.trajectory.empty()) {
       const Waypoint& previous = out.trajectory.back();
       if (!(waypoint.t_s > previous.t_s))
-        fail(join(waypoint_path, "t"), "must be greater than the previous waypoint's t (" +
-                                           number(previous.t_s) + ")");
+        fail(join(waypoint_path, "t"),
+             "must be greater than the previous waypoint's t (" + number(previous.t_s) + ")");
       if (waypoint.yaw_rad.has_value() != previous.yaw_rad.has_value())
         fail(waypoint_path, "all waypoints of a trajectory must give yaw_deg, or all quaternion_wxyz");
     }
@@ -336,8 +336,10 @@ ScenarioLoadResult parseScenario(const std::string& json_text, const std::string
   std::vector<std::set<std::string>> keys_per_object;
   std::string duplicate_key;
   const Json::parser_callback_t find_duplicates = [&](int, Json::parse_event_t event, Json& parsed) {
-    if (event == Json::parse_event_t::object_start) keys_per_object.emplace_back();
-    else if (event == Json::parse_event_t::object_end && !keys_per_object.empty()) keys_per_object.pop_back();
+    if (event == Json::parse_event_t::object_start)
+      keys_per_object.emplace_back();
+    else if (event == Json::parse_event_t::object_end && !keys_per_object.empty())
+      keys_per_object.pop_back();
     else if (event == Json::parse_event_t::key && !keys_per_object.empty() &&
              !keys_per_object.back().insert(parsed.get<std::string>()).second && duplicate_key.empty())
       duplicate_key = parsed.get<std::string>();

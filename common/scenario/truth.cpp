@@ -59,8 +59,8 @@ std::array<Eigen::Vector3d, 4> targetCornersInG(const Target& target) {
   return corners;
 }
 
-TargetInImage projectTarget(const geometry::CameraModel& camera, const Pose& T_G_C,
-                            const Target& target, std::size_t target_index) {
+TargetInImage projectTarget(const geometry::CameraModel& camera, const Pose& T_G_C, const Target& target,
+                            std::size_t target_index) {
   TargetInImage out;
   out.target_index = target_index;
   out.target_id = target.id;
@@ -79,7 +79,8 @@ TargetInImage projectTarget(const geometry::CameraModel& camera, const Pose& T_G
     }
     out.corners_px[i] = camera.pixelOf(p_C.head<2>() / p_C.z());
     const Eigen::Vector2d& c = out.corners_px[i];
-    if (!(c.x() >= -0.5 && c.x() <= camera.width_px - 0.5 && c.y() >= -0.5 && c.y() <= camera.height_px - 0.5))
+    if (!(c.x() >= -0.5 && c.x() <= camera.width_px - 0.5 && c.y() >= -0.5 &&
+          c.y() <= camera.height_px - 0.5))
       out.inside_image = false;
   }
   if (!out.in_front) {

@@ -47,8 +47,8 @@ struct TargetInImage {
 };
 
 /// Projects one target into a camera at T_G_C.
-TargetInImage projectTarget(const geometry::CameraModel& camera, const Pose& T_G_C,
-                            const Target& target, std::size_t target_index = 0);
+TargetInImage projectTarget(const geometry::CameraModel& camera, const Pose& T_G_C, const Target& target,
+                            std::size_t target_index = 0);
 
 struct CameraTruth {
   std::string camera_id;

@@ -44,8 +44,10 @@ cv::Mat makeBackgroundTexture(BackgroundKind kind, int period_px, unsigned seed)
         const int bx = x % beam_period, by = y % beam_period;
         const bool beam = bx < 7 || by < 5;
         const bool purlin = std::abs(bx - beam_period / 2) < 2;
-        if (beam) level = 70.0f + 10.0f * m + 4.0f * g;
-        else if (purlin) level = 110.0f + 8.0f * m + 4.0f * g;
+        if (beam)
+          level = 70.0f + 10.0f * m + 4.0f * g;
+        else if (purlin)
+          level = 110.0f + 8.0f * m + 4.0f * g;
         blue = level + 6.0f;
         green = level + 2.0f;
         red = level - 4.0f;
@@ -82,7 +84,8 @@ const BackgroundTextures& sharedBackground(BackgroundKind kind) {
   return it->second;  // std::map nodes are stable
 }
 
-void copyPeriodicWindow(const cv::Mat& texture, int offset_x, int offset_y, int width, int height, cv::Mat& out) {
+void copyPeriodicWindow(const cv::Mat& texture, int offset_x, int offset_y, int width, int height,
+                        cv::Mat& out) {
   CV_Assert(texture.rows == texture.cols && texture.isContinuous());
   const int period = texture.cols;
   const std::size_t pixel_bytes = texture.elemSize();

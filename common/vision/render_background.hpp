@@ -22,6 +22,7 @@ const BackgroundTextures& sharedBackground(BackgroundKind kind);
 
 /// Copies a width x height window of the periodic `texture` starting at (offset_x, offset_y),
 /// wrapped at the period, into `out` (same type as texture, allocated here).
-void copyPeriodicWindow(const cv::Mat& texture, int offset_x, int offset_y, int width, int height, cv::Mat& out);
+void copyPeriodicWindow(const cv::Mat& texture, int offset_x, int offset_y, int width, int height,
+                        cv::Mat& out);
 
 }  // namespace daisy::vision

@@ -27,7 +27,8 @@ NoiseTable::NoiseTable(double sigma, std::uint64_t seed) : sigma_(sigma), table_
   std::mt19937_64 rng(mixSeed(seed, 0x6e6f697365ULL));
   std::normal_distribution<double> normal(0.0, sigma * kFixedPointOne);
   const double limit = std::numeric_limits<std::int16_t>::max();
-  for (auto& value : table_) value = static_cast<std::int16_t>(std::clamp(std::round(normal(rng)), -limit, limit));
+  for (auto& value : table_)
+    value = static_cast<std::int16_t>(std::clamp(std::round(normal(rng)), -limit, limit));
 }
 
 void NoiseTable::apply(cv::Mat& image, double gain, double offset, std::uint64_t frame_seed) const {
@@ -35,7 +36,8 @@ void NoiseTable::apply(cv::Mat& image, double gain, double offset, std::uint64_t
   // Exposure in fixed point with the rounding half added once.
   std::int32_t lut[256];
   for (int v = 0; v < 256; ++v)
-    lut[v] = static_cast<std::int32_t>(std::lround((gain * v + offset) * kFixedPointOne)) + kFixedPointOne / 2;
+    lut[v] =
+        static_cast<std::int32_t>(std::lround((gain * v + offset) * kFixedPointOne)) + kFixedPointOne / 2;
   const bool identity_exposure = gain == 1.0 && offset == 0.0;
   const int row_values = image.cols * image.channels();
   CV_Assert(static_cast<std::size_t>(row_values) < kTableSize);
@@ -46,7 +48,8 @@ void NoiseTable::apply(cv::Mat& image, double gain, double offset, std::uint64_t
     const std::int16_t* noise = table_.data() + start(rng);
     if (identity_exposure) {
       for (int i = 0; i < row_values; ++i) {
-        const std::int32_t v = ((row[i] << kFixedPointShift) + kFixedPointOne / 2 + noise[i]) >> kFixedPointShift;
+        const std::int32_t v =
+            ((row[i] << kFixedPointShift) + kFixedPointOne / 2 + noise[i]) >> kFixedPointShift;
         row[i] = static_cast<uchar>(std::clamp(v, 0, 255));
       }
     } else {

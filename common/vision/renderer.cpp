@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <optional>
 #include <opencv2/aruco.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <stdexcept>
 
 #include "scenario/truth.hpp"
@@ -21,18 +21,18 @@ using geometry::Pose;
 using scenario::Target;
 using scenario::TargetFamily;
 
-constexpr int kAprilTagBits = 6;        // 36h11: 6 x 6 data bits
-constexpr int kAprilTagCells = 8;       // plus a one-cell black border: OpenCV's marker (side = size_m)
+constexpr int kAprilTagBits = 6;              // 36h11: 6 x 6 data bits
+constexpr int kAprilTagCells = 8;             // plus a one-cell black border: OpenCV's marker (side = size_m)
 constexpr double kBackgroundDistanceM = 3.0;  // nominal distance of the ceiling for its apparent motion
 constexpr int kBoundarySamplesPerEdge = 16;
 
 /// A target's printed face: a grid of cells over the target plane, each a palette entry or empty.
 struct Pattern {
-  double x_left = 0, y_top = 0;          // target-frame coordinates of the grid's top-left (seen from front)
+  double x_left = 0, y_top = 0;           // target-frame coordinates of the grid's top-left (seen from front)
   double inv_cell_w = 0, inv_cell_h = 0;  // cells per metre
   int nx = 0, ny = 0;
-  double width_m = 0, height_m = 0;       // extent of the grid, quiet zone included
-  std::vector<std::uint8_t> cells;        // row-major from the top-left, palette indices
+  double width_m = 0, height_m = 0;  // extent of the grid, quiet zone included
+  std::vector<std::uint8_t> cells;   // row-major from the top-left, palette indices
   // Palette: grey and BGR values of each index.
   std::vector<double> grey;
   std::vector<cv::Vec3d> bgr;
@@ -90,9 +90,7 @@ bool radialMonotonic(const CameraModel& camera, const Eigen::Vector2d& n) {
 /// its own y, so an edge along a pixel axis is resolved to 1/n of a pixel (a square grid of the same
 /// count resolves it to only 1/sqrt(n)).
 std::vector<Eigen::Vector2d> latticeSamples(int n) {
-  auto point = [n](int i, int g) {
-    return Eigen::Vector2d((i + 0.5) / n, ((i * g) % n + 0.5) / n);
-  };
+  auto point = [n](int i, int g) { return Eigen::Vector2d((i + 0.5) / n, ((i * g) % n + 0.5) / n); };
   int best_g = 1;
   double best_distance = -1;
   for (int g = 1; g < n; ++g) {
@@ -120,12 +118,15 @@ bool sameCamera(const CameraModel& a, const CameraModel& b) {
 
 void checkOptions(const RenderOptions& o) {
   auto finite_non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
-  if (!finite_non_negative(o.intensity_sigma)) throw std::invalid_argument("RenderOptions.intensity_sigma must be >= 0");
+  if (!finite_non_negative(o.intensity_sigma))
+    throw std::invalid_argument("RenderOptions.intensity_sigma must be >= 0");
   if (o.intensity_sigma > 100) throw std::invalid_argument("RenderOptions.intensity_sigma must be <= 100");
-  if (!finite_non_negative(o.blur_sigma_px)) throw std::invalid_argument("RenderOptions.blur_sigma_px must be >= 0");
+  if (!finite_non_negative(o.blur_sigma_px))
+    throw std::invalid_argument("RenderOptions.blur_sigma_px must be >= 0");
   if (!std::isfinite(o.exposure_gain) || o.exposure_gain < 0)
     throw std::invalid_argument("RenderOptions.exposure_gain must be >= 0");
-  if (!std::isfinite(o.exposure_offset)) throw std::invalid_argument("RenderOptions.exposure_offset must be finite");
+  if (!std::isfinite(o.exposure_offset))
+    throw std::invalid_argument("RenderOptions.exposure_offset must be finite");
   if (o.supersampling < 1 || o.supersampling > 16)
     throw std::invalid_argument("RenderOptions.supersampling must be in 1..16");
   if (o.quiet_zone_cells < 0) throw std::invalid_argument("RenderOptions.quiet_zone_cells must be >= 0");
@@ -143,7 +144,8 @@ void checkTarget(const Target& t) {
 
 /// Inside an occluder band (pixel coordinates, OpenCV convention)?
 bool occluded(const BorderOcclusion& b, int width, int height, double x, double y) {
-  return x < b.left_px - 0.5 || y < b.top_px - 0.5 || x > width - b.right_px - 0.5 || y > height - b.bottom_px - 0.5;
+  return x < b.left_px - 0.5 || y < b.top_px - 0.5 || x > width - b.right_px - 0.5 ||
+         y > height - b.bottom_px - 0.5;
 }
 
 /// Crossing-number test of a point against a closed polygon.
@@ -152,7 +154,8 @@ bool insidePolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vec
   for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
     const Eigen::Vector2d& a = polygon[i];
     const Eigen::Vector2d& b = polygon[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
       inside = !inside;
   }
   return inside;
@@ -171,7 +174,8 @@ RenderOptions renderOptionsFrom(const scenario::Noise& noise) {
 struct Renderer::Impl {
   std::vector<Target> targets;
   RenderOptions options;
-  cv::Ptr<cv::aruco::Dictionary> dictionary = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_APRILTAG_36h11);
+  cv::Ptr<cv::aruco::Dictionary> dictionary =
+      cv::aruco::getPredefinedDictionary(cv::aruco::DICT_APRILTAG_36h11);
   std::vector<Pattern> patterns;
   const BackgroundTextures* background = nullptr;
   std::shared_ptr<const NoiseTable> noise;
@@ -201,7 +205,8 @@ struct Renderer::Impl {
   void prepareCornerMap(const CameraModel& camera) {
     if (map_camera && sameCamera(*map_camera, camera)) return;
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    corner_map.assign(static_cast<std::size_t>(camera.width_px + 1) * (camera.height_px + 1), cv::Vec2f(nan, nan));
+    corner_map.assign(static_cast<std::size_t>(camera.width_px + 1) * (camera.height_px + 1),
+                      cv::Vec2f(nan, nan));
     map_camera = camera;
   }
 
@@ -233,8 +238,7 @@ void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const
   // Normalized coordinates of the point (fu, fv) in [0, 1)^2 of the pixel whose top-left corner has
   // corner indices (cu, cv); with distortion, bilinear between the pixel's four corner-map entries.
   auto normalizedAt = [&](int cu, int cv_, double fu, double fv) -> Eigen::Vector2d {
-    if (!distorted)
-      return {((cu - 0.5 + fu) - camera.cx) * inv_fx, ((cv_ - 0.5 + fv) - camera.cy) * inv_fy};
+    if (!distorted) return {((cu - 0.5 + fu) - camera.cx) * inv_fx, ((cv_ - 0.5 + fv) - camera.cy) * inv_fy};
     const cv::Vec2f& a = cornerMapAt(cu, cv_);
     if (fu == 0 && fv == 0) return {a[0], a[1]};
     const cv::Vec2f& b = cornerMapAt(cu + 1, cv_);
@@ -260,7 +264,8 @@ void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const
   const int corners_w = box.width + 1;
   std::vector<int> upper(static_cast<std::size_t>(corners_w)), lower(static_cast<std::size_t>(corners_w));
   auto fillCornerRow = [&](int corner_v, std::vector<int>& row) {
-    for (int i = 0; i < corners_w; ++i) row[static_cast<std::size_t>(i)] = cellOfNormalized(normalizedAt(box.x + i, corner_v, 0, 0));
+    for (int i = 0; i < corners_w; ++i)
+      row[static_cast<std::size_t>(i)] = cellOfNormalized(normalizedAt(box.x + i, corner_v, 0, 0));
   };
   fillCornerRow(box.y, upper);
   const double inv_samples = 1.0 / static_cast<double>(subsamples.size());
@@ -279,7 +284,8 @@ void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const
         if constexpr (kChannels == 1) {
           pixel[0] = cv::saturate_cast<uchar>(p.grey[static_cast<std::size_t>(entry)]);
         } else {
-          for (int k = 0; k < 3; ++k) pixel[k] = cv::saturate_cast<uchar>(p.bgr[static_cast<std::size_t>(entry)][k]);
+          for (int k = 0; k < 3; ++k)
+            pixel[k] = cv::saturate_cast<uchar>(p.bgr[static_cast<std::size_t>(entry)][k]);
         }
         continue;
       }
@@ -287,18 +293,18 @@ void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const
       double sum[3] = {0, 0, 0};
       int background_samples = 0;
       for (const Eigen::Vector2d& offset : subsamples) {
-          const int cell = cellOfNormalized(normalizedAt(u, v, offset.x(), offset.y()));
-          if (cell < 0) {
-            ++background_samples;
-            continue;
-          }
-          const auto entry = static_cast<std::size_t>(p.cells[static_cast<std::size_t>(cell)]);
-          if constexpr (kChannels == 1) {
-            sum[0] += p.grey[entry];
-          } else {
-            for (int k = 0; k < 3; ++k) sum[k] += p.bgr[entry][k];
-          }
+        const int cell = cellOfNormalized(normalizedAt(u, v, offset.x(), offset.y()));
+        if (cell < 0) {
+          ++background_samples;
+          continue;
         }
+        const auto entry = static_cast<std::size_t>(p.cells[static_cast<std::size_t>(cell)]);
+        if constexpr (kChannels == 1) {
+          sum[0] += p.grey[entry];
+        } else {
+          for (int k = 0; k < 3; ++k) sum[k] += p.bgr[entry][k];
+        }
+      }
       for (int k = 0; k < kChannels; ++k)
         pixel[k] = cv::saturate_cast<uchar>((sum[k] + background_samples * pixel[k]) * inv_samples);
     }
@@ -318,7 +324,8 @@ RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_
   const Eigen::Vector3d t_C = T_G_C.linear().transpose() * T_G_C.translation();
   const int offset_x = static_cast<int>(std::lround(t_C.x() * camera.fx / kBackgroundDistanceM));
   const int offset_y = static_cast<int>(std::lround(t_C.y() * camera.fy / kBackgroundDistanceM));
-  copyPeriodicWindow(grey ? background->grey : background->bgr, offset_x, offset_y, width, height, frame.image);
+  copyPeriodicWindow(grey ? background->grey : background->bgr, offset_x, offset_y, width, height,
+                     frame.image);
 
   if (camera.hasDistortion()) prepareCornerMap(camera);
   const Pose T_C_G = T_G_C.inverse();
@@ -350,13 +357,16 @@ RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_
     placement.index = index;
     placement.depth_m = T_C_T.translation().z();
     bool in_front = true;
-    const double xs[4] = {pattern.x_left, pattern.x_left + pattern.width_m, pattern.x_left + pattern.width_m, pattern.x_left};
-    const double ys[4] = {pattern.y_top, pattern.y_top, pattern.y_top - pattern.height_m, pattern.y_top - pattern.height_m};
+    const double xs[4] = {pattern.x_left, pattern.x_left + pattern.width_m, pattern.x_left + pattern.width_m,
+                          pattern.x_left};
+    const double ys[4] = {pattern.y_top, pattern.y_top, pattern.y_top - pattern.height_m,
+                          pattern.y_top - pattern.height_m};
     const int samples = camera.hasDistortion() ? kBoundarySamplesPerEdge : 1;
     for (int edge = 0; edge < 4 && in_front; ++edge)
       for (int s = 0; s < samples; ++s) {
         const double a = static_cast<double>(s) / samples;
-        const Eigen::Vector3d p_T((1 - a) * xs[edge] + a * xs[(edge + 1) % 4], (1 - a) * ys[edge] + a * ys[(edge + 1) % 4], 0);
+        const Eigen::Vector3d p_T((1 - a) * xs[edge] + a * xs[(edge + 1) % 4],
+                                  (1 - a) * ys[edge] + a * ys[(edge + 1) % 4], 0);
         const Eigen::Vector3d p_C = T_C_T * p_T;
         if (!(p_C.z() > 0) || !radialMonotonic(camera, p_C.head<2>() / p_C.z())) {
           in_front = false;
@@ -399,8 +409,12 @@ RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_
     const Target& target = targets[placement->index];
     const double cell_px = placement->seen.min_side_px / kAprilTagCells;
     const bool compare_values = target.family == TargetFamily::kRectangle || cell_px >= 2.0;
-    if (grey) drawTarget<1>(frame.image, camera, patterns[placement->index], placement->H_T_n, placement->box, compare_values);
-    else drawTarget<3>(frame.image, camera, patterns[placement->index], placement->H_T_n, placement->box, compare_values);
+    if (grey)
+      drawTarget<1>(frame.image, camera, patterns[placement->index], placement->H_T_n, placement->box,
+                    compare_values);
+    else
+      drawTarget<3>(frame.image, camera, patterns[placement->index], placement->H_T_n, placement->box,
+                    compare_values);
   }
 
   // Truth, in scenario order: a corner is visible when inside the image, clear of the occluder bands
@@ -421,7 +435,8 @@ RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_
     truth.corners_px = placement.seen.corners_px;
     truth.min_side_px = placement.seen.min_side_px;
     for (std::size_t i = 0; i < 4; ++i)
-      truth.corner_visible[i] = insideImage(truth.corners_px[i]) && !hiddenByNearer(placement, truth.corners_px[i]);
+      truth.corner_visible[i] =
+          insideImage(truth.corners_px[i]) && !hiddenByNearer(placement, truth.corners_px[i]);
     truth.fully_visible = placement.outline_visible;
     for (const Eigen::Vector2d& px : placement.outline_px)
       if (truth.fully_visible && hiddenByNearer(placement, px)) truth.fully_visible = false;
@@ -429,7 +444,8 @@ RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_
   }
 
   const cv::Scalar band_level = cv::Scalar::all(bands.level);
-  if (bands.left_px > 0) frame.image(cv::Rect(0, 0, std::min(bands.left_px, width), height)).setTo(band_level);
+  if (bands.left_px > 0)
+    frame.image(cv::Rect(0, 0, std::min(bands.left_px, width), height)).setTo(band_level);
   if (bands.top_px > 0) frame.image(cv::Rect(0, 0, width, std::min(bands.top_px, height))).setTo(band_level);
   if (bands.right_px > 0) {
     const int w = std::min(bands.right_px, width);
@@ -442,12 +458,16 @@ RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_
   if (options.blur_sigma_px > 0)
     cv::GaussianBlur(frame.image, frame.image, cv::Size(0, 0), options.blur_sigma_px, options.blur_sigma_px,
                      cv::BORDER_REFLECT_101);
-  if (noise) noise->apply(frame.image, options.exposure_gain, options.exposure_offset, mixSeed(options.seed, frame_seed));
-  else applyExposure(frame.image, options.exposure_gain, options.exposure_offset);
+  if (noise)
+    noise->apply(frame.image, options.exposure_gain, options.exposure_offset,
+                 mixSeed(options.seed, frame_seed));
+  else
+    applyExposure(frame.image, options.exposure_gain, options.exposure_offset);
   return frame;
 }
 
-Renderer::Renderer(std::vector<scenario::Target> targets, RenderOptions options) : impl_(std::make_unique<Impl>()) {
+Renderer::Renderer(std::vector<scenario::Target> targets, RenderOptions options)
+    : impl_(std::make_unique<Impl>()) {
   impl_->targets = std::move(targets);
   impl_->options = options;
   impl_->prepare();
@@ -465,7 +485,8 @@ RenderedFrame Renderer::render(const scenario::Vehicle& vehicle, const scenario:
   std::uint64_t camera_hash = 1469598103934665603ULL;  // FNV-1a of the camera id
   for (char c : camera.id) camera_hash = (camera_hash ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
   const auto t_ns = static_cast<std::uint64_t>(std::llround(t_s * 1e9));
-  return impl_->render(camera.intrinsics, scenario::cameraPoseAt(vehicle, camera, t_s), mixSeed(camera_hash, t_ns));
+  return impl_->render(camera.intrinsics, scenario::cameraPoseAt(vehicle, camera, t_s),
+                       mixSeed(camera_hash, t_ns));
 }
 
 const RenderOptions& Renderer::options() const { return impl_->options; }

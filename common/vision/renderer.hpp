@@ -16,10 +16,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "geometry/camera.hpp"
 #include "scenario/scenario.hpp"

@@ -184,7 +184,8 @@ TEST(ScenarioLoader, RejectsNegativeSeed) {
 TEST(ScenarioLoader, RejectsNonUnitQuaternion) {
   Json json = validScenario();
   json["targets"][1]["pose"]["quaternion_wxyz"] = {0, 1.000002, 0, 0};
-  expectError(json, "targets[1].pose.quaternion_wxyz", "must be a unit quaternion within 1e-6 (norm 1.000002)");
+  expectError(json, "targets[1].pose.quaternion_wxyz",
+              "must be a unit quaternion within 1e-6 (norm 1.000002)");
 }
 
 TEST(ScenarioLoader, AcceptsQuaternionWithinTolerance) {
@@ -200,7 +201,8 @@ TEST(ScenarioLoader, RejectsNonUnitQuaternionInCameraMountAndWaypoint) {
               "must be a unit quaternion within 1e-6 (norm 0.9899494937)");
   json = validScenario();
   json["vehicles"][1]["trajectory"][0]["quaternion_wxyz"] = {2, 0, 0, 0};
-  expectError(json, "vehicles[1].trajectory[0].quaternion_wxyz", "must be a unit quaternion within 1e-6 (norm 2)");
+  expectError(json, "vehicles[1].trajectory[0].quaternion_wxyz",
+              "must be a unit quaternion within 1e-6 (norm 2)");
 }
 
 TEST(ScenarioLoader, RejectsQuaternionWithWrongCount) {
@@ -241,7 +243,8 @@ TEST(ScenarioLoader, RejectsNonPositiveImageSize) {
 TEST(ScenarioLoader, RejectsDistortionWithWrongCount) {
   Json json = validScenario();
   json["vehicles"][0]["cameras"][0]["intrinsics"]["distortion"] = {0.1, 0};
-  expectError(json, "vehicles[0].cameras[0].intrinsics.distortion", "must have 5 values (k1, k2, p1, p2, k3), has 2");
+  expectError(json, "vehicles[0].cameras[0].intrinsics.distortion",
+              "must have 5 values (k1, k2, p1, p2, k3), has 2");
 }
 
 // ---- Trajectories ----
@@ -274,20 +277,23 @@ TEST(ScenarioLoader, RejectsQuaternionWaypointForGroundVehicle) {
   Json json = validScenario();
   json["vehicles"][0]["trajectory"][1].erase("yaw_deg");
   json["vehicles"][0]["trajectory"][1]["quaternion_wxyz"] = {1, 0, 0, 0};
-  expectError(json, "vehicles[0].trajectory[1].quaternion_wxyz", "not allowed for a ground vehicle (use yaw_deg)");
+  expectError(json, "vehicles[0].trajectory[1].quaternion_wxyz",
+              "not allowed for a ground vehicle (use yaw_deg)");
 }
 
 TEST(ScenarioLoader, RejectsMixedYawAndQuaternionWaypoints) {
   Json json = validScenario();
   json["vehicles"][1]["trajectory"][1].erase("quaternion_wxyz");
   json["vehicles"][1]["trajectory"][1]["yaw_deg"] = 10;
-  expectError(json, "vehicles[1].trajectory[1]", "all waypoints of a trajectory must give yaw_deg, or all quaternion_wxyz");
+  expectError(json, "vehicles[1].trajectory[1]",
+              "all waypoints of a trajectory must give yaw_deg, or all quaternion_wxyz");
 }
 
 TEST(ScenarioLoader, RejectsGroundVehicleOffTheFloor) {
   Json json = validScenario();
   json["vehicles"][0]["trajectory"][0]["position"][2] = 0.1;
-  expectError(json, "vehicles[0].trajectory[0].position[2]", "must be 0 for a ground vehicle (its origin is on the floor)");
+  expectError(json, "vehicles[0].trajectory[0].position[2]",
+              "must be 0 for a ground vehicle (its origin is on the floor)");
 }
 
 TEST(ScenarioLoader, RejectsDesiredPoseForGroundVehicle) {
@@ -387,11 +393,13 @@ TEST(ScenarioLoader, ReportsJsonSyntaxErrorWithLine) {
   const ScenarioLoadResult result = parseScenario("{\n  \"name\": \"x\",\n  \"targets\": [\n}", "bad.json");
   ASSERT_FALSE(result.ok());
   EXPECT_TRUE(result.field.empty());
-  EXPECT_EQ(result.message().rfind("bad.json: invalid JSON: parse error at line 4", 0), 0u) << result.message();
+  EXPECT_EQ(result.message().rfind("bad.json: invalid JSON: parse error at line 4", 0), 0u)
+      << result.message();
 }
 
 TEST(ScenarioLoader, RejectsRepeatedKey) {
-  const ScenarioLoadResult result = parseScenario(R"({"name": "a", "targets": [{"id": "x", "id": "y"}]})", "dup.json");
+  const ScenarioLoadResult result =
+      parseScenario(R"({"name": "a", "targets": [{"id": "x", "id": "y"}]})", "dup.json");
   ASSERT_FALSE(result.ok());
   EXPECT_EQ(result.message(), "dup.json: invalid JSON: key \"id\" appears twice in one object");
 }

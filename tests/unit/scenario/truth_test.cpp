@@ -103,7 +103,8 @@ TEST(Truth, QuaternionWaypointsAreSlerped) {
   v.trajectory = {a, b};
   const Pose T = vehiclePoseAt(v, 0.5);
   EXPECT_TRUE(T.translation().isApprox(Eigen::Vector3d(0.5, 0, 3.5)));
-  EXPECT_TRUE(T.linear().isApprox(Eigen::AngleAxisd(22.5 * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix(), 1e-12));
+  EXPECT_TRUE(T.linear().isApprox(Eigen::AngleAxisd(22.5 * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix(),
+                                  1e-12));
 }
 
 TEST(Truth, CameraPoseComposesVehicleAndMount) {
@@ -188,7 +189,8 @@ TEST(Truth, FlagsTargetsPartlyOutsideImage) {
   Vehicle v = groundVehicle({{0.0, 0}});
   const Pose T_G_C = cameraPoseAt(v, c, 0.0);
   // Image x is the vehicle's right (-y in G): 1.1 m to the right at 2 m is 330 px right of centre.
-  const TargetInImage seen = projectTarget(c.intrinsics, T_G_C, faceDownTag(Eigen::Vector3d(0.15, -1.1, 2.5)));
+  const TargetInImage seen =
+      projectTarget(c.intrinsics, T_G_C, faceDownTag(Eigen::Vector3d(0.15, -1.1, 2.5)));
   EXPECT_TRUE(seen.in_front);
   EXPECT_FALSE(seen.inside_image);
 }
@@ -200,7 +202,8 @@ TEST(Truth, RejectsCornersWhereDistortionFolds) {
   const Pose T_G_C = cameraPoseAt(v, c, 0.0);
   EXPECT_TRUE(projectTarget(c.intrinsics, T_G_C, faceDownTag(Eigen::Vector3d(0.15, 0, 2.5))).in_front);
   // 4 m to the side at 2 m height: r = 2, where the model maps it back near the image centre.
-  const TargetInImage folded = projectTarget(c.intrinsics, T_G_C, faceDownTag(Eigen::Vector3d(0.15, -4.0, 2.5)));
+  const TargetInImage folded =
+      projectTarget(c.intrinsics, T_G_C, faceDownTag(Eigen::Vector3d(0.15, -4.0, 2.5)));
   EXPECT_FALSE(folded.in_front);
   EXPECT_FALSE(folded.inside_image);
 }

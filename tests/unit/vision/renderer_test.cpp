@@ -38,11 +38,11 @@ Target facingTarget(const Eigen::Vector3d& p_C, double size_m, double roll = 0, 
   t.width_m = t.height_m = size_m;
   t.T_G_T = Pose::Identity();
   t.T_G_T.translation() = p_C;
-  t.T_G_T.linear() = (Eigen::AngleAxisd(tilt_y, Eigen::Vector3d::UnitY()) *
-                      Eigen::AngleAxisd(tilt_x, Eigen::Vector3d::UnitX()) *
-                      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()) *
-                      Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()))
-                         .toRotationMatrix();
+  t.T_G_T.linear() =
+      (Eigen::AngleAxisd(tilt_y, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(tilt_x, Eigen::Vector3d::UnitX()) *
+       Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()))
+          .toRotationMatrix();
   return t;
 }
 
@@ -119,7 +119,8 @@ void expectMomentsMatch(const CameraModel& camera, const Target& target, const R
   const Moments rendered = renderedMoments(camera, target, options);
   const double h = target.width_m / 2 * (8.0 + 2 * options.quiet_zone_cells) / 8.0;
   const Moments exact = exactMoments(camera, target.T_G_T, h);
-  EXPECT_NEAR(rendered.area / exact.area, 1.0, 2e-3) << "rendered " << rendered.area << " exact " << exact.area;
+  EXPECT_NEAR(rendered.area / exact.area, 1.0, 2e-3)
+      << "rendered " << rendered.area << " exact " << exact.area;
   EXPECT_NEAR(rendered.centroid.x(), exact.centroid.x(), centroid_tolerance_px);
   EXPECT_NEAR(rendered.centroid.y(), exact.centroid.y(), centroid_tolerance_px);
 }
@@ -368,7 +369,7 @@ TEST(Renderer, NearerTargetHidesTheOneBehind) {
   // A large far tag and a small near one in front of its top-left corner, listed near first: the
   // far one must still be drawn first.
   const Target near_tag = facingTarget({-0.1, -0.1, 1.0}, 0.1, 0, 0, 0, 1);  // centre (259.5, 179.5)
-  const Target far_tag = facingTarget({0, 0, 2.0}, 0.4, 0, 0, 0, 2);        // 120 px, corner 0 (259.5, 179.5)
+  const Target far_tag = facingTarget({0, 0, 2.0}, 0.4, 0, 0, 0, 2);  // 120 px, corner 0 (259.5, 179.5)
   Renderer renderer({near_tag, far_tag});
   const RenderedFrame frame = renderer.render(vga(), Pose::Identity());
   ASSERT_EQ(frame.targets.size(), 2u);
@@ -457,7 +458,8 @@ TEST(Renderer, RendersScenarioCamerasWithTheirTruth) {
         EXPECT_TRUE(frame.targets[i].corners_px[k].isApprox(camera_truth.targets[i].corners_px[k]));
     }
     // Replays are identical; another instant has other noise.
-    EXPECT_EQ(cv::norm(frame.image, renderer.render(vehicle, vehicle.cameras[c], t).image, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(frame.image, renderer.render(vehicle, vehicle.cameras[c], t).image, cv::NORM_INF),
+              0.0);
   }
 }
 
