@@ -320,6 +320,24 @@ TEST(Renderer, RendersRectanglesInTheirColour) {
               0.299 * rgb[0] + 0.587 * rgb[1] + 0.114 * rgb[2], 0.5);
 }
 
+TEST(Renderer, PixelCentresAreAtIntegerCoordinates) {
+  // 0.2 m x 0.1 m at 1.5 m with cx = 319.5, cy = 239.5: edges at x = 279.5, 359.5 and y = 219.5, 259.5,
+  // exactly between pixels. Pixels 280..359 x 220..259 are all rectangle; their neighbours none of it.
+  RenderOptions options;
+  options.format = PixelFormat::kBgr8;
+  Renderer renderer({rectangle({0, 0, 1.5}, scenario::Colour::kRed)}, options);
+  Renderer empty(std::vector<Target>{}, options);
+  const cv::Mat image = renderer.render(vga(), Pose::Identity()).image;
+  const cv::Mat background = empty.render(vga(), Pose::Identity()).image;
+  const auto rgb = scenario::colourRgb(scenario::Colour::kRed);
+  const cv::Vec3b red(rgb[2], rgb[1], rgb[0]);
+  for (int v = 215; v < 265; ++v)
+    for (int u = 275; u < 365; ++u) {
+      const bool inside = u >= 280 && u <= 359 && v >= 220 && v <= 259;
+      ASSERT_EQ(image.at<cv::Vec3b>(v, u), inside ? red : background.at<cv::Vec3b>(v, u)) << u << ", " << v;
+    }
+}
+
 TEST(Renderer, TagCellsHavePrintedLevels) {
   RenderOptions options;
   Renderer renderer({facingTarget({0, 0, 1.0}, 0.24)}, options);  // 144 px: 18 px cells
