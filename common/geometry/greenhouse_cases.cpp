@@ -70,9 +70,10 @@ CameraMotion cameraMotionFromReference(const Points2& p_ref_px, const Points2& p
 PoseEstimate planarCameraMotionFromReference(const Points3& m_ref, const Points2& p_cur_px,
                                              const Eigen::Matrix3d& A_cur, double sigma_px,
                                              const Pose& T_ref_cur_initial) {
-  // I_RF plays G: its z axis is the plane normal, so the planar model turns about it and moves in xy.
+  // I_RF plays G: its z axis is the plane normal, so the planar model turns about it and moves in its
+  // xy-plane at z = 0 (the camera keeps its height).
   const auto observations = pixelObservations(m_ref, p_cur_px, A_cur, Pose::Identity(), sigma_px);
-  return estimateBodyPose(observations, planarPose(T_ref_cur_initial, T_ref_cur_initial.translation().z()),
+  return estimateBodyPose(observations, planarPose(T_ref_cur_initial, 0.0),
                           PoseModel::kPlanar3Dof);
 }
 
