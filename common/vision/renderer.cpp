@@ -235,6 +235,7 @@ void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const
                                 const Eigen::Matrix3d& H_T_n, const cv::Rect& box, bool compare_values) {
   const bool distorted = camera.hasDistortion();
   const double inv_fx = 1.0 / camera.fx, inv_fy = 1.0 / camera.fy;
+  const int corners_w = box.width + 1;
   // Normalized coordinates of the point (fu, fv) in [0, 1)^2 of the pixel whose top-left corner has
   // corner indices (cu, cv); with distortion, bilinear between the pixel's four corner-map entries.
   auto normalizedAt = [&](int cu, int cv_, double fu, double fv) -> Eigen::Vector2d {
@@ -261,11 +262,26 @@ void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const
     if (cell < 0) return -1;
     return compare_values ? static_cast<int>(p.cells[static_cast<std::size_t>(cell)]) : cell;
   };
-  const int corners_w = box.width + 1;
   std::vector<int> upper(static_cast<std::size_t>(corners_w)), lower(static_cast<std::size_t>(corners_w));
+  // Without distortion the target plane is one homography from pixel-corner indices away: (cu, cv)
+  // is the pixel point (cu - 0.5, cv - 0.5), normalized by K^-1.
+  Eigen::Matrix3d A_n_corner;
+  A_n_corner << 1 / camera.fx, 0, -(0.5 + camera.cx) / camera.fx, 0, 1 / camera.fy,
+      -(0.5 + camera.cy) / camera.fy, 0, 0, 1;
+  const Eigen::Matrix3d H_T_corner = H_T_n * A_n_corner;
+  auto cellOfPlane = [&](const Eigen::Vector3d& q) {
+    if (!(q.z() > 0)) return -1;
+    return cellAt(p, q.x() / q.z(), q.y() / q.z());
+  };
   auto fillCornerRow = [&](int corner_v, std::vector<int>& row) {
-    for (int i = 0; i < corners_w; ++i)
-      row[static_cast<std::size_t>(i)] = cellOfNormalized(normalizedAt(box.x + i, corner_v, 0, 0));
+    if (distorted) {
+      for (int i = 0; i < corners_w; ++i)
+        row[static_cast<std::size_t>(i)] = cellOfNormalized(normalizedAt(box.x + i, corner_v, 0, 0));
+      return;
+    }
+    const Eigen::Vector3d base = H_T_corner * Eigen::Vector3d(box.x, corner_v, 1.0);
+    const Eigen::Vector3d step = H_T_corner.col(0);
+    for (int i = 0; i < corners_w; ++i) row[static_cast<std::size_t>(i)] = cellOfPlane(base + i * step);
   };
   fillCornerRow(box.y, upper);
   const double inv_samples = 1.0 / static_cast<double>(subsamples.size());
@@ -289,11 +305,15 @@ void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const
         }
         continue;
       }
-      // An edge crosses this pixel: average N x N sub-samples at ((s + 0.5) / N) within it.
+      // An edge crosses this pixel: average the lattice sub-samples within it.
       double sum[3] = {0, 0, 0};
       int background_samples = 0;
+      const Eigen::Vector3d q_pixel = H_T_corner * Eigen::Vector3d(u, v, 1.0);
       for (const Eigen::Vector2d& offset : subsamples) {
-        const int cell = cellOfNormalized(normalizedAt(u, v, offset.x(), offset.y()));
+        const int cell =
+            distorted
+                ? cellOfNormalized(normalizedAt(u, v, offset.x(), offset.y()))
+                : cellOfPlane(q_pixel + offset.x() * H_T_corner.col(0) + offset.y() * H_T_corner.col(1));
         if (cell < 0) {
           ++background_samples;
           continue;
