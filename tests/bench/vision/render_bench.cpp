@@ -1,4 +1,5 @@
-// Renderer benchmarks: VGA frames with 6 AprilTags in view (sides about 70-110 px, some in perspective).
+// Renderer benchmarks: VGA frames with 6 AprilTags fully in view (sides about 60-90 px, turned and in
+// perspective).
 // BM_Render_VGA6 is the issue-4 figure (>= 150 frames/s on one core); the variants show what each
 // option costs, and the two noise benchmarks compare the noise table with cv::randn on one frame.
 #include <benchmark/benchmark.h>
@@ -26,7 +27,7 @@ CameraModel vgaCamera() {
   return camera;
 }
 
-/// Six tags on a 3 x 2 grid 1.8 m in front of the camera (T_G_C = identity), each turned and tilted.
+/// Six tags on a 3 x 2 grid 1.9 m in front of the camera (T_G_C = identity), each turned and tilted.
 std::vector<Target> sixTags() {
   std::vector<Target> targets;
   for (int i = 0; i < 6; ++i) {
@@ -35,7 +36,7 @@ std::vector<Target> sixTags() {
     t.code = 10 + i;
     t.width_m = t.height_m = 0.20 + 0.02 * i;
     t.T_G_T = Pose::Identity();
-    t.T_G_T.translation() = Eigen::Vector3d(-0.7 + 0.7 * (i % 3), -0.3 + 0.6 * (i / 3), 1.8);
+    t.T_G_T.translation() = Eigen::Vector3d(-0.65 + 0.65 * (i % 3), -0.3 + 0.6 * (i / 3), 1.9);
     t.T_G_T.linear() = (Eigen::AngleAxisd(0.3 * (i - 2.5), Eigen::Vector3d::UnitY()) *
                         Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()) *
                         Eigen::AngleAxisd(0.4 * i, Eigen::Vector3d::UnitZ()))
@@ -48,14 +49,15 @@ std::vector<Target> sixTags() {
 void renderLoop(benchmark::State& state, const CameraModel& camera, const RenderOptions& options) {
   Renderer renderer(sixTags(), options);
   std::uint64_t frame = 0;
-  std::size_t drawn = 0;
+  std::size_t fully_visible = 0;
   for (auto _ : state) {
     RenderedFrame result = renderer.render(camera, Pose::Identity(), ++frame);
-    drawn = result.targets.size();
+    fully_visible = 0;
+    for (const RenderedTarget& target : result.targets) fully_visible += target.fully_visible ? 1 : 0;
     benchmark::DoNotOptimize(result.image.data);
   }
   state.SetItemsProcessed(state.iterations());  // items/s = frames/s
-  state.counters["targets_in_view"] = static_cast<double>(drawn);
+  state.counters["targets_fully_visible"] = static_cast<double>(fully_visible);
 }
 
 RenderOptions noisy() {
