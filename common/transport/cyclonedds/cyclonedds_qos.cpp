@@ -17,6 +17,9 @@ std::string configXml(const ParticipantOptions& options) {
   xml << "<AllowMulticast>" << (options.multicast ? "default" : "false") << "</AllowMulticast>";
   xml << "<MaxMessageSize>" << options.large.max_message_bytes << "B</MaxMessageSize>";
   xml << "<FragmentSize>" << options.large.fragment_bytes << "B</FragmentSize>";
+  // A retransmitted fragment must fit in one retransmit message, else a lost fragment stalls
+  // the reliable protocol for good (the default is 1456 B).
+  xml << "<MaxRexmitMessageSize>" << options.large.max_message_bytes << "B</MaxRexmitMessageSize>";
   xml << "</General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
       << "<MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>";
   if (!options.peers.empty()) {

@@ -1,0 +1,172 @@
+// transport_bench: reliable ping-pong between two processes on loopback.
+//
+//   transport_bench --role pong --path daisy|raw --dds fastdds|cyclonedds --domain N
+//   transport_bench --role ping --path daisy|raw --dds fastdds|cyclonedds --domain N --sizes 64,4096,...
+//
+// The ping measures, per size, the round trip of one sample in flight (p50, p99 over --count
+// round trips after --warmup) and the echo throughput of a burst (samples per second that make
+// the full round trip, at most about 4 MB in flight), and prints one JSON row per size. The pong echoes until the ping leaves.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench_link.hpp"
+
+namespace {
+
+using namespace daisy::transport;
+using namespace daisy::transport::bench;
+using Clock = std::chrono::steady_clock;
+
+struct Mailbox {
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::uint64_t last = 0;
+  std::uint64_t count = 0;
+  void post(std::uint64_t seq) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      last = seq;
+      ++count;
+    }
+    cv.notify_all();
+  }
+  bool waitFor(std::uint64_t seq, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex);
+    return cv.wait_for(lock, timeout, [&] { return last == seq; });
+  }
+  bool waitCount(std::uint64_t n, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex);
+    return cv.wait_for(lock, timeout, [&] { return count >= n; });
+  }
+};
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
+  return v[i];
+}
+
+std::unique_ptr<Link> makeLink(const std::string& path, const LinkConfig& config, OnReply on_reply) {
+  if (path == "daisy") return makeDaisyLink(config, std::move(on_reply));
+  if (config.backend == Backend::kFastDds) return makeRawFastDdsLink(config, std::move(on_reply));
+  return makeRawCycloneDdsLink(config, std::move(on_reply));
+}
+
+bool waitMatched(const Link& link, std::chrono::seconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (!link.matched()) {
+    if (Clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+int runPong(const std::string& path, const LinkConfig& config, int timeout_s) {
+  auto link = makeLink(path, config, [](std::uint64_t) {});
+  if (!waitMatched(*link, std::chrono::seconds(timeout_s))) return 3;
+  const auto deadline = Clock::now() + std::chrono::seconds(timeout_s);
+  while (link->matched() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return 0;
+}
+
+int runPing(const std::string& path, const LinkConfig& config, const std::vector<std::size_t>& sizes, int timeout_s) {
+  Mailbox mailbox;
+  auto link = makeLink(path, config, [&](std::uint64_t seq) { mailbox.post(seq); });
+  if (!waitMatched(*link, std::chrono::seconds(timeout_s))) {
+    std::fprintf(stderr, "transport_bench: no pong\n");
+    return 3;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::uint64_t seq = 0;
+  for (const std::size_t size : sizes) {
+    const int count = size <= 4096 ? 2000 : size <= 400000 ? 400 : size <= 1000000 ? 200 : 100;
+    const int warmup = count / 10;
+    const int burst = size <= 4096 ? 4000 : size <= 400000 ? 200 : size <= 1000000 ? 100 : 50;
+    link->resize(size);
+    std::vector<double> rtt_us;
+    rtt_us.reserve(static_cast<std::size_t>(count));
+    for (int i = 0; i < warmup + count; ++i) {
+      ++seq;
+      const auto t0 = Clock::now();
+      const bool sent = link->send(seq, true);
+      if (!sent || !mailbox.waitFor(seq, std::chrono::seconds(5))) {
+        std::fprintf(stderr, "transport_bench: %s round trip %llu at size %zu\n", sent ? "lost" : "could not send",
+                     static_cast<unsigned long long>(seq), size);
+        return 4;
+      }
+      if (i >= warmup) rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    }
+    // Throughput: `burst` samples pipelined with at most `window` in flight (about 4 MB: an echo
+    // that blocks on a full writer history would otherwise stall both sides); counts samples that
+    // came all the way back.
+    const std::uint64_t window = std::max<std::uint64_t>(2, std::min<std::uint64_t>(64, (4u << 20) / size));
+    std::uint64_t base;
+    {
+      std::lock_guard<std::mutex> lock(mailbox.mutex);
+      base = mailbox.count;
+    }
+    const auto t0 = Clock::now();
+    bool stalled = false;
+    for (int i = 0; i < burst && !stalled; ++i) {
+      if (static_cast<std::uint64_t>(i) >= window) {
+        stalled = !mailbox.waitCount(base + static_cast<std::uint64_t>(i) - window + 1, std::chrono::seconds(10));
+      }
+      link->send(++seq, false);
+    }
+    if (stalled || !mailbox.waitCount(base + static_cast<std::uint64_t>(burst), std::chrono::seconds(30))) {
+      std::fprintf(stderr, "transport_bench: burst incomplete at size %zu\n", size);
+      return 5;
+    }
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::printf("{\"backend\": \"%s\", \"path\": \"%s\", \"size\": %zu, \"p50_us\": %.1f, \"p99_us\": %.1f, "
+                "\"samples_per_s\": %.1f}\n",
+                std::string(backendName(config.backend)).c_str(), path.c_str(), size, percentile(rtt_us, 0.5),
+                percentile(rtt_us, 0.99), burst / seconds);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string role, path = "daisy";
+  LinkConfig config;
+  std::vector<std::size_t> sizes = {64, 4096, 307200, 921600, 2764800};
+  int timeout_s = 120;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--role") role = v;
+    else if (a == "--path") path = v;
+    else if (a == "--dds") config.backend = parseBackend(v).value_or(Backend::kFastDds);
+    else if (a == "--domain") config.domain = static_cast<std::uint32_t>(std::stoul(v));
+    else if (a == "--timeout-s") timeout_s = std::stoi(v);
+    else if (a == "--sizes") {
+      sizes.clear();
+      std::stringstream ss(v);
+      for (std::string item; std::getline(ss, item, ',');) sizes.push_back(std::stoul(item));
+    }
+  }
+  if ((role != "ping" && role != "pong") || (path != "daisy" && path != "raw")) {
+    std::fprintf(stderr, "usage: transport_bench --role ping|pong --path daisy|raw --dds fastdds|cyclonedds --domain N [--sizes a,b]\n");
+    return 64;
+  }
+  alarm(static_cast<unsigned>(timeout_s + 30));
+  config.pong = role == "pong";
+  try {
+    return config.pong ? runPong(path, config, timeout_s) : runPing(path, config, sizes, timeout_s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "transport_bench: %s\n", e.what());
+    return 70;
+  }
+}

@@ -1,0 +1,110 @@
+// The raw Cyclone DDS path: C API over the idlc type, loaned samples echoed without a copy,
+// configured exactly as daisy configures Cyclone (transport/cyclonedds/cyclonedds_qos.hpp).
+
+#include <dds/dds.h>
+
+#include <mutex>
+#include <stdexcept>
+#include <vector>
+
+#include "bench_link.hpp"
+#include "daisy.h"
+#include "transport/cyclonedds/cyclonedds_qos.hpp"
+
+namespace daisy::transport::bench {
+namespace {
+
+class RawCycloneLink final : public Link {
+ public:
+  RawCycloneLink(const LinkConfig& config, OnReply on_reply) : pong_(config.pong), on_reply_(std::move(on_reply)) {
+    const std::string xml = cyclonedds::configXml(ParticipantOptions::loopback(config.backend, config.domain));
+    domain_ = dds_create_domain(config.domain, xml.c_str());
+    participant_ = dds_create_participant(config.domain, nullptr, nullptr);
+    const dds_entity_t ping = dds_create_topic(participant_, &daisy_Image_desc, kPingTopic, nullptr, nullptr);
+    const dds_entity_t pong = dds_create_topic(participant_, &daisy_Image_desc, kPongTopic, nullptr, nullptr);
+    dds_qos_t* wq = dds_create_qos();
+    cyclonedds::applyQos(benchQos(), wq, true);
+    dds_qos_t* rq = dds_create_qos();
+    cyclonedds::applyQos(benchQos(), rq, false);
+    writer_ = dds_create_writer(participant_, pong_ ? pong : ping, wq, nullptr);
+    dds_listener_t* listener = dds_create_listener(this);
+    dds_lset_data_available(listener, &RawCycloneLink::onData);
+    reader_ = dds_create_reader(participant_, pong_ ? ping : pong, rq, listener);
+    dds_delete_listener(listener);
+    dds_delete_qos(wq);
+    dds_delete_qos(rq);
+    if (domain_ < 0 || participant_ < 0 || writer_ < 0 || reader_ < 0) throw std::runtime_error("raw cyclonedds: setup failed");
+  }
+  ~RawCycloneLink() override { dds_delete(domain_); }
+
+  static void onData(dds_entity_t reader, void* arg) { static_cast<RawCycloneLink*>(arg)->drain(reader); }
+  void drain(dds_entity_t reader) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    void* samples[8] = {nullptr};
+    dds_sample_info_t infos[8];
+    for (;;) {
+      samples[0] = nullptr;
+      const dds_return_t n = dds_take(reader, samples, infos, 8, 8);
+      if (n <= 0) break;
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        const auto* image = static_cast<const daisy_Image*>(samples[i]);
+        if (pong_) {
+          dds_write(writer_, image);  // the loaned sample goes straight back out
+        } else {
+          reply_.assign(image->pixels._buffer, image->pixels._buffer + image->pixels._length);
+          on_reply_(image->sequence_number);
+        }
+      }
+      dds_return_loan(reader, samples, n);
+    }
+  }
+
+  bool matched() const override {
+    dds_publication_matched_status_t p{};
+    dds_subscription_matched_status_t s{};
+    dds_get_publication_matched_status(writer_, &p);
+    dds_get_subscription_matched_status(reader_, &s);
+    return p.current_count > 0 && s.current_count > 0;
+  }
+  void resize(std::size_t bytes) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    prepared_.assign(bytes, 0x5a);
+    reply_ = prepared_;
+  }
+  bool send(std::uint64_t sequence, bool reuse_reply) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<std::uint8_t>& pixels = reuse_reply ? reply_ : prepared_;
+    daisy_Image image{};
+    image.camera_id = 1;
+    image.stamp_ns = 1;
+    image.sequence_number = sequence;
+    image.width_px = static_cast<std::uint32_t>(pixels.size());
+    image.height_px = 1;
+    image.step_bytes = static_cast<std::uint32_t>(pixels.size());
+    image.encoding = const_cast<char*>("mono8");
+    image.pixels._buffer = pixels.data();
+    image.pixels._length = image.pixels._maximum = static_cast<std::uint32_t>(pixels.size());
+    image.pixels._release = false;
+    return dds_write(writer_, &image) == DDS_RETCODE_OK;
+  }
+
+ private:
+  bool pong_;
+  OnReply on_reply_;
+  dds_entity_t domain_ = 0;
+  dds_entity_t participant_ = 0;
+  dds_entity_t writer_ = 0;
+  dds_entity_t reader_ = 0;
+  std::mutex mutex_;
+  std::vector<std::uint8_t> prepared_;
+  std::vector<std::uint8_t> reply_;
+};
+
+}  // namespace
+
+std::unique_ptr<Link> makeRawCycloneDdsLink(const LinkConfig& config, OnReply on_reply) {
+  return std::make_unique<RawCycloneLink>(config, std::move(on_reply));
+}
+
+}  // namespace daisy::transport::bench

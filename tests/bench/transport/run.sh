@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# Transport benchmark: reliable ping-pong between two processes on loopback, for each backend,
+# through daisy's API and the raw vendor API (same configuration), plus Cyclone's ddsperf as the
+# outside baseline. Writes BUILD_DIR/bench/transport.json: an array of rows
+#   {"backend", "path": "daisy"|"raw"|"ddsperf", "size", "p50_us", "p99_us", "samples_per_s"}
+# with round-trip figures (ddsperf prints half round trips: doubled here). For ddsperf,
+# samples_per_s is its ping-pong rate (round trips per second); for daisy/raw it is the echo
+# throughput of a pipelined burst.
+set -euo pipefail
+build="$(cd "${1:?usage: run.sh BUILD_DIR}" && pwd)"
+bench="$build/bin/transport_bench"
+out="$build/bench/transport.json"
+sizes="64,4096,307200,921600,2764800"
+mkdir -p "$build/bench"
+[ -x "$bench" ] || { echo "transport bench: $bench not built" >&2; exit 1; }
+work="$(mktemp -d)"
+pids=()
+cleanup() {
+  for pid in "${pids[@]:-}"; do [ -n "$pid" ] && kill "$pid" 2>/dev/null || true; done
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+domain=50
+for backend in fastdds cyclonedds; do
+  for path in daisy raw; do
+    domain=$((domain + 1))
+    "$bench" --role pong --path "$path" --dds "$backend" --domain "$domain" --timeout-s 240 \
+      >"$work/pong.out" 2>"$work/pong.err" &
+    pong=$!
+    pids+=("$pong")
+    if ! "$bench" --role ping --path "$path" --dds "$backend" --domain "$domain" --sizes "$sizes" \
+         --timeout-s 240 >>"$work/rows.jsonl" 2>"$work/ping.err"; then
+      echo "transport bench: $backend/$path failed:" >&2
+      cat "$work/ping.err" >&2
+    fi
+    wait "$pong" || true
+  done
+done
+
+# ddsperf, same loopback configuration as daisy's Cyclone participants (large-sample profile).
+cat >"$work/cyclone.xml" <<'XML'
+<CycloneDDS><Domain id="any"><General><Interfaces><NetworkInterface address="127.0.0.1"/></Interfaces>
+<AllowMulticast>false</AllowMulticast><MaxMessageSize>65500B</MaxMessageSize><FragmentSize>62000B</FragmentSize>
+<MaxRexmitMessageSize>65500B</MaxRexmitMessageSize></General>
+<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>
+<Peers><Peer address="127.0.0.1"/></Peers></Discovery><Sizing><ReceiveBufferSize>16MiB</ReceiveBufferSize></Sizing>
+<Internal><SocketReceiveBufferSize min="default" max="4194304B"/><SocketSendBufferSize min="default" max="4194304B"/>
+<Watermarks><WhcHigh>16MB</WhcHigh></Watermarks></Internal></Domain></CycloneDDS>
+XML
+if command -v ddsperf >/dev/null; then
+  export CYCLONEDDS_URI="file://$work/cyclone.xml"
+  domain=59
+  for size in ${sizes//,/ }; do
+    ddsperf -D 5 -i "$domain" pong >/dev/null 2>&1 &
+    pong=$!
+    pids+=("$pong")
+    # ddsperf's KS topic needs size >= 12; it prints one line per second: use the last.
+    ddsperf -D 4 -i "$domain" ping size "$size" >"$work/ddsperf.out" 2>&1 || true
+    wait "$pong" || true
+    python3 - "$size" "$work/ddsperf.out" >>"$work/rows.jsonl" <<'PY'
+import json, re, sys
+size, path = int(sys.argv[1]), sys.argv[2]
+rows = [l for l in open(path) if re.search(r" size \d+ mean ", l)]
+if rows:
+    line = rows[-1]
+    def us(key):
+        return float(re.search(key + r" ([0-9.]+)us", line).group(1))
+    cnt = int(re.search(r" cnt (\d+)", line).group(1))
+    print(json.dumps({"backend": "cyclonedds", "path": "ddsperf", "size": size,
+                      "p50_us": round(2 * us("50%"), 1), "p99_us": round(2 * us("99%"), 1),
+                      "samples_per_s": float(cnt)}))
+PY
+  done
+fi
+
+python3 - "$work/rows.jsonl" "$out" <<'PY'
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+json.dump(rows, open(sys.argv[2], "w"), indent=1)
+by = {(r["backend"], r["path"], r["size"]): r for r in rows}
+print("transport bench: %d rows -> %s" % (len(rows), sys.argv[2]))
+print("%-11s %9s %12s %12s %12s %12s" % ("backend", "size", "daisy p50", "raw p50", "overhead", "ddsperf p50"))
+for backend in ("fastdds", "cyclonedds"):
+    for size in sorted({r["size"] for r in rows}):
+        d, r = by.get((backend, "daisy", size)), by.get((backend, "raw", size))
+        p = by.get(("cyclonedds", "ddsperf", size))
+        if d and r:
+            print("%-11s %9d %12.1f %12.1f %11.1f%% %12s" % (backend, size, d["p50_us"], r["p50_us"],
+                  100.0 * (d["p50_us"] / r["p50_us"] - 1.0), "%.1f" % p["p50_us"] if p else "-"))
+PY
