@@ -517,6 +517,12 @@ void Renderer::setOptions(const RenderOptions& options) {
   impl_->prepare();
 }
 
+void Renderer::setTargets(std::vector<scenario::Target> targets) {
+  for (const Target& target : targets) checkTarget(target);
+  impl_->targets = std::move(targets);
+  impl_->prepare();
+}
+
 const std::vector<scenario::Target>& Renderer::targets() const { return impl_->targets; }
 
 }  // namespace daisy::vision

@@ -123,6 +123,8 @@ class Renderer {
   const RenderOptions& options() const;
   /// Changes options between frames (e.g. exposure); same checks as the constructor.
   void setOptions(const RenderOptions& options);
+  /// Replaces the targets (e.g. targets carried by moving vehicles); same checks as the constructor.
+  void setTargets(std::vector<scenario::Target> targets);
   const std::vector<scenario::Target>& targets() const;
 
  private:

@@ -433,6 +433,19 @@ TEST(Renderer, BackgroundIsTexturedAndMovesWithTheCamera) {
   }
 }
 
+TEST(Renderer, SetTargetsMovesTheTruth) {
+  Renderer renderer({facingTarget({0, 0, 1.5}, 0.2)});
+  const Eigen::Vector2d before = renderer.render(vga(), Pose::Identity()).targets.at(0).corners_px[0];
+  renderer.setTargets({facingTarget({0.05, 0, 1.5}, 0.2)});  // 20 px to the right
+  const Eigen::Vector2d after = renderer.render(vga(), Pose::Identity()).targets.at(0).corners_px[0];
+  EXPECT_NEAR(after.x() - before.x(), 20.0, 1e-9);
+  EXPECT_NEAR(after.y() - before.y(), 0.0, 1e-9);
+  Target bad = facingTarget({0, 0, 1.5}, 0.2);
+  bad.code = -2;
+  EXPECT_THROW(renderer.setTargets({bad}), std::invalid_argument);
+  EXPECT_EQ(renderer.targets().size(), 1u);  // unchanged after a refused call
+}
+
 TEST(Renderer, RejectsInvalidCameraOptionsAndTargets) {
   Renderer renderer({facingTarget({0, 0, 1.5}, 0.2)});
   CameraModel nan_camera = vga();
