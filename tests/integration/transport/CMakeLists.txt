@@ -31,3 +31,9 @@ add_dependencies(transport_receive_validation_test transport_raw_writer)
 daisy_test(transport_large_image_test SOURCES large_image_test.cpp LIBS daisy_transport LABELS integration TIMEOUT 400)
 target_compile_definitions(transport_large_image_test PRIVATE DAISY_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>")
 add_dependencies(transport_large_image_test transport_peer)
+
+# Network namespaces (root only): label netns; each case makes and deletes its own namespaces.
+daisy_test(transport_netns_test SOURCES netns_test.cpp LIBS daisy_transport LABELS "integration;netns" TIMEOUT 300)
+target_compile_definitions(transport_netns_test PRIVATE DAISY_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>")
+add_dependencies(transport_netns_test transport_peer)
+set_tests_properties(transport_netns_test PROPERTIES RUN_SERIAL TRUE)

@@ -2,7 +2,7 @@
 //
 //   transport_peer --role writer|reader --dds fastdds|cyclonedds --domain N --scenario live|late
 //                  [--instances K] [--timeout-s S] [--interface IP] [--peer IP] [--multicast]
-//                  [--discovery-server IP:PORT]
+//                  [--discovery-server IP:PORT] [--no-shm]
 //
 // live: the reader announces itself on daisy/test/ready once every reader matched; the writer then
 //       writes K keyed instances of every type, disposes instance 0 and unregisters instance 1.
@@ -400,10 +400,13 @@ bool parse(int argc, char** argv, Args& args) {
     else if (a == "--interface") interfaces.push_back(next());
     else if (a == "--peer") peers.push_back(next());
     else if (a == "--multicast") multicast = true;
+    else if (a == "--no-shm") args.options.shared_memory = false;
     else if (a == "--discovery-server") discovery_server = next();
     else return false;
   }
+  const bool shared_memory = args.options.shared_memory;
   args.options = ParticipantOptions::loopback(args.backend, args.domain);
+  args.options.shared_memory = shared_memory;
   if (!interfaces.empty() || multicast || !discovery_server.empty()) {
     args.options.interfaces = interfaces;
     args.options.peers = peers;

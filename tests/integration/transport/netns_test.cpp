@@ -1,0 +1,121 @@
+// Interop across two network namespaces joined by a bridge, with multicast discovery: the test
+// makes namespaces <tag>-a and <tag>-b with one veth each into a third namespace <tag>-br that
+// holds the bridge, addresses 10.201.<domain>.1/.2 inside them only, and a multicast route in each.
+// Nothing is configured in the root namespace; the namespaces (and with them the veths and the
+// bridge) are deleted at the end. Needs root; Fast DDS shared memory is off so data cross the bridge.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <optional>
+#include <string>
+
+#include "child_process.hpp"
+#include "transport/options.hpp"
+
+namespace daisy::transport {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::ChildProcess;
+using testing::TempDir;
+
+bool run(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()) == 0; }
+
+/// Two hosts on one bridge, made of namespaces; removed in the destructor.
+class TwoHosts {
+ public:
+  explicit TwoHosts(std::uint32_t domain) : tag_("daisy" + std::to_string(getpid()) + "d" + std::to_string(domain)) {
+    const std::string net = "10.201." + std::to_string(domain) + ".";
+    a_ = tag_ + "-a";
+    b_ = tag_ + "-b";
+    br_ = tag_ + "-br";
+    address_a_ = net + "1";
+    address_b_ = net + "2";
+    ok_ = run("ip netns add " + a_) && run("ip netns add " + b_) && run("ip netns add " + br_) &&
+          run("ip -n " + br_ + " link add br0 type bridge") && run("ip -n " + br_ + " link set br0 up") &&
+          run("ip -n " + br_ + " link set lo up") &&
+          run("ip link add veth0 netns " + a_ + " type veth peer name va netns " + br_) &&
+          run("ip link add veth0 netns " + b_ + " type veth peer name vb netns " + br_) &&
+          run("ip -n " + br_ + " link set va master br0") && run("ip -n " + br_ + " link set vb master br0") &&
+          run("ip -n " + br_ + " link set va up") && run("ip -n " + br_ + " link set vb up") &&
+          setUp(a_, address_a_) && setUp(b_, address_b_);
+  }
+  ~TwoHosts() {
+    for (const auto& ns : {a_, b_, br_}) run("ip netns del " + ns);
+  }
+  TwoHosts(const TwoHosts&) = delete;
+  TwoHosts& operator=(const TwoHosts&) = delete;
+
+  bool ok() const { return ok_; }
+  /// argv that runs `args` inside namespace a or b.
+  std::vector<std::string> in(bool host_a, std::vector<std::string> args) const {
+    std::vector<std::string> argv = {"/usr/bin/env", "ip", "netns", "exec", host_a ? a_ : b_};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
+  }
+  const std::string& address(bool host_a) const { return host_a ? address_a_ : address_b_; }
+
+ private:
+  static bool setUp(const std::string& ns, const std::string& address) {
+    return run("ip -n " + ns + " link set lo up") && run("ip -n " + ns + " addr add " + address + "/24 dev veth0") &&
+           run("ip -n " + ns + " link set veth0 up") && run("ip -n " + ns + " route add 224.0.0.0/4 dev veth0");
+  }
+  std::string tag_, a_, b_, br_, address_a_, address_b_;
+  bool ok_ = false;
+};
+
+struct NetCase {
+  Backend writer;
+  Backend reader;
+  const char* scenario;
+  std::uint32_t domain;
+};
+
+class Namespaces : public ::testing::TestWithParam<NetCase> {};
+
+TEST_P(Namespaces, EveryTypeCrossesTheBridge) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns";
+  const NetCase c = GetParam();
+  TwoHosts hosts(c.domain);
+  ASSERT_TRUE(hosts.ok()) << "could not build the namespaces";
+  TempDir dir;
+  auto peer = [&](const char* role, Backend b, bool host_a) {
+    return hosts.in(host_a, {DAISY_TRANSPORT_PEER, "--role", role, "--dds", std::string(backendName(b)), "--domain",
+                             std::to_string(c.domain), "--scenario", c.scenario, "--instances", "3", "--timeout-s",
+                             "30", "--interface", hosts.address(host_a), "--multicast", "--no-shm"});
+  };
+  std::optional<int> reader_exit, writer_exit;
+  std::string reader_output;
+  {
+    ChildProcess writer(peer("writer", c.writer, true), dir.path(), "writer");
+    if (std::string(c.scenario) == "late") {
+      ASSERT_TRUE(writer.waitForOutput("READY", 20s)) << writer.output() << writer.errors();
+    }
+    ChildProcess reader(peer("reader", c.reader, false), dir.path(), "reader");
+    reader_exit = reader.wait(45s);
+    writer_exit = writer.wait(15s);
+    reader_output = reader.output() + reader.errors();
+    EXPECT_EQ(writer_exit, 0) << writer.output() << writer.errors();
+  }  // both processes are gone before the namespaces are deleted
+  EXPECT_EQ(reader_exit, 0) << reader_output;
+  for (const char* type : {"Image", "CameraInfo", "FrameFeatures", "HomographyEstimate", "VehiclePose",
+                           "TargetEstimate", "UavError", "SimTruth", "Heartbeat"}) {
+    EXPECT_NE(reader_output.find(std::string("RESULT ") + type + " ok"), std::string::npos) << type;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Bridge, Namespaces,
+    ::testing::Values(NetCase{Backend::kFastDds, Backend::kCycloneDds, "live", 60},
+                      NetCase{Backend::kCycloneDds, Backend::kFastDds, "live", 61},
+                      NetCase{Backend::kFastDds, Backend::kCycloneDds, "late", 62},
+                      NetCase{Backend::kCycloneDds, Backend::kFastDds, "late", 63}),
+    [](const ::testing::TestParamInfo<NetCase>& info) {
+      const auto n = [](Backend b) { return b == Backend::kFastDds ? std::string("Fast") : std::string("Cyclone"); };
+      return n(info.param.writer) + "To" + n(info.param.reader) + "_" + info.param.scenario;
+    });
+
+}  // namespace
+}  // namespace daisy::transport
