@@ -37,3 +37,8 @@ daisy_test(transport_netns_test SOURCES netns_test.cpp LIBS daisy_transport LABE
 target_compile_definitions(transport_netns_test PRIVATE DAISY_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>")
 add_dependencies(transport_netns_test transport_peer)
 set_tests_properties(transport_netns_test PROPERTIES RUN_SERIAL TRUE)
+
+daisy_test(transport_discovery_server_test SOURCES discovery_server_test.cpp LIBS daisy_transport
+  LABELS integration TIMEOUT 200)
+target_compile_definitions(transport_discovery_server_test PRIVATE DAISY_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>")
+add_dependencies(transport_discovery_server_test transport_peer)

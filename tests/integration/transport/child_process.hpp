@@ -72,6 +72,10 @@ class ChildProcess {
   void terminate() {
     if (running()) ::kill(pid_, SIGTERM);
   }
+  /// Interrupts the child (SIGINT), for tools that clean up only on Ctrl-C.
+  void interrupt() {
+    if (running()) ::kill(pid_, SIGINT);
+  }
 
   bool started() const { return pid_ > 0; }
   bool running() const { return pid_ > 0 && !exit_code_.has_value() && !signalled_; }

@@ -1,4 +1,5 @@
-// Interop across two network namespaces joined by a bridge, with multicast discovery: the test
+// Interop across two network namespaces joined by a bridge, with multicast discovery, and with
+// unicast peers where the namespaces have no multicast route at all: the test
 // makes namespaces <tag>-a and <tag>-b with one veth each into a third namespace <tag>-br that
 // holds the bridge, addresses 10.201.<domain>.1/.2 inside them only, and a multicast route in each.
 // Nothing is configured in the root namespace; the namespaces (and with them the veths and the
@@ -26,7 +27,8 @@ bool run(const std::string& command) { return std::system((command + " >/dev/nul
 /// Two hosts on one bridge, made of namespaces; removed in the destructor.
 class TwoHosts {
  public:
-  explicit TwoHosts(std::uint32_t domain) : tag_("daisy" + std::to_string(getpid()) + "d" + std::to_string(domain)) {
+  /// multicast: a multicast route in each host; without one, only unicast discovery can work.
+  TwoHosts(std::uint32_t domain, bool multicast) : multicast_(multicast), tag_("daisy" + std::to_string(getpid()) + "d" + std::to_string(domain)) {
     const std::string net = "10.201." + std::to_string(domain) + ".";
     a_ = tag_ + "-a";
     b_ = tag_ + "-b";
@@ -40,7 +42,7 @@ class TwoHosts {
           run("ip link add veth0 netns " + b_ + " type veth peer name vb netns " + br_) &&
           run("ip -n " + br_ + " link set va master br0") && run("ip -n " + br_ + " link set vb master br0") &&
           run("ip -n " + br_ + " link set va up") && run("ip -n " + br_ + " link set vb up") &&
-          setUp(a_, address_a_) && setUp(b_, address_b_);
+          setUp(a_, address_a_, multicast) && setUp(b_, address_b_, multicast);
   }
   ~TwoHosts() {
     for (const auto& ns : {a_, b_, br_}) run("ip netns del " + ns);
@@ -58,10 +60,12 @@ class TwoHosts {
   const std::string& address(bool host_a) const { return host_a ? address_a_ : address_b_; }
 
  private:
-  static bool setUp(const std::string& ns, const std::string& address) {
+  static bool setUp(const std::string& ns, const std::string& address, bool multicast) {
     return run("ip -n " + ns + " link set lo up") && run("ip -n " + ns + " addr add " + address + "/24 dev veth0") &&
-           run("ip -n " + ns + " link set veth0 up") && run("ip -n " + ns + " route add 224.0.0.0/4 dev veth0");
+           run("ip -n " + ns + " link set veth0 up") &&
+           (!multicast || run("ip -n " + ns + " route add 224.0.0.0/4 dev veth0"));
   }
+  bool multicast_;
   std::string tag_, a_, b_, br_, address_a_, address_b_;
   bool ok_ = false;
 };
@@ -71,6 +75,7 @@ struct NetCase {
   Backend reader;
   const char* scenario;
   std::uint32_t domain;
+  bool unicast = false;  ///< no multicast route; discovery through --peer <other host> only
 };
 
 class Namespaces : public ::testing::TestWithParam<NetCase> {};
@@ -78,13 +83,19 @@ class Namespaces : public ::testing::TestWithParam<NetCase> {};
 TEST_P(Namespaces, EveryTypeCrossesTheBridge) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns";
   const NetCase c = GetParam();
-  TwoHosts hosts(c.domain);
+  TwoHosts hosts(c.domain, !c.unicast);
   ASSERT_TRUE(hosts.ok()) << "could not build the namespaces";
   TempDir dir;
   auto peer = [&](const char* role, Backend b, bool host_a) {
-    return hosts.in(host_a, {DAISY_TRANSPORT_PEER, "--role", role, "--dds", std::string(backendName(b)), "--domain",
-                             std::to_string(c.domain), "--scenario", c.scenario, "--instances", "3", "--timeout-s",
-                             "30", "--interface", hosts.address(host_a), "--multicast", "--no-shm"});
+    std::vector<std::string> args = {DAISY_TRANSPORT_PEER, "--role", role, "--dds", std::string(backendName(b)),
+                                     "--domain", std::to_string(c.domain), "--scenario", c.scenario, "--instances",
+                                     "3", "--timeout-s", "30", "--interface", hosts.address(host_a), "--no-shm"};
+    if (c.unicast) {
+      args.insert(args.end(), {"--peer", hosts.address(!host_a)});
+    } else {
+      args.push_back("--multicast");
+    }
+    return hosts.in(host_a, args);
   };
   std::optional<int> reader_exit, writer_exit;
   std::string reader_output;
@@ -111,10 +122,13 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(NetCase{Backend::kFastDds, Backend::kCycloneDds, "live", 60},
                       NetCase{Backend::kCycloneDds, Backend::kFastDds, "live", 61},
                       NetCase{Backend::kFastDds, Backend::kCycloneDds, "late", 62},
-                      NetCase{Backend::kCycloneDds, Backend::kFastDds, "late", 63}),
+                      NetCase{Backend::kCycloneDds, Backend::kFastDds, "late", 63},
+                      NetCase{Backend::kFastDds, Backend::kCycloneDds, "live", 64, true},
+                      NetCase{Backend::kCycloneDds, Backend::kFastDds, "live", 65, true}),
     [](const ::testing::TestParamInfo<NetCase>& info) {
       const auto n = [](Backend b) { return b == Backend::kFastDds ? std::string("Fast") : std::string("Cyclone"); };
-      return n(info.param.writer) + "To" + n(info.param.reader) + "_" + info.param.scenario;
+      return n(info.param.writer) + "To" + n(info.param.reader) + "_" + info.param.scenario +
+             (info.param.unicast ? "_UnicastPeers" : "_Multicast");
     });
 
 }  // namespace
