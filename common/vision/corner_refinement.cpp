@@ -94,15 +94,21 @@ bool locateStep(const cv::Mat& grey, const Eigen::Vector2d& origin, const Eigen:
     const Eigen::Vector2d p = origin + (s0 + j * kStep) * normal;
     if (!sampleBilinear(grey, p.x(), p.y(), profile[j])) return false;
   }
-  // Steepest rise inside the search band.
-  int best = -1;
-  double best_rise = 0;
+  // The first strong rise from the inside: the local maximum nearest the inside whose rise is at least
+  // half the band's steepest. Not simply the steepest: a darker structure just outside the target
+  // (a roof beam) makes a second step, which may be the steeper one.
+  double rises[64];
+  double max_rise = 0;
   for (int j = n_pad; j < n - n_pad; ++j) {
-    const double rise = profile[j + 2] + profile[j + 1] - profile[j - 1] - profile[j - 2];
-    if (rise > best_rise) {
-      best_rise = rise;
-      best = j;
-    }
+    rises[j] = profile[j + 2] + profile[j + 1] - profile[j - 1] - profile[j - 2];
+    max_rise = std::max(max_rise, rises[j]);
+  }
+  if (!(max_rise > 0)) return false;
+  int best = -1;
+  for (int j = n_pad; j < n - n_pad && best < 0; ++j) {
+    if (rises[j] < 0.5 * max_rise) continue;
+    while (j + 1 < n - n_pad && rises[j + 1] >= rises[j]) ++j;  // climb to the local maximum
+    best = j;
   }
   if (best < 0) return false;
   const int near = static_cast<int>(kLevelNear / kStep);
