@@ -1,6 +1,10 @@
 # Multi-process transport tests: real DDS traffic on loopback (label integration) and between
-# network namespaces the test creates (label netns). Domain ids: interop 10-19, validation 20-29,
+# network namespaces the test creates (label netns). Domain ids: interop 10-17,
 # large samples 30-39, netns 60-69, discovery 70-79; the benchmark uses 50-59.
+# (validation uses 100-119.) Interop needs both vendors.
+if(NOT DAISY_WITH_FASTDDS OR NOT DAISY_WITH_CYCLONEDDS)
+  return()
+endif()
 add_executable(transport_peer transport_peer.cpp)
 target_link_libraries(transport_peer PRIVATE daisy_transport daisy_transport_test_samples)
 target_compile_options(transport_peer PRIVATE ${DAISY_WARNINGS})
