@@ -46,3 +46,5 @@ daisy_test(transport_discovery_server_test SOURCES discovery_server_test.cpp LIB
   LABELS integration TIMEOUT 200)
 target_compile_definitions(transport_discovery_server_test PRIVATE DAISY_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>")
 add_dependencies(transport_discovery_server_test transport_peer)
+# Best-effort 83 MB/s streams lose frames when other tests compete for the 2 cores: run alone.
+set_tests_properties(transport_large_image_test PROPERTIES RUN_SERIAL TRUE)
