@@ -40,19 +40,21 @@ PlanePoseResult estimatePlanePose(const Points2& corners_T, const Points2& pixel
   }
   const Pose T_C_T_initial = poseFromPlaneHomography(homography.G);
 
-  // Refine as a body problem: the target frame plays G, the camera is the body with T_B_C = I.
+  // Refine as a target problem in the camera frame (the camera plays G, T_G_C = I): the target turns
+  // about its own centre, near its corners, which keeps rotation and translation nearly decoupled
+  // (perturbing the camera about its own centre couples them and converges slowly).
   std::vector<PoseObservation> observations(corners_T.size());
   const Eigen::Matrix2d covariance = sigma_px * sigma_px * Eigen::Matrix2d::Identity();
   for (size_t i = 0; i < corners_T.size(); ++i) {
     observations[i].K = K;
-    observations[i].point = Eigen::Vector3d(corners_T[i].x(), corners_T[i].y(), 0.0);
+    observations[i].point = Eigen::Vector3d(corners_T[i].x(), corners_T[i].y(), 0.0);  // in the target
     observations[i].pixel_px = pixels_px[i];
     observations[i].covariance_px = covariance;
   }
-  const PoseEstimate refined = estimateBodyPose(observations, T_C_T_initial.inverse(), PoseModel::kFull6Dof);
+  const PoseEstimate refined = estimateTargetPose(observations, T_C_T_initial, PoseModel::kFull6Dof);
   result.status = refined.status;
-  result.T_C_T = refined.T_G_B.inverse();
-  result.covariance_T_T_C = refined.covariance;
+  result.T_C_T = refined.T_G_B;
+  result.covariance = refined.covariance;
   result.rms_px = refined.rms_px;
   return result;
 }

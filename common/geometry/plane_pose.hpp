@@ -16,8 +16,8 @@ struct PlanePoseResult {
   HomographyStatus homography_status = HomographyStatus::kOk;
   /// Target in the camera: p_C = T_C_T * p_T.
   Pose T_C_T = Pose::Identity();
-  /// Covariance of the camera pose in the target frame, T_T_C, over (δt, δθ) in T.
-  Eigen::Matrix<double, 6, 6> covariance_T_T_C = Eigen::Matrix<double, 6, 6>::Zero();
+  /// Covariance of T_C_T over (δt, δθ) in C: t <- t + δt, R <- exp([δθ]x) R.
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   double rms_px = 0;
   bool ok() const { return status == PoseStatus::kOk; }
 };

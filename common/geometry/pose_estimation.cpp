@@ -152,7 +152,8 @@ PoseEstimate solve(const std::vector<PoseObservation>& observations, const Pose&
         lin = std::move(next);
         lambda = std::max(lambda * 0.1, 1e-12);
         accepted = true;
-        converged = step.cwiseAbs().maxCoeff() < options.step_tolerance || decrease <= 1e-15 * (1 + lin.cost);
+        converged = step.cwiseAbs().maxCoeff() < options.step_tolerance ||
+                    decrease <= options.relative_cost_tolerance * lin.cost;
       } else {
         lambda *= 10;
       }

@@ -5,3 +5,4 @@ daisy_test(geometry_pose_estimation_test SOURCES pose_estimation_test.cpp LIBS d
 daisy_test(geometry_uav_regulation_test SOURCES uav_regulation_test.cpp LIBS daisy_geometry LABELS unit)
 daisy_test(geometry_greenhouse_paper_test SOURCES greenhouse_paper_test.cpp LIBS daisy_paper_experiment LABELS unit)
 daisy_test(geometry_greenhouse_cases_test SOURCES greenhouse_cases_test.cpp LIBS daisy_geometry LABELS unit)
+daisy_test(geometry_plane_pose_test SOURCES plane_pose_test.cpp LIBS daisy_geometry LABELS unit)
