@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <map>
 #include <mutex>
 #include <random>
@@ -24,11 +23,13 @@ std::uint64_t mixSeed(std::uint64_t a, std::uint64_t b) {
 }
 
 NoiseTable::NoiseTable(double sigma, std::uint64_t seed) : sigma_(sigma), table_(kTableSize) {
-  std::mt19937_64 rng(mixSeed(seed, 0x6e6f697365ULL));
-  std::normal_distribution<double> normal(0.0, sigma * kFixedPointOne);
-  const double limit = std::numeric_limits<std::int16_t>::max();
-  for (auto& value : table_)
-    value = static_cast<std::int16_t>(std::clamp(std::round(normal(rng)), -limit, limit));
+  // OpenCV's generator (Ziggurat) fills the table quickly even in a debug build of this file.
+  cv::RNG rng(mixSeed(seed, 0x6e6f697365ULL));
+  cv::Mat values(1, static_cast<int>(kTableSize), CV_32F);
+  rng.fill(values, cv::RNG::NORMAL, 0.0, sigma * kFixedPointOne);
+  cv::Mat table(1, static_cast<int>(kTableSize), CV_16S, table_.data());
+  values.convertTo(table, CV_16S);                        // rounds and saturates
+  CV_Assert(table.ptr<std::int16_t>() == table_.data());  // written in place
 }
 
 void NoiseTable::apply(cv::Mat& image, double gain, double offset, std::uint64_t frame_seed) const {
