@@ -82,8 +82,7 @@ bool fitLine(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d& centro
 bool locateStep(const cv::Mat& grey, const Eigen::Vector2d& origin, const Eigen::Vector2d& normal,
                 double half_width, double min_contrast, double& offset) {
   constexpr double kStep = 0.5;      // profile spacing [px]
-  constexpr double kLevelNear = 1.0;  // the dark and bright levels are read 1..2 px from the step [px]
-  constexpr double kLevelFar = 2.0;
+  constexpr double kLevelFar = 2.0;   // profile margin beyond the search band [px]
   const int n_search = static_cast<int>(std::floor(half_width / kStep));
   const int n_pad = static_cast<int>(kLevelFar / kStep);
   const int n = 2 * (n_search + n_pad) + 1;
@@ -111,33 +110,34 @@ bool locateStep(const cv::Mat& grey, const Eigen::Vector2d& origin, const Eigen:
     best = j;
   }
   if (best < 0) return false;
-  const int near = static_cast<int>(kLevelNear / kStep);
-  double dark = 0, bright = 0;
-  int count = 0;
-  for (int k = near; k <= n_pad; ++k) {
-    dark += profile[best - k];
-    bright += profile[best + k];
-    ++count;
-  }
-  dark /= count;
-  bright /= count;
-  if (bright - dark < min_contrast) return false;
-  const double mid = 0.5 * (dark + bright);
-  // Crossing of the mid level nearest to the steepest rise.
-  double best_crossing = 0;
-  double best_distance = 1e9;
-  for (int j = best - near; j < best + near; ++j) {
-    const double a = profile[j] - mid, b = profile[j + 1] - mid;
-    if (a <= 0 && b > 0) {
-      const double crossing = j + a / (a - b);
-      const double distance = std::abs(crossing - best);
-      if (distance < best_distance) {
-        best_distance = distance;
-        best_crossing = crossing;
-      }
+  // Edge position: centroid of the profile's differences under a window centred on the estimate and
+  // moved until it is centred on the centroid (mean shift). The window is flat over +-1.5 px, where a
+  // sharp anti-aliased step has all its differences (there the centroid is exact whatever the
+  // sub-pixel phase, where a mid-level crossing of the interpolated profile is off by up to 0.1 px on
+  // axis-aligned edges), and tapers linearly to zero at +-2 px so that a blurred step is cut smoothly.
+  constexpr double kFlat = 1.5 / kStep, kTaper = 2.0 / kStep;  // [samples]
+  double centre = best + 0.5;
+  for (int pass = 0; pass < 4; ++pass) {
+    double sum = 0, moment = 0, weight_sum = 0;
+    for (int j = 0; j + 1 < n; ++j) {
+      const double distance = std::abs(j + 0.5 - centre);
+      const double w = distance <= kFlat ? 1.0 : std::max(0.0, (kTaper - distance) / (kTaper - kFlat));
+      if (w == 0) continue;
+      const double d = profile[j + 1] - profile[j];
+      sum += w * d;
+      moment += w * (j + 0.5) * d;
+      weight_sum += w;
     }
+    if (sum < min_contrast || weight_sum == 0) return false;
+    const double next = moment / sum;
+    if (std::abs(next - centre) < 1e-3) {
+      centre = next;
+      break;
+    }
+    centre = next;
   }
-  if (best_distance > near) return false;
+  if (!(std::abs(centre - (best + 0.5)) <= kFlat)) return false;
+  const double best_crossing = centre;
   offset = s0 + best_crossing * kStep;
   return true;
 }

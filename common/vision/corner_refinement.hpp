@@ -2,9 +2,9 @@
 /// Sub-pixel refinement of a quadrilateral's corners from its four edges.
 ///
 /// Each edge is sampled at up to `max_samples_per_edge` points; at each one the intensity profile along
-/// the edge normal is searched for the steepest dark-to-bright step, and the edge point is where the
-/// profile crosses the mid level between its dark and bright sides (for a symmetric blur this is the
-/// true edge). The edge points are undistorted through the camera, a line is fitted to each edge by
+/// the edge normal is searched for the first strong dark-to-bright step from the inside, and the edge
+/// point is the centroid of the profile's differences under a flat-topped window centred on it (exact
+/// for an anti-aliased step at any sub-pixel phase, unbiased for a symmetric blur). The edge points are undistorted through the camera, a line is fitted to each edge by
 /// total least squares with one pass of outlier rejection, and adjacent lines are intersected. Lines are
 /// straight only without distortion, which is why the fit runs in undistorted pixels.
 ///
@@ -45,9 +45,9 @@ struct CornerRefinementParams {
   /// producing covariances far below what quantisation allows.
   double min_edge_sigma_px = 0.02;
   /// Isotropic standard deviation added to every corner [px]: the part of the error that does not
-  /// average out along an edge (interpolation and anti-aliasing bias). Measured on noise-free renders:
-  /// corner RMSE about 0.045 px whatever the edge length.
-  double corner_floor_sigma_px = 0.02;
+  /// average out along an edge (interpolation and rendering bias). With it the mean squared
+  /// Mahalanobis distance per corner is 0.75-0.95 of its expectation on rendered tags at sigma 0-8.
+  double corner_floor_sigma_px = 0.005;
 };
 
 /// Refined corners of one quadrilateral, or a failure reason.

@@ -125,8 +125,8 @@ TEST(AprilTagRobustness, Blur) {
     print(("blur sigma " + std::to_string(blur) + " px").c_str(), score);
     EXPECT_GE(score.detectionRate(), 0.99) << blur;
     EXPECT_EQ(score.false_detections, 0);
-    // Measured 0.06 px (blur 1 px) and 0.18-0.22 px (blur 2 px: the blurred data bits and corners bias
-    // the edge points; the covariance then underestimates the error).
+    // Measured 0.034 px (blur 1 px) and 0.17 px (blur 2 px: the blurred data bits and corners bias
+    // the edge points; the covariance then underestimates the error by a factor of about 2.6).
     EXPECT_LE(score.cornerRmsePx(), blur < 1.5 ? 0.1 : 0.3) << blur;
   }
 }
@@ -138,8 +138,9 @@ TEST(AprilTagRobustness, ExposureChange) {
   struct Exposure {
     double gain, offset, max_rmse_px;
   };
-  // Dark (tag contrast 205 -> 62 grey levels; measured rmse 0.05 px), and bright with the white
-  // clipped at 255 (measured 0.18 px: clipping moves the mid level between black and white).
+  // Dark (tag contrast 205 -> 62 grey levels; measured rmse 0.047 px), and bright with the white
+  // clipped at 255 (measured 0.18 px: clipping makes the edge profile asymmetric, a bias the
+  // covariance does not see).
   for (Exposure e : {Exposure{0.3, 0.0, 0.1}, Exposure{1.3, 20.0, 0.25}}) {
     RenderOptions options;
     options.intensity_sigma = 3.0;
@@ -183,8 +184,9 @@ TEST(AprilTagRobustness, LensDistortion) {
   std::printf("[measured] distortion: undistorted corner rmse %.4f px over %d corners\n", undistorted_rmse, corners);
   EXPECT_GE(score.detectionRate(), 0.99);
   EXPECT_EQ(score.false_detections, 0);
-  EXPECT_LE(score.cornerRmsePx(), 0.15);
-  EXPECT_LE(undistorted_rmse, 0.2);
+  // Measured 0.025 px and 0.026 px.
+  EXPECT_LE(score.cornerRmsePx(), 0.06);
+  EXPECT_LE(undistorted_rmse, 0.06);
   EXPECT_GT(score.covarianceConsistency(), 0.5);
   EXPECT_LT(score.covarianceConsistency(), 2.0);
 }

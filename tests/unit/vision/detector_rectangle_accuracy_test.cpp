@@ -92,17 +92,17 @@ TEST(RectangleRobustness, BlurExposureDistortion) {
   };
   std::vector<Case> cases;
   {
-    Case c{"blur 1.5 px", bgr(3.0), vgaCamera(), 0.2};  // measured 0.154 px
+    Case c{"blur 1.5 px", bgr(3.0), vgaCamera(), 0.2};  // measured 0.157 px
     c.options.blur_sigma_px = 1.5;
     cases.push_back(c);
   }
   {
-    Case c{"exposure gain 0.4", bgr(3.0), vgaCamera(), 0.12};  // measured 0.077 px
+    Case c{"exposure gain 0.4", bgr(3.0), vgaCamera(), 0.12};  // measured 0.083 px
     c.options.exposure_gain = 0.4;
     cases.push_back(c);
   }
   {
-    Case c{"distortion k1 -0.28 k2 0.09", bgr(3.0), vgaCamera(), 0.1};  // measured 0.060 px
+    Case c{"distortion k1 -0.28 k2 0.09", bgr(3.0), vgaCamera(), 0.1};  // measured 0.059 px
     c.camera.distortion = {-0.28, 0.09, 0.001, -0.0005, 0.0};
     cases.push_back(c);
   }
