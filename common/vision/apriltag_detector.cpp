@@ -117,23 +117,11 @@ DetectionResult AprilTagDetector::detect(const cv::Mat& image, const geometry::C
     impl_->findAruco(*grey, coarse);
 
   const AprilTagDetectorParams& params = impl_->params;
-  const double fallback_var = params.fallback_sigma_px * params.fallback_sigma_px;
   for (TargetDetection& d : coarse) {
-    if (params.refine) {
-      const RefinedQuad refined = refineQuadCorners(*grey, camera, d.corners_px, params.refinement);
-      if (refined.ok) {
-        d.corners_px = refined.corners_px;
-        d.corner_covariances_px2 = refined.corner_covariances_px2;
-        d.undistorted_corners_px = refined.undistorted_corners_px;
-        d.undistorted_covariances_px2 = refined.undistorted_covariances_px2;
-        d.refined = true;
-        result.detections.push_back(d);
-        continue;
-      }
-      if (params.drop_unrefined) continue;
-    }
-    d.corner_covariances_px2.fill(fallback_var * Eigen::Matrix2d::Identity());
-    fillUndistorted(camera, d);
+    RefinedQuad refined;
+    if (params.refine) refined = refineQuadCorners(*grey, camera, d.corners_px, params.refinement);
+    if (!adoptCorners(refined, camera, params.fallback_sigma_px, d) && params.refine && params.drop_unrefined)
+      continue;
     result.detections.push_back(d);
   }
   std::stable_sort(result.detections.begin(), result.detections.end(),

@@ -308,4 +308,19 @@ RefinedQuad refineQuadCorners(const cv::Mat& grey, const geometry::CameraModel& 
   return result;
 }
 
+bool adoptCorners(const RefinedQuad& refined, const geometry::CameraModel& camera, double fallback_sigma_px,
+                  TargetDetection& detection) {
+  detection.refined = refined.ok;
+  if (refined.ok) {
+    detection.corners_px = refined.corners_px;
+    detection.corner_covariances_px2 = refined.corner_covariances_px2;
+    detection.undistorted_corners_px = refined.undistorted_corners_px;
+    detection.undistorted_covariances_px2 = refined.undistorted_covariances_px2;
+    return true;
+  }
+  detection.corner_covariances_px2.fill(fallback_sigma_px * fallback_sigma_px * Eigen::Matrix2d::Identity());
+  fillUndistorted(camera, detection);
+  return false;
+}
+
 }  // namespace daisy::vision

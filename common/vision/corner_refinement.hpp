@@ -20,6 +20,7 @@
 #include <string>
 
 #include "geometry/camera.hpp"
+#include "vision/detector.hpp"
 
 namespace daisy::vision {
 
@@ -67,5 +68,11 @@ struct RefinedQuad {
 RefinedQuad refineQuadCorners(const cv::Mat& grey, const geometry::CameraModel& camera,
                               const std::array<Eigen::Vector2d, 4>& initial_px,
                               const CornerRefinementParams& params = {});
+
+/// Gives `detection` its final corners: those of `refined` when refined.ok (refined = true), else keeps
+/// its coarse corners_px with covariance fallback_sigma_px^2 * I and their undistorted copies
+/// (refined = false). Returns refined.ok.
+bool adoptCorners(const RefinedQuad& refined, const geometry::CameraModel& camera, double fallback_sigma_px,
+                  TargetDetection& detection);
 
 }  // namespace daisy::vision

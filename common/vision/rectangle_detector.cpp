@@ -116,7 +116,6 @@ DetectionResult RectangleDetector::detect(const cv::Mat& image, const geometry::
   const int min_v = static_cast<int>(std::ceil(params_.min_value));
   const int hue_window = static_cast<int>(std::round(params_.max_hue_difference_deg / 2));  // 8-bit hue is deg / 2
   const double min_area_small = params_.min_area_px2 / (kFactor * kFactor);
-  const double fallback_var = params_.fallback_sigma_px * params_.fallback_sigma_px;
 
   for (size_t c = 0; c < params_.palette.size(); ++c) {
     const int lo = hues_[c] - hue_window, hi = hues_[c] + hue_window;
@@ -152,13 +151,13 @@ DetectionResult RectangleDetector::detect(const cv::Mat& image, const geometry::
       }
       d.corners_px = orderRectangle(corners, camera, params_.width_to_height);
 
+      RefinedQuad refined;
       if (params_.refine) {
-        // One channel in which the rectangle is dark and its surroundings bright: the projection of
-        // each pixel's colour onto the direction from the rectangle's colour to its surroundings'.
         const cv::Rect box = cv::boundingRect(quad);
         const cv::Rect roi = cv::Rect(box.x * kFactor - 8, box.y * kFactor - 8, box.width * kFactor + 16,
                                       box.height * kFactor + 16) &
                              cv::Rect(0, 0, image.cols, image.rows);
+        // The rectangle's colour (inside, eroded) and its surroundings' (a band just outside).
         cv::Mat core = cv::Mat::zeros(small_.size(), CV_8U), band, grown;
         cv::fillConvexPoly(core, quad, cv::Scalar(255));
         cv::dilate(core, band, cv::Mat(), cv::Point(-1, -1), 5);
@@ -166,37 +165,25 @@ DetectionResult RectangleDetector::detect(const cv::Mat& image, const geometry::
         cv::erode(core, core, cv::Mat(), cv::Point(-1, -1), 2);
         band -= grown;
         const cv::Scalar inside_bgr = cv::mean(small_, core);
-        const cv::Scalar outside_bgr = cv::mean(small_, band);
-        d.quality = cv::norm(outside_bgr - inside_bgr);
-        {
-          // Distance of each pixel's colour from the rectangle's: a pixel covering the fraction f of the
-          // rectangle is f * inside + (1 - f) * outside, at distance (1 - f) |outside - inside| --
-          // linear in the coverage whatever the colour outside, so the edge is where it is halfway.
-          // Scaled by 1/2 so that the largest distance (441) stays below 255.
-          image(roi).convertTo(colour_f_, CV_32FC3);
-          colour_f_ -= inside_bgr;
-          cv::multiply(colour_f_, colour_f_, colour_f_);
-          cv::transform(colour_f_, distance_f_, cv::Matx13f(1, 1, 1));
-          cv::sqrt(distance_f_, distance_f_);
-          contrast_.create(image.size(), CV_8UC1);
-          contrast_.setTo(cv::Scalar(0));
-          cv::Mat target = contrast_(roi);
-          distance_f_.convertTo(target, CV_8U, 0.5, 10.0);
-          const RefinedQuad refined = refineQuadCorners(contrast_, camera, d.corners_px, params_.refinement);
-          if (refined.ok) {
-            d.corners_px = refined.corners_px;
-            d.corner_covariances_px2 = refined.corner_covariances_px2;
-            d.undistorted_corners_px = refined.undistorted_corners_px;
-            d.undistorted_covariances_px2 = refined.undistorted_covariances_px2;
-            d.refined = true;
-            result.detections.push_back(d);
-            continue;
-          }
-        }
-        if (params_.drop_unrefined) continue;
+        d.quality = cv::norm(cv::mean(small_, band) - inside_bgr);
+        // One channel in which the rectangle is dark and its surroundings bright: each pixel's colour
+        // distance from the rectangle's. A pixel covering the fraction f of the rectangle is
+        // f * inside + (1 - f) * outside, at distance (1 - f) |outside - inside|: linear in the coverage
+        // whatever the colour outside, as the edge location needs. Scaled by 1/2 so that the largest
+        // distance (441) stays below 255.
+        image(roi).convertTo(colour_f_, CV_32FC3);
+        colour_f_ -= inside_bgr;
+        cv::multiply(colour_f_, colour_f_, colour_f_);
+        cv::transform(colour_f_, distance_f_, cv::Matx13f(1, 1, 1));
+        cv::sqrt(distance_f_, distance_f_);
+        contrast_.create(image.size(), CV_8UC1);
+        contrast_.setTo(cv::Scalar(0));
+        cv::Mat target = contrast_(roi);
+        distance_f_.convertTo(target, CV_8U, 0.5, 10.0);
+        refined = refineQuadCorners(contrast_, camera, d.corners_px, params_.refinement);
       }
-      d.corner_covariances_px2.fill(fallback_var * Eigen::Matrix2d::Identity());
-      fillUndistorted(camera, d);
+      if (!adoptCorners(refined, camera, params_.fallback_sigma_px, d) && params_.refine && params_.drop_unrefined)
+        continue;
       result.detections.push_back(d);
     }
   }
