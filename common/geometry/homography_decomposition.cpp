@@ -38,10 +38,12 @@ Eigen::Matrix3d euclideanHomography(const Eigen::Matrix3d& G_b_a, const Eigen::M
   return scaleToUnitMiddleSingularValue(A_b.inverse() * G_b_a * A_a);
 }
 
-std::vector<HomographySolution> homographySolutions(const Eigen::Matrix3d& H, double pure_rotation_tolerance) {
+namespace {
+
+/// The solutions from H (middle singular value 1), its singular values and right singular vectors.
+std::vector<HomographySolution> solutionsFromSvd(const Eigen::Matrix3d& H, const Eigen::Vector3d& sigma,
+                                                 Eigen::Matrix3d V, double pure_rotation_tolerance) {
   // HᵀH = V diag(σ1², 1, σ3²) Vᵀ; the plane's normal lies in span(v1, v3).
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullV);
-  const Eigen::Vector3d sigma = svd.singularValues();
   const double s1 = sigma(0) * sigma(0), s3 = sigma(2) * sigma(2);
   std::vector<HomographySolution> solutions;
   if (s1 - s3 <= pure_rotation_tolerance * s1) {
@@ -52,7 +54,6 @@ std::vector<HomographySolution> homographySolutions(const Eigen::Matrix3d& H, do
     solutions.push_back(rotation);
     return solutions;
   }
-  Eigen::Matrix3d V = svd.matrixV();
   if (V.determinant() < 0) V = -V;
   const Eigen::Vector3d v1 = V.col(0), v2 = V.col(1), v3 = V.col(2);
   const double a = std::sqrt(std::max(0.0, 1 - s3)), b = std::sqrt(std::max(0.0, s1 - 1));
@@ -80,6 +81,8 @@ std::vector<HomographySolution> homographySolutions(const Eigen::Matrix3d& H, do
   return solutions;
 }
 
+}  // namespace
+
 HomographySolution decomposeHomographyWithNormal(const Eigen::Matrix3d& H_b_a, const Eigen::Vector3d& n,
                                                  const Points2& m_a) {
   Eigen::Matrix3d H = scaleToUnitMiddleSingularValue(H_b_a);
@@ -97,6 +100,11 @@ HomographySolution decomposeHomographyWithNormal(const Eigen::Matrix3d& H_b_a, c
   return solution;
 }
 
+std::vector<HomographySolution> homographySolutions(const Eigen::Matrix3d& H, double pure_rotation_tolerance) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullV);
+  return solutionsFromSvd(H, svd.singularValues(), svd.matrixV(), pure_rotation_tolerance);
+}
+
 std::vector<double> depthRatios(const Eigen::Matrix3d& H, const Points2& m_a) {
   std::vector<double> ratios;
   ratios.reserve(m_a.size());
@@ -108,13 +116,17 @@ HomographyDecomposition decomposeHomography(const Eigen::Matrix3d& H_b_a, const 
                                             const Points2& m_b, const DecompositionOptions& options) {
   HomographyDecomposition result;
   if (!H_b_a.allFinite() || m_a.empty() || m_a.size() != m_b.size()) return result;
-  Eigen::Matrix3d H = scaleToUnitMiddleSingularValue(H_b_a);
+  // One SVD serves the scale and the solutions: scaling H by 1/σ2 scales σ and keeps V.
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H_b_a, Eigen::ComputeFullV);
+  const double middle = svd.singularValues()(1);
+  if (!(middle > 0)) return result;
+  Eigen::Matrix3d H = H_b_a / middle;
   if (!H.allFinite() || std::abs(H.determinant()) < 1e-12) return result;
   // Sign: m_b = α H m_a with α > 0 for a point in front of both cameras.
   if (H.row(2).dot(m_a.front().homogeneous()) < 0) H = -H;
   result.H = H;
   result.depth_ratios = depthRatios(H, m_a);
-  result.solutions = homographySolutions(H, options.pure_rotation_tolerance);
+  result.solutions = solutionsFromSvd(H, svd.singularValues() / middle, svd.matrixV(), options.pure_rotation_tolerance);
   if (result.solutions.size() == 1) {
     result.status = DecompositionStatus::kPureRotation;
     result.chosen = 0;

@@ -1,5 +1,7 @@
 #include "geometry/plane_pose.hpp"
 
+#include <cmath>
+
 #include "geometry/rotation.hpp"
 
 namespace daisy::geometry {
@@ -9,10 +11,13 @@ Pose poseFromPlaneHomography(const Eigen::Matrix3d& H_C_T) {
   const double scale = 2.0 / (H.col(0).norm() + H.col(1).norm());
   H *= scale;
   if (H(2, 2) < 0) H = -H;  // the target's origin is in front: t_z > 0
-  Eigen::Matrix3d R;
-  R << H.col(0), H.col(1), H.col(0).cross(H.col(1));
+  // Orthonormalize r1, r2 symmetrically about their bisector (the refinement that follows removes the
+  // remaining difference to the nearest rotation; an SVD here costs more than the whole refinement).
+  const Eigen::Vector3d a = H.col(0).normalized(), b = H.col(1).normalized();
+  const Eigen::Vector3d c = (a + b).normalized(), d = (a - b).normalized();
+  const Eigen::Vector3d r1 = (c + d) / std::sqrt(2.0), r2 = (c - d) / std::sqrt(2.0);
   Pose T_C_T = Pose::Identity();
-  T_C_T.linear() = nearestRotation(R);
+  T_C_T.linear() << r1, r2, r1.cross(r2);
   T_C_T.translation() = H.col(2);
   return T_C_T;
 }
@@ -24,10 +29,12 @@ PlanePoseResult estimatePlanePose(const Points2& corners_T, const Points2& pixel
     result.status = PoseStatus::kNonFinite;
     return result;
   }
-  const Eigen::Matrix3d K_inverse = K.inverse();
   Points2 normalized;
   normalized.reserve(pixels_px.size());
-  for (const auto& p : pixels_px) normalized.push_back((K_inverse * p.homogeneous()).hnormalized());
+  for (const auto& p : pixels_px) {
+    const double y = (p.y() - K(1, 2)) / K(1, 1);
+    normalized.emplace_back((p.x() - K(0, 2) - K(0, 1) * y) / K(0, 0), y);
+  }
   const HomographyResult homography = estimateHomography(corners_T, normalized);
   if (!homography.ok()) {
     result.homography_status = homography.status;

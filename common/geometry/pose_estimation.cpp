@@ -1,6 +1,7 @@
 #include "geometry/pose_estimation.hpp"
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 
 #include "geometry/rotation.hpp"
@@ -10,60 +11,57 @@ namespace {
 
 enum class Problem { kBody, kTarget };
 
-// At most 6 parameters: fixed-capacity matrices keep the solver free of heap allocations.
-using MatrixN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
-using VectorN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
-using Jacobian = Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, 6>;
-
 /// Indices into (δt, δθ) of the estimated degrees of freedom.
-std::vector<int> freeParameters(PoseModel model) {
-  switch (model) {
-    case PoseModel::kFull6Dof: return {0, 1, 2, 3, 4, 5};
-    case PoseModel::kPlanar3Dof: return {0, 1, 5};
-    case PoseModel::kLevel4Dof: return {0, 1, 2, 5};
-  }
-  return {};
-}
+template <int N>
+using FreeParameters = std::array<int, N>;
+constexpr FreeParameters<6> kFull = {0, 1, 2, 3, 4, 5};
+constexpr FreeParameters<3> kPlanar = {0, 1, 5};
+constexpr FreeParameters<4> kLevel = {0, 1, 2, 5};
 
+/// Normal equations at one pose; fixed-size so the solver allocates nothing but the camera inverses.
+template <int N>
 struct Linearization {
-  MatrixN JtWJ;
-  VectorN JtWr;
-  double cost = 0;
+  Eigen::Matrix<double, N, N> JtWJ = Eigen::Matrix<double, N, N>::Zero();
+  Eigen::Matrix<double, N, 1> JtWr = Eigen::Matrix<double, N, 1>::Zero();
+  double cost = 0;        // Σ rᵀ W r
+  double squared_px = 0;  // Σ |r|²
   bool in_front = true;
 };
 
-/// Point in the camera frame and its derivative with respect to (δt, δθ).
-void cameraPoint(const PoseObservation& o, const Pose& T_G_B, Problem problem, Eigen::Vector3d& p_C,
-                 Eigen::Matrix<double, 3, 6>& dp_C) {
+/// Point in the camera frame and its derivative with respect to (δt, δθ). `T_C_camera` is the
+/// inverse of the observation's camera pose (T_C_B for the body problem, T_C_G for the target one).
+void cameraPoint(const PoseObservation& o, const Eigen::Isometry3d& T_C_camera, const Pose& T_G_B, Problem problem,
+                 Eigen::Vector3d& p_C, Eigen::Matrix<double, 3, 6>& dp_C) {
   const Eigen::Matrix3d& R = T_G_B.linear();
   const Eigen::Vector3d& t = T_G_B.translation();
   if (problem == Problem::kBody) {
     // p_B = Rᵀ (p_G - t); p_C = T_C_B p_B.
-    const Pose T_C_B = o.T_camera.inverse();
-    const Eigen::Vector3d p_B = R.transpose() * (o.point - t);
-    p_C = T_C_B * p_B;
-    dp_C.leftCols<3>() = -T_C_B.linear() * R.transpose();
-    dp_C.rightCols<3>() = T_C_B.linear() * R.transpose() * skew(o.point - t);
+    const Eigen::Matrix3d R_C_G = T_C_camera.linear() * R.transpose();
+    const Eigen::Vector3d p_G_minus_t = o.point - t;
+    p_C = R_C_G * p_G_minus_t + T_C_camera.translation();
+    dp_C.leftCols<3>() = -R_C_G;
+    dp_C.rightCols<3>() = R_C_G * skew(p_G_minus_t);
   } else {
     // p_G = R p_B + t; p_C = T_C_G p_G.
-    const Pose T_C_G = o.T_camera.inverse();
     const Eigen::Vector3d Rp = R * o.point;
-    p_C = T_C_G * (Rp + t);
-    dp_C.leftCols<3>() = T_C_G.linear();
-    dp_C.rightCols<3>() = -T_C_G.linear() * skew(Rp);
+    p_C = T_C_camera * (Rp + t);
+    dp_C.leftCols<3>() = T_C_camera.linear();
+    dp_C.rightCols<3>() = -T_C_camera.linear() * skew(Rp);
   }
 }
 
-Linearization linearize(const std::vector<PoseObservation>& observations, const Pose& T_G_B, Problem problem,
-                        const std::vector<int>& free) {
-  const int n = static_cast<int>(free.size());
-  Linearization lin;
-  lin.JtWJ = MatrixN::Zero(n, n);
-  lin.JtWr = VectorN::Zero(n);
-  for (const auto& o : observations) {
+using CameraInverses = std::vector<Eigen::Isometry3d>;
+
+template <int N>
+Linearization<N> linearize(const std::vector<PoseObservation>& observations, const CameraInverses& inverses,
+                           const std::vector<Eigen::Matrix2d>& weights, const Pose& T_G_B, Problem problem,
+                           const FreeParameters<N>& free) {
+  Linearization<N> lin;
+  for (size_t k = 0; k < observations.size(); ++k) {
+    const PoseObservation& o = observations[k];
     Eigen::Vector3d p_C;
     Eigen::Matrix<double, 3, 6> dp_C;
-    cameraPoint(o, T_G_B, problem, p_C, dp_C);
+    cameraPoint(o, inverses[k], T_G_B, problem, p_C, dp_C);
     if (!(p_C.z() > 0)) {
       lin.in_front = false;
       return lin;
@@ -71,48 +69,39 @@ Linearization linearize(const std::vector<PoseObservation>& observations, const 
     const double fx = o.K(0, 0), fy = o.K(1, 1), s = o.K(0, 1);
     const double iz = 1.0 / p_C.z();
     const double x = p_C.x() * iz, y = p_C.y() * iz;
-    const Eigen::Vector2d predicted(fx * x + s * y + o.K(0, 2), fy * y + o.K(1, 2));
-    const Eigen::Vector2d r = predicted - o.pixel_px;
+    const Eigen::Vector2d r(fx * x + s * y + o.K(0, 2) - o.pixel_px.x(), fy * y + o.K(1, 2) - o.pixel_px.y());
     Eigen::Matrix<double, 2, 3> dproj;
     dproj << fx * iz, s * iz, -(fx * x + s * y) * iz, 0, fy * iz, -fy * y * iz;
     const Eigen::Matrix<double, 2, 6> J6 = dproj * dp_C;
-    Jacobian J(2, n);
-    for (int k = 0; k < n; ++k) J.col(k) = J6.col(free[static_cast<size_t>(k)]);
-    const Eigen::Matrix2d W = o.covariance_px.inverse();
-    lin.JtWJ.noalias() += J.transpose() * W * J;
-    lin.JtWr.noalias() += J.transpose() * W * r;
+    Eigen::Matrix<double, 2, N> J;
+    for (int c = 0; c < N; ++c) J.col(c) = J6.col(free[static_cast<size_t>(c)]);
+    const Eigen::Matrix2d& W = weights[k];
+    const Eigen::Matrix<double, 2, N> WJ = W * J;
+    lin.JtWJ.noalias() += J.transpose() * WJ;
+    lin.JtWr.noalias() += WJ.transpose() * r;
     lin.cost += r.dot(W * r);
+    lin.squared_px += r.squaredNorm();
   }
   return lin;
 }
 
-double sumSquaredPixels(const std::vector<PoseObservation>& observations, const Pose& T_G_B, Problem problem) {
-  double sum = 0;
-  for (const auto& o : observations) {
-    Eigen::Vector3d p_C;
-    Eigen::Matrix<double, 3, 6> unused;
-    cameraPoint(o, T_G_B, problem, p_C, unused);
-    const Eigen::Vector3d q = o.K * (p_C / p_C.z());
-    sum += (q.head<2>() - o.pixel_px).squaredNorm();
-  }
-  return sum;
-}
-
-Pose applyStep(const Pose& T, const VectorN& step, const std::vector<int>& free) {
+template <int N>
+Pose applyStep(const Pose& T, const Eigen::Matrix<double, N, 1>& step, const FreeParameters<N>& free) {
   Eigen::Matrix<double, 6, 1> delta = Eigen::Matrix<double, 6, 1>::Zero();
-  for (size_t k = 0; k < free.size(); ++k) delta(free[k]) = step(static_cast<Eigen::Index>(k));
+  for (int k = 0; k < N; ++k) delta(free[static_cast<size_t>(k)]) = step(k);
   Pose result = T;
   result.linear() = expSO3(delta.tail<3>()) * T.linear();
   result.translation() = T.translation() + delta.head<3>();
   return result;
 }
 
-PoseEstimate solve(const std::vector<PoseObservation>& observations, const Pose& T_initial, PoseModel model,
-                   Problem problem, const PoseEstimationOptions& options) {
+template <int N>
+PoseEstimate solve(const std::vector<PoseObservation>& observations, const Pose& T_initial,
+                   const FreeParameters<N>& free, Problem problem, const PoseEstimationOptions& options) {
   PoseEstimate estimate;
   estimate.T_G_B = T_initial;
-  const std::vector<int> free = freeParameters(model);
-  if (2 * observations.size() < free.size() + (model == PoseModel::kFull6Dof ? 2 : 1)) {
+  // Enough residuals to fix the free parameters with one to spare (two for 6 DOF: 3 points have 4 poses).
+  if (2 * observations.size() < static_cast<size_t>(N + (N == 6 ? 2 : 1))) {
     estimate.status = PoseStatus::kTooFewPoints;
     return estimate;
   }
@@ -120,16 +109,22 @@ PoseEstimate solve(const std::vector<PoseObservation>& observations, const Pose&
     estimate.status = PoseStatus::kNonFinite;
     return estimate;
   }
+  CameraInverses inverses;
+  std::vector<Eigen::Matrix2d> weights;
+  inverses.reserve(observations.size());
+  weights.reserve(observations.size());
   for (const auto& o : observations) {
     if (!o.K.allFinite() || !o.T_camera.matrix().allFinite() || !o.point.allFinite() || !o.pixel_px.allFinite() ||
-        !o.covariance_px.allFinite()) {
+        !o.covariance_px.allFinite() || !(o.covariance_px.determinant() > 0)) {
       estimate.status = PoseStatus::kNonFinite;
       return estimate;
     }
+    inverses.push_back(o.T_camera.inverse());
+    weights.push_back(o.covariance_px.inverse());
   }
 
   Pose T = T_initial;
-  Linearization lin = linearize(observations, T, problem, free);
+  Linearization<N> lin = linearize<N>(observations, inverses, weights, T, problem, free);
   if (!lin.in_front) {
     estimate.status = PoseStatus::kBehindCamera;
     return estimate;
@@ -140,16 +135,21 @@ PoseEstimate solve(const std::vector<PoseObservation>& observations, const Pose&
   for (; iteration < options.max_iterations && !converged; ++iteration) {
     bool accepted = false;
     for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {
-      MatrixN A = lin.JtWJ;
+      Eigen::Matrix<double, N, N> A = lin.JtWJ;
       A.diagonal() *= (1 + lambda);
-      const VectorN step = A.ldlt().solve(-lin.JtWr);
+      const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(A);  // SPD: Cholesky without pivoting is enough
+      if (llt.info() != Eigen::Success) {
+        lambda *= 10;
+        continue;
+      }
+      const Eigen::Matrix<double, N, 1> step = llt.solve(-lin.JtWr);
       if (!step.allFinite()) break;
-      const Pose candidate = applyStep(T, step, free);
-      Linearization next = linearize(observations, candidate, problem, free);
+      const Pose candidate = applyStep<N>(T, step, free);
+      Linearization<N> next = linearize<N>(observations, inverses, weights, candidate, problem, free);
       if (next.in_front && next.cost <= lin.cost) {
         T = candidate;
         const double decrease = lin.cost - next.cost;
-        lin = std::move(next);
+        lin = next;
         lambda = std::max(lambda * 0.1, 1e-12);
         accepted = true;
         converged = step.cwiseAbs().maxCoeff() < options.step_tolerance ||
@@ -162,19 +162,29 @@ PoseEstimate solve(const std::vector<PoseObservation>& observations, const Pose&
   }
   estimate.iterations = iteration;
   estimate.T_G_B = T;
-  const Eigen::SelfAdjointEigenSolver<MatrixN> eigen(lin.JtWJ);
-  const double largest = eigen.eigenvalues().maxCoeff();
-  if (!(eigen.eigenvalues().minCoeff() > 1e-12 * largest)) {
+  // Degenerate when a Cholesky pivot of the normal equations vanishes against the largest (rank deficiency).
+  const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(lin.JtWJ);
+  const Eigen::Matrix<double, N, 1> pivots = llt.matrixLLT().diagonal().cwiseAbs2();
+  if (llt.info() != Eigen::Success || !(pivots.minCoeff() > 1e-12 * pivots.maxCoeff())) {
     estimate.status = PoseStatus::kDegenerate;
     return estimate;
   }
-  const MatrixN covariance = lin.JtWJ.inverse();
-  for (size_t i = 0; i < free.size(); ++i)
-    for (size_t j = 0; j < free.size(); ++j)
-      estimate.covariance(free[i], free[j]) = covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-  estimate.rms_px = std::sqrt(sumSquaredPixels(observations, T, problem) / static_cast<double>(observations.size()));
+  const Eigen::Matrix<double, N, N> covariance = llt.solve(Eigen::Matrix<double, N, N>::Identity());
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) estimate.covariance(free[static_cast<size_t>(i)], free[static_cast<size_t>(j)]) = covariance(i, j);
+  estimate.rms_px = std::sqrt(lin.squared_px / static_cast<double>(observations.size()));
   estimate.status = converged ? PoseStatus::kOk : PoseStatus::kNotConverged;
   return estimate;
+}
+
+PoseEstimate solve(const std::vector<PoseObservation>& observations, const Pose& T_initial, PoseModel model,
+                   Problem problem, const PoseEstimationOptions& options) {
+  switch (model) {
+    case PoseModel::kFull6Dof: return solve<6>(observations, T_initial, kFull, problem, options);
+    case PoseModel::kPlanar3Dof: return solve<3>(observations, T_initial, kPlanar, problem, options);
+    case PoseModel::kLevel4Dof: return solve<4>(observations, T_initial, kLevel, problem, options);
+  }
+  return {};
 }
 
 }  // namespace

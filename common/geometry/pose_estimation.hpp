@@ -50,9 +50,9 @@ struct PoseObservation {
 struct PoseEstimationOptions {
   int max_iterations = 100;  // a four-point view of a small, frontal target converges only linearly
   /// Stop when the step's largest component falls below this (m or rad)...
-  double step_tolerance = 1e-12;
+  double step_tolerance = 1e-10;
   /// ...or when a step lowers the cost by less than this fraction of it.
-  double relative_cost_tolerance = 1e-10;
+  double relative_cost_tolerance = 1e-8;
 };
 
 struct PoseEstimate {
