@@ -169,7 +169,7 @@ PoseEstimate solve(const std::vector<PoseObservation>& observations, const Pose&
     estimate.status = PoseStatus::kDegenerate;
     return estimate;
   }
-  const Eigen::Matrix<double, N, N> covariance = llt.solve(Eigen::Matrix<double, N, N>::Identity());
+  const Eigen::Matrix<double, N, N> covariance = lin.JtWJ.inverse();  // fixed size: no blocked solve
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) estimate.covariance(free[static_cast<size_t>(i)], free[static_cast<size_t>(j)]) = covariance(i, j);
   estimate.rms_px = std::sqrt(lin.squared_px / static_cast<double>(observations.size()));
