@@ -65,4 +65,28 @@ DAISY_TRAITS_2(Heartbeat, service_id, instance_id)
 /// The DDS type name of a message type ("daisy::Image", ...).
 const char* typeName(MessageType type);
 
+/// Tag naming a message struct T, passed to the visitors of `visitMessageType`.
+template <class T>
+struct MessageTag {
+  using Type = T;
+};
+
+/// The one place that maps a MessageType to its struct: returns f(MessageTag<T>{}) for the struct T
+/// of `type`, or unknown() for a value outside the enum.
+template <class F, class Unknown>
+decltype(auto) visitMessageType(MessageType type, F&& f, Unknown&& unknown) {
+  switch (type) {
+    case MessageType::kImage: return f(MessageTag<msg::Image>{});
+    case MessageType::kCameraInfo: return f(MessageTag<msg::CameraInfo>{});
+    case MessageType::kFrameFeatures: return f(MessageTag<msg::FrameFeatures>{});
+    case MessageType::kHomographyEstimate: return f(MessageTag<msg::HomographyEstimate>{});
+    case MessageType::kVehiclePose: return f(MessageTag<msg::VehiclePose>{});
+    case MessageType::kTargetEstimate: return f(MessageTag<msg::TargetEstimate>{});
+    case MessageType::kUavError: return f(MessageTag<msg::UavError>{});
+    case MessageType::kSimTruth: return f(MessageTag<msg::SimTruth>{});
+    case MessageType::kHeartbeat: return f(MessageTag<msg::Heartbeat>{});
+  }
+  return unknown();
+}
+
 }  // namespace daisy::transport

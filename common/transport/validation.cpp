@@ -39,18 +39,9 @@ std::string_view dropReasonName(DropReason reason) {
 }
 
 const char* typeName(MessageType type) {
-  switch (type) {
-    case MessageType::kImage: return MessageTraits<msg::Image>::kTypeName;
-    case MessageType::kCameraInfo: return MessageTraits<msg::CameraInfo>::kTypeName;
-    case MessageType::kFrameFeatures: return MessageTraits<msg::FrameFeatures>::kTypeName;
-    case MessageType::kHomographyEstimate: return MessageTraits<msg::HomographyEstimate>::kTypeName;
-    case MessageType::kVehiclePose: return MessageTraits<msg::VehiclePose>::kTypeName;
-    case MessageType::kTargetEstimate: return MessageTraits<msg::TargetEstimate>::kTypeName;
-    case MessageType::kUavError: return MessageTraits<msg::UavError>::kTypeName;
-    case MessageType::kSimTruth: return MessageTraits<msg::SimTruth>::kTypeName;
-    case MessageType::kHeartbeat: return MessageTraits<msg::Heartbeat>::kTypeName;
-  }
-  return "";
+  return visitMessageType(
+      type, [](auto tag) -> const char* { return MessageTraits<typename decltype(tag)::Type>::kTypeName; },
+      []() -> const char* { return ""; });
 }
 
 std::size_t bytesPerPixel(std::string_view encoding) {

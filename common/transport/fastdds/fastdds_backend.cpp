@@ -179,35 +179,22 @@ class FastParticipant final : public ParticipantBackend,
 
   std::unique_ptr<WriterBackend> createWriter(MessageType type, const std::string& topic,
                                               const Qos& qos) override {
-    switch (type) {
-      case MessageType::kImage: return makeWriter<msg::Image>(topic, qos);
-      case MessageType::kCameraInfo: return makeWriter<msg::CameraInfo>(topic, qos);
-      case MessageType::kFrameFeatures: return makeWriter<msg::FrameFeatures>(topic, qos);
-      case MessageType::kHomographyEstimate: return makeWriter<msg::HomographyEstimate>(topic, qos);
-      case MessageType::kVehiclePose: return makeWriter<msg::VehiclePose>(topic, qos);
-      case MessageType::kTargetEstimate: return makeWriter<msg::TargetEstimate>(topic, qos);
-      case MessageType::kUavError: return makeWriter<msg::UavError>(topic, qos);
-      case MessageType::kSimTruth: return makeWriter<msg::SimTruth>(topic, qos);
-      case MessageType::kHeartbeat: return makeWriter<msg::Heartbeat>(topic, qos);
-    }
-    throw TransportError("fastdds: unknown message type");
+    return visitMessageType(
+        type,
+        [&](auto tag) -> std::unique_ptr<WriterBackend> {
+          return makeWriter<typename decltype(tag)::Type>(topic, qos);
+        },
+        []() -> std::unique_ptr<WriterBackend> { throw TransportError("fastdds: unknown message type"); });
   }
 
   std::unique_ptr<ReaderBackend> createReader(MessageType type, const std::string& topic, const Qos& qos,
                                               SampleSink sink) override {
-    switch (type) {
-      case MessageType::kImage: return makeReader<msg::Image>(topic, qos, std::move(sink));
-      case MessageType::kCameraInfo: return makeReader<msg::CameraInfo>(topic, qos, std::move(sink));
-      case MessageType::kFrameFeatures: return makeReader<msg::FrameFeatures>(topic, qos, std::move(sink));
-      case MessageType::kHomographyEstimate:
-        return makeReader<msg::HomographyEstimate>(topic, qos, std::move(sink));
-      case MessageType::kVehiclePose: return makeReader<msg::VehiclePose>(topic, qos, std::move(sink));
-      case MessageType::kTargetEstimate: return makeReader<msg::TargetEstimate>(topic, qos, std::move(sink));
-      case MessageType::kUavError: return makeReader<msg::UavError>(topic, qos, std::move(sink));
-      case MessageType::kSimTruth: return makeReader<msg::SimTruth>(topic, qos, std::move(sink));
-      case MessageType::kHeartbeat: return makeReader<msg::Heartbeat>(topic, qos, std::move(sink));
-    }
-    throw TransportError("fastdds: unknown message type");
+    return visitMessageType(
+        type,
+        [&](auto tag) -> std::unique_ptr<ReaderBackend> {
+          return makeReader<typename decltype(tag)::Type>(topic, qos, std::move(sink));
+        },
+        []() -> std::unique_ptr<ReaderBackend> { throw TransportError("fastdds: unknown message type"); });
   }
 
  private:
