@@ -5,15 +5,8 @@
 namespace daisy::geometry::greenhouse {
 namespace {
 
-Points2 normalizedPoints(const Points2& pixels, const Eigen::Matrix3d& A) {
-  const Eigen::Matrix3d A_inverse = A.inverse();
-  Points2 m;
-  m.reserve(pixels.size());
-  for (const auto& p : pixels) m.push_back((A_inverse * p.homogeneous()).hnormalized());
-  return m;
-}
-
-Points2 normalizedPoints(const Points3& points) {
+/// Normalized coordinates (x/z, y/z) of points in a camera frame.
+Points2 normalizedCameraPoints(const Points3& points) {
   Points2 m;
   m.reserve(points.size());
   for (const auto& p : points) m.push_back(p.hnormalized());
@@ -99,7 +92,7 @@ ChainedTarget chainTargetFromVirtualPoints(const Points3& m_virtual, const Point
   DecompositionOptions options;
   options.normal_prior = d_virtual >= 0 ? n_virtual : Eigen::Vector3d(-n_virtual);
   const Eigen::Matrix3d H = euclideanHomography(chained.homography.G, A_F, A_F);
-  chained.decomposition = decomposeHomography(H, normalizedPoints(m_virtual), normalizedPoints(p_F_px, A_F), options);
+  chained.decomposition = decomposeHomography(H, normalizedCameraPoints(m_virtual), normalizedPoints(p_F_px, A_F), options);
   if (!chained.decomposition.ok()) return chained;
   const HomographySolution& s = chained.decomposition.best();
   chained.motion.linear() = s.R;                                           // R*, eq. (42)

@@ -170,6 +170,14 @@ const char* toString(HomographyStatus status) {
   return "unknown";
 }
 
+Points2 normalizedPoints(const Points2& pixels_px, const Eigen::Matrix3d& A) {
+  const Eigen::Matrix3d A_inverse = A.inverse();
+  Points2 m;
+  m.reserve(pixels_px.size());
+  for (const auto& p : pixels_px) m.push_back((A_inverse * p.homogeneous()).hnormalized());
+  return m;
+}
+
 HomographyResult estimateHomography(const Points2& points_a, const Points2& points_b,
                                     const HomographyOptions& options) {
   HomographyResult result;

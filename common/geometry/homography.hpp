@@ -50,6 +50,9 @@ HomographyResult estimateHomography(const Points2& points_a, const Points2& poin
 HomographyResult estimateHomography(const Points3& points_a, const Points3& points_b,
                                     const HomographyOptions& options = {});
 
+/// Normalized coordinates A⁻¹ p of pixels (ideal pinhole; undistort first when the camera has distortion).
+Points2 normalizedPoints(const Points2& pixels_px, const Eigen::Matrix3d& A);
+
 /// Applies a homography to a 2-D point (no check for w = 0).
 inline Eigen::Vector2d applyHomography(const Eigen::Matrix3d& G, const Eigen::Vector2d& p) {
   const Eigen::Vector3d q = G * p.homogeneous();

@@ -7,17 +7,6 @@
 #include "geometry/rotation.hpp"
 
 namespace daisy::geometry::uav {
-namespace {
-
-Points2 normalizedPoints(const Points2& pixels, const Eigen::Matrix3d& A_inverse) {
-  Points2 m;
-  m.reserve(pixels.size());
-  for (const auto& p : pixels) m.push_back((A_inverse * p.homogeneous()).hnormalized());
-  return m;
-}
-
-}  // namespace
-
 Eigen::Vector3d rotationError(const Eigen::Matrix3d& R_prime, const Eigen::Matrix3d& R_rd) {
   return unitQuaternion(R_prime).vec() - unitQuaternion(R_rd).vec();  // eq. (38)
 }
@@ -25,11 +14,10 @@ Eigen::Vector3d rotationError(const Eigen::Matrix3d& R_prime, const Eigen::Matri
 RegulationError regulationErrorFromImages(const UavImagePoints& points, const Eigen::Matrix3d& A,
                                           const Eigen::Matrix3d& R_star_r) {
   RegulationError e;
-  const Eigen::Matrix3d A_inverse = A.inverse();
-  const Points2 m = normalizedPoints(points.uav_px, A_inverse);
-  const Points2 m_star = normalizedPoints(points.reference_px, A_inverse);
-  const Points2 m_rd = normalizedPoints(points.desired_px, A_inverse);
-  const Points2 m_star_r = normalizedPoints(points.reference_apriori_px, A_inverse);
+  const Points2 m = normalizedPoints(points.uav_px, A);
+  const Points2 m_star = normalizedPoints(points.reference_px, A);
+  const Points2 m_rd = normalizedPoints(points.desired_px, A);
+  const Points2 m_star_r = normalizedPoints(points.reference_apriori_px, A);
 
   // Eqs. (32)-(33): p_i ~ G p*_i, p_rd,i ~ G_rd p*_r,i, p*_r,i ~ G_r p*_i.
   const HomographyResult G = estimateHomography(points.reference_px, points.uav_px);

@@ -129,12 +129,6 @@ struct Accuracy {
   }
 };
 
-Points2 normalizedPoints(const Points2& pixels, const Eigen::Matrix3d& K) {
-  Points2 m;
-  for (const auto& p : pixels) m.push_back((K.inverse() * p.homogeneous()).hnormalized());
-  return m;
-}
-
 void BM_EstimateDecompose_Daisy(benchmark::State& state) {
   const auto& all = scenes();
   std::vector<Points2> m_a, m_b;

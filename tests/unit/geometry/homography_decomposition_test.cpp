@@ -64,20 +64,14 @@ TwoViewScene randomScene(std::mt19937& rng, double min_baseline = 0.1, double ma
   }
 }
 
-Points2 normalized(const Points2& pixels, const Eigen::Matrix3d& K) {
-  Points2 m;
-  for (const auto& p : pixels) m.push_back((K.inverse() * p.homogeneous()).hnormalized());
-  return m;
-}
-
 HomographyDecomposition decomposeScene(const TwoViewScene& s, const Points2& pixels_b,
                                        const Eigen::Vector3d& prior) {
   const HomographyResult G = estimateHomography(s.pixels_a, pixels_b);
   if (!G.ok()) return {};
   DecompositionOptions options;
   options.normal_prior = prior;
-  return decomposeHomography(euclideanHomography(G.G, s.K_a, s.K_b), normalized(s.pixels_a, s.K_a),
-                             normalized(pixels_b, s.K_b), options);
+  return decomposeHomography(euclideanHomography(G.G, s.K_a, s.K_b), normalizedPoints(s.pixels_a, s.K_a),
+                             normalizedPoints(pixels_b, s.K_b), options);
 }
 
 double solutionError(const HomographySolution& solution, const TwoViewScene& s) {
@@ -118,7 +112,7 @@ TEST(HomographyDecomposition, DepthRatiosAreExact) {
     const TwoViewScene s = randomScene(rng);
     const HomographyDecomposition result = decomposeScene(s, s.pixels_b, s.n);
     ASSERT_TRUE(result.ok());
-    const Points2 m_a = normalized(s.pixels_a, s.K_a);
+    const Points2 m_a = normalizedPoints(s.pixels_a, s.K_a);
     for (size_t i = 0; i < m_a.size(); ++i) {
       // z_a = d / nᵀ m_a; z_b = z_a (R m_a + t nᵀ m_a)_z.
       const Eigen::Vector3d m = m_a[i].homogeneous();
@@ -173,8 +167,8 @@ TEST(HomographyDecomposition, ReportsTheMarginToTheRunnerUp) {
   strict.normal_prior = s.n;
   strict.min_margin_rad = result.margin_rad + 0.01;
   const HomographyResult G = estimateHomography(s.pixels_a, s.pixels_b);
-  const auto ambiguous = decomposeHomography(euclideanHomography(G.G, s.K_a, s.K_b), normalized(s.pixels_a, s.K_a),
-                                             normalized(s.pixels_b, s.K_b), strict);
+  const auto ambiguous = decomposeHomography(euclideanHomography(G.G, s.K_a, s.K_b), normalizedPoints(s.pixels_a, s.K_a),
+                                             normalizedPoints(s.pixels_b, s.K_b), strict);
   EXPECT_EQ(ambiguous.status, DecompositionStatus::kAmbiguous);
 }
 
@@ -205,7 +199,7 @@ TEST(HomographyDecomposition, RejectsPointsBehindEveryCandidate) {
   std::mt19937 rng(15);
   const TwoViewScene s = randomScene(rng);
   const HomographyResult G = estimateHomography(s.pixels_a, s.pixels_b);
-  Points2 m_a = normalized(s.pixels_a, s.K_a), m_b = normalized(s.pixels_b, s.K_b);
+  Points2 m_a = normalizedPoints(s.pixels_a, s.K_a), m_b = normalizedPoints(s.pixels_b, s.K_b);
   for (auto& m : m_a) m = -m * 50.0;
   const auto result = decomposeHomography(euclideanHomography(G.G, s.K_a, s.K_b), m_a, m_b);
   EXPECT_NE(result.status, DecompositionStatus::kOk);
