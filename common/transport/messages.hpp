@@ -97,13 +97,16 @@ struct HomographyEstimate {
   std::uint64_t sequence_number = 0;
   std::array<double, 9> G{};  ///< projective homography (pixels)
   std::array<double, 9> H{};  ///< Euclidean homography A^-1 G A
+  std::array<double, 9> G_plane{};  ///< target plane (m, target frame xy) -> current image (px)
   double alpha = 0.0;         ///< depth ratio
+  double reference_distance_m = 0.0;  ///< d*: reference camera to target plane; x_h = t / d*
   std::vector<DecompositionCandidate> candidates;  ///< at most 8
   std::int32_t chosen_index = -1;
+  double margin = 0.0;  ///< how much better the chosen candidate fits than the runner-up
   std::string choice_reason;
   auto tie() const {
     return std::tie(camera_id, target_id, vehicle_id, reference_camera_id, stamp_ns, sequence_number, G,
-                    H, alpha, candidates, chosen_index, choice_reason);
+                    H, G_plane, alpha, reference_distance_m, candidates, chosen_index, margin, choice_reason);
   }
 };
 
@@ -177,6 +180,13 @@ struct SimTruth {
   }
 };
 
+/// A named counter of a service: frames processed, inputs dropped for one reason, ...
+struct Counter {
+  std::string name;
+  std::uint64_t value = 0;
+  auto tie() const { return std::tie(name, value); }
+};
+
 enum class ServiceState : std::uint32_t { kStarting, kRunning, kDegraded, kStopping };
 
 /// Liveliness and health of one service instance (topic daisy/heartbeat).
@@ -190,8 +200,10 @@ struct Heartbeat {
   std::uint64_t sequence_number = 0;
   ServiceState state = ServiceState::kStarting;
   std::string detail;
+  std::vector<Counter> counters;  ///< at most 64: processed and dropped-by-reason counts since start
   auto tie() const {
-    return std::tie(service_id, instance_id, service_name, host, pid, stamp_ns, sequence_number, state, detail);
+    return std::tie(service_id, instance_id, service_name, host, pid, stamp_ns, sequence_number, state, detail,
+                    counters);
   }
 };
 
@@ -210,6 +222,7 @@ DAISY_MSG_EQUALITY(VehiclePose)
 DAISY_MSG_EQUALITY(TargetEstimate)
 DAISY_MSG_EQUALITY(UavError)
 DAISY_MSG_EQUALITY(SimTruth)
+DAISY_MSG_EQUALITY(Counter)
 DAISY_MSG_EQUALITY(Heartbeat)
 #undef DAISY_MSG_EQUALITY
 

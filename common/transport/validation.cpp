@@ -111,7 +111,8 @@ Validation validateMessage(const msg::FrameFeatures& m) {
 
 Validation validateMessage(const msg::HomographyEstimate& m) {
   if (auto v = checkStamp(m.stamp_ns); !v.ok) return v;
-  if (!allFinite(m.G) || !allFinite(m.H) || !std::isfinite(m.alpha)) {
+  if (!allFinite(m.G) || !allFinite(m.H) || !allFinite(m.G_plane) || !std::isfinite(m.alpha) || !std::isfinite(m.reference_distance_m) ||
+      !std::isfinite(m.margin)) {
     return Validation::fail(DropReason::kNonFinite);
   }
   for (const auto& c : m.candidates) {

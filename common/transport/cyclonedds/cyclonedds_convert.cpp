@@ -148,7 +148,9 @@ void toCyclone(const msg::HomographyEstimate& in, daisy_HomographyEstimate& out,
   out.sequence_number = in.sequence_number;
   toC(in.G, out.G);
   toC(in.H, out.H);
+  toC(in.G_plane, out.G_plane);
   out.alpha = in.alpha;
+  out.reference_distance_m = in.reference_distance_m;
   scratch.candidates.resize(in.candidates.size());
   for (std::size_t i = 0; i < in.candidates.size(); ++i) {
     const auto& m = in.candidates[i];
@@ -161,6 +163,7 @@ void toCyclone(const msg::HomographyEstimate& in, daisy_HomographyEstimate& out,
   }
   viewSequence(scratch.candidates, out.candidates);
   out.chosen_index = in.chosen_index;
+  out.margin = in.margin;
   out.choice_reason = view(in.choice_reason);
 }
 
@@ -173,7 +176,9 @@ void fromCyclone(const daisy_HomographyEstimate& in, msg::HomographyEstimate& ou
   out.sequence_number = in.sequence_number;
   toArray(in.G, out.G);
   toArray(in.H, out.H);
+  toArray(in.G_plane, out.G_plane);
   out.alpha = in.alpha;
+  out.reference_distance_m = in.reference_distance_m;
   const std::uint32_t n = in.candidates._buffer == nullptr ? 0 : in.candidates._length;
   out.candidates.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -186,6 +191,7 @@ void fromCyclone(const daisy_HomographyEstimate& in, msg::HomographyEstimate& ou
     m.visible = c.visible;
   }
   out.chosen_index = in.chosen_index;
+  out.margin = in.margin;
   out.choice_reason = copyString(in.choice_reason);
 }
 
@@ -291,7 +297,7 @@ void fromCyclone(const daisy_SimTruth& in, msg::SimTruth& out) {
   toArray(in.angular_velocity_radps, out.angular_velocity_radps);
 }
 
-void toCyclone(const msg::Heartbeat& in, daisy_Heartbeat& out, CycloneScratch&) {
+void toCyclone(const msg::Heartbeat& in, daisy_Heartbeat& out, CycloneScratch& scratch) {
   out.service_id = in.service_id;
   out.instance_id = in.instance_id;
   out.service_name = view(in.service_name);
@@ -301,6 +307,12 @@ void toCyclone(const msg::Heartbeat& in, daisy_Heartbeat& out, CycloneScratch&) 
   out.sequence_number = in.sequence_number;
   out.state = static_cast<daisy_ServiceState>(in.state);
   out.detail = view(in.detail);
+  scratch.counters.resize(in.counters.size());
+  for (std::size_t i = 0; i < in.counters.size(); ++i) {
+    scratch.counters[i].name = view(in.counters[i].name);
+    scratch.counters[i].value = in.counters[i].value;
+  }
+  viewSequence(scratch.counters, out.counters);
 }
 
 void fromCyclone(const daisy_Heartbeat& in, msg::Heartbeat& out) {
@@ -313,6 +325,12 @@ void fromCyclone(const daisy_Heartbeat& in, msg::Heartbeat& out) {
   out.sequence_number = in.sequence_number;
   out.state = static_cast<msg::ServiceState>(in.state);
   out.detail = copyString(in.detail);
+  const std::uint32_t n = in.counters._buffer == nullptr ? 0 : in.counters._length;
+  out.counters.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    out.counters[i].name = copyString(in.counters._buffer[i].name);
+    out.counters[i].value = in.counters._buffer[i].value;
+  }
 }
 
 }  // namespace daisy::transport::cyclonedds

@@ -39,6 +39,7 @@ struct CycloneScratch {
   std::vector<daisy_TargetObservation> targets;
   std::vector<daisy_DecompositionCandidate> candidates;
   std::vector<daisy_PoseSource> sources;
+  std::vector<daisy_Counter> counters;
 };
 
 void toCyclone(const msg::Image& in, daisy_Image& out, CycloneScratch& scratch);

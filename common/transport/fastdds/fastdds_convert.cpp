@@ -124,7 +124,9 @@ void toFast(const msg::HomographyEstimate& in, ::daisy::HomographyEstimate& out)
   out.sequence_number(in.sequence_number);
   out.G(in.G);
   out.H(in.H);
+  out.G_plane(in.G_plane);
   out.alpha(in.alpha);
+  out.reference_distance_m(in.reference_distance_m);
   auto& candidates = out.candidates();
   candidates.resize(in.candidates.size());
   for (std::size_t i = 0; i < in.candidates.size(); ++i) {
@@ -136,6 +138,7 @@ void toFast(const msg::HomographyEstimate& in, ::daisy::HomographyEstimate& out)
     candidates[i].visible(c.visible);
   }
   out.chosen_index(in.chosen_index);
+  out.margin(in.margin);
   out.choice_reason(in.choice_reason);
 }
 
@@ -148,7 +151,9 @@ void fromFast(::daisy::HomographyEstimate& in, msg::HomographyEstimate& out) {
   out.sequence_number = in.sequence_number();
   out.G = in.G();
   out.H = in.H();
+  out.G_plane = in.G_plane();
   out.alpha = in.alpha();
+  out.reference_distance_m = in.reference_distance_m();
   out.candidates.resize(in.candidates().size());
   for (std::size_t i = 0; i < out.candidates.size(); ++i) {
     const auto& c = in.candidates()[i];
@@ -159,6 +164,7 @@ void fromFast(::daisy::HomographyEstimate& in, msg::HomographyEstimate& out) {
     out.candidates[i].visible = c.visible();
   }
   out.chosen_index = in.chosen_index();
+  out.margin = in.margin();
   out.choice_reason = std::move(in.choice_reason());
 }
 
@@ -273,6 +279,12 @@ void toFast(const msg::Heartbeat& in, ::daisy::Heartbeat& out) {
   out.sequence_number(in.sequence_number);
   out.state(static_cast<::daisy::ServiceState>(in.state));
   out.detail(in.detail);
+  auto& counters = out.counters();
+  counters.resize(in.counters.size());
+  for (std::size_t i = 0; i < in.counters.size(); ++i) {
+    counters[i].name(in.counters[i].name);
+    counters[i].value(in.counters[i].value);
+  }
 }
 
 void fromFast(::daisy::Heartbeat& in, msg::Heartbeat& out) {
@@ -285,6 +297,11 @@ void fromFast(::daisy::Heartbeat& in, msg::Heartbeat& out) {
   out.sequence_number = in.sequence_number();
   out.state = static_cast<msg::ServiceState>(in.state());
   out.detail = std::move(in.detail());
+  out.counters.resize(in.counters().size());
+  for (std::size_t i = 0; i < out.counters.size(); ++i) {
+    out.counters[i].name = std::move(in.counters()[i].name());
+    out.counters[i].value = in.counters()[i].value();
+  }
 }
 
 }  // namespace daisy::transport::fastdds

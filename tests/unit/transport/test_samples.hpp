@@ -117,8 +117,10 @@ inline msg::HomographyEstimate makeSample<msg::HomographyEstimate>(std::uint64_t
   for (int i = 0; i < 9; ++i) {
     m.G[i] = value(key, revision, i);
     m.H[i] = -value(key, revision, i + 9);
+    m.G_plane[i] = value(key, revision, i + 30);
   }
   m.alpha = value(key, revision, 20);
+  m.reference_distance_m = value(key, revision, 21);
   for (int c = 0; c < 4; ++c) {
     msg::DecompositionCandidate d;
     for (int i = 0; i < 9; ++i) d.R[i] = value(key, c, i);
@@ -131,6 +133,7 @@ inline msg::HomographyEstimate makeSample<msg::HomographyEstimate>(std::uint64_t
     m.candidates.push_back(d);
   }
   m.chosen_index = 2;
+  m.margin = value(key, revision, 40);
   m.choice_reason = "visible, smallest reprojection error; normal closest to prior";
   return m;
 }
@@ -206,6 +209,7 @@ inline msg::Heartbeat makeSample<msg::Heartbeat>(std::uint64_t key, std::uint64_
   m.sequence_number = revision;
   m.state = static_cast<msg::ServiceState>(revision % 4);
   m.detail = revision % 2 ? "" : "all good";
+  for (std::uint64_t i = 0; i < revision % 3; ++i) m.counters.push_back({"dropped.reason-" + std::to_string(i), key + i});
   return m;
 }
 
