@@ -58,7 +58,12 @@ PlanePoseResult estimatePlanePose(const Points2& corners_T, const Points2& pixel
     observations[i].pixel_px = pixels_px[i];
     observations[i].covariance_px = covariance;
   }
-  const PoseEstimate refined = estimateTargetPose(observations, T_C_T_initial, PoseModel::kFull6Dof);
+  // Steps below 1e-8 (m, rad) are far below what four corners resolve; stopping there saves the
+  // iterations that only polish the last digits.
+  PoseEstimationOptions options;
+  options.step_tolerance = 1e-8;
+  options.relative_cost_tolerance = 1e-6;
+  const PoseEstimate refined = estimateTargetPose(observations, T_C_T_initial, PoseModel::kFull6Dof, options);
   result.status = refined.status;
   result.T_C_T = refined.T_G_B;
   result.covariance = refined.covariance;

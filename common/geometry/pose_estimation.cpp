@@ -145,6 +145,14 @@ PoseEstimate solve(const std::vector<PoseObservation>& observations, const Pose&
       const Eigen::Matrix<double, N, 1> step = llt.solve(-lin.JtWr);
       if (!step.allFinite()) break;
       const Pose candidate = applyStep<N>(T, step, free);
+      if (step.cwiseAbs().maxCoeff() < options.step_tolerance) {
+        // A step this small cannot raise the cost measurably: take it without linearizing again (the
+        // covariance keeps the Jacobian of the previous point, which differs by less than the step).
+        T = candidate;
+        accepted = true;
+        converged = true;
+        break;
+      }
       Linearization<N> next = linearize<N>(observations, inverses, weights, candidate, problem, free);
       if (next.in_front && next.cost <= lin.cost) {
         T = candidate;
