@@ -1,0 +1,9 @@
+# The target map: fusion of a target's observations, promotion rule, other sources, JSON persistence.
+find_package(nlohmann_json 3 REQUIRED)
+add_library(daisy_mapping
+  target_map.cpp
+  map_file.cpp
+)
+target_include_directories(daisy_mapping PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_link_libraries(daisy_mapping PUBLIC daisy_geometry Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(daisy_mapping PRIVATE ${DAISY_WARNINGS})

@@ -1,0 +1,179 @@
+#include "mapping/map_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace daisy::mapping {
+namespace {
+
+using nlohmann::json;
+constexpr const char* kFormat = "daisy-target-map/1";
+
+json matrixToJson(const Matrix6& M) {
+  json a = json::array();
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) a.push_back(M(r, c));
+  return a;
+}
+
+/// Throws std::runtime_error naming the field.
+Matrix6 matrixFromJson(const json& a, const std::string& field) {
+  if (!a.is_array() || a.size() != 36) throw std::runtime_error(field + ": must be an array of 36 numbers");
+  Matrix6 M;
+  for (int k = 0; k < 36; ++k) {
+    if (!a[static_cast<size_t>(k)].is_number()) throw std::runtime_error(field + ": must be an array of 36 numbers");
+    M(k / 6, k % 6) = a[static_cast<size_t>(k)].get<double>();
+  }
+  return M;
+}
+
+template <class T>
+T required(const json& o, const char* key, const std::string& path) {
+  if (!o.contains(key)) throw std::runtime_error(path + "." + key + ": missing");
+  try {
+    return o.at(key).get<T>();
+  } catch (const json::exception&) {
+    throw std::runtime_error(path + "." + key + ": wrong type");
+  }
+}
+
+std::string errnoText(const std::string& what, const std::string& path) {
+  return path + ": " + what + ": " + std::strerror(errno);
+}
+
+}  // namespace
+
+std::string mapToJson(const TargetMap& map) {
+  json targets = json::array();
+  for (const auto& [id, e] : map.entries()) {
+    const Eigen::Quaterniond q(e.T_G_T.linear());
+    const Eigen::Vector3d& t = e.T_G_T.translation();
+    targets.push_back({{"id", id},
+                       {"name", e.info.name},
+                       {"family", e.info.family},
+                       {"code", e.info.code},
+                       {"width_m", e.info.width_m},
+                       {"height_m", e.info.height_m},
+                       {"status", toString(e.status)},
+                       {"position", {t.x(), t.y(), t.z()}},
+                       {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                       {"covariance", matrixToJson(e.covariance)},
+                       {"information", matrixToJson(e.information)},
+                       {"common_covariance", matrixToJson(e.common_covariance)},
+                       {"observations", e.observation_count},
+                       {"revision", e.revision},
+                       {"depth", e.depth},
+                       {"stamp_ns", e.stamp_ns}});
+  }
+  return json{{"format", kFormat}, {"targets", targets}}.dump(1);
+}
+
+MapLoadResult mapFromJson(const std::string& text, const std::string& source_name, const PromotionRule& rule) {
+  MapLoadResult result{false, {}, TargetMap(rule)};
+  try {
+    const json doc = json::parse(text);
+    if (!doc.is_object()) throw std::runtime_error("must be a JSON object");
+    if (required<std::string>(doc, "format", "") != kFormat) {
+      throw std::runtime_error(std::string("format: must be \"") + kFormat + "\"");
+    }
+    if (!doc.contains("targets") || !doc["targets"].is_array()) throw std::runtime_error("targets: must be an array");
+    const json& targets = doc["targets"];
+    for (size_t i = 0; i < targets.size(); ++i) {
+      const std::string path = "targets[" + std::to_string(i) + "]";
+      const json& o = targets[i];
+      if (!o.is_object()) throw std::runtime_error(path + ": must be an object");
+      MapEntry e;
+      e.info.target_id = required<std::uint64_t>(o, "id", path);
+      e.info.name = required<std::string>(o, "name", path);
+      e.info.family = required<std::string>(o, "family", path);
+      e.info.code = required<std::uint32_t>(o, "code", path);
+      e.info.width_m = required<double>(o, "width_m", path);
+      e.info.height_m = required<double>(o, "height_m", path);
+      const auto status = targetStatusFromString(required<std::string>(o, "status", path));
+      if (!status) throw std::runtime_error(path + ".status: must be unknown, surveyed, chained or calibrated");
+      e.status = *status;
+      const auto p = required<std::vector<double>>(o, "position", path);
+      const auto q = required<std::vector<double>>(o, "quaternion_wxyz", path);
+      if (p.size() != 3) throw std::runtime_error(path + ".position: must have 3 numbers");
+      if (q.size() != 4) throw std::runtime_error(path + ".quaternion_wxyz: must have 4 numbers");
+      const Eigen::Quaterniond quaternion(q[0], q[1], q[2], q[3]);
+      if (!(std::abs(quaternion.norm() - 1.0) < 1e-6)) throw std::runtime_error(path + ".quaternion_wxyz: not a unit quaternion");
+      e.T_G_T = Pose::Identity();
+      e.T_G_T.linear() = quaternion.normalized().toRotationMatrix();
+      e.T_G_T.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+      if (!e.T_G_T.matrix().allFinite()) throw std::runtime_error(path + ".position: not finite");
+      e.covariance = matrixFromJson(o.value("covariance", json()), path + ".covariance");
+      e.information = matrixFromJson(o.value("information", json()), path + ".information");
+      e.common_covariance = matrixFromJson(o.value("common_covariance", json()), path + ".common_covariance");
+      e.observation_count = required<int>(o, "observations", path);
+      e.revision = required<std::uint64_t>(o, "revision", path);
+      e.depth = required<int>(o, "depth", path);
+      e.stamp_ns = required<std::int64_t>(o, "stamp_ns", path);
+      if (e.observation_count < 0) throw std::runtime_error(path + ".observations: must be >= 0");
+      result.map.restoreEntry(e);
+    }
+  } catch (const json::exception& ex) {
+    result.error = source_name + ": " + ex.what();
+    return result;
+  } catch (const std::exception& ex) {
+    result.error = source_name + ": " + ex.what();
+    return result;
+  }
+  result.ok = true;
+  return result;
+}
+
+MapLoadResult loadMapFile(const std::string& path, const PromotionRule& rule) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return MapLoadResult{false, path + ": no such file", TargetMap(rule)};
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return mapFromJson(buffer.str(), path, rule);
+}
+
+std::string saveMapFile(const TargetMap& map, const std::string& path) {
+  const std::string text = mapToJson(map);
+  const std::string temp = path + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return errnoText("cannot create", temp);
+  size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const std::string error = errnoText("write failed", temp);
+      ::close(fd);
+      ::unlink(temp.c_str());
+      return error;
+    }
+    written += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const std::string error = errnoText("fsync failed", temp);
+    ::close(fd);
+    ::unlink(temp.c_str());
+    return error;
+  }
+  ::close(fd);
+  if (::rename(temp.c_str(), path.c_str()) != 0) {
+    const std::string error = errnoText("rename failed", path);
+    ::unlink(temp.c_str());
+    return error;
+  }
+  const auto slash = path.find_last_of('/');
+  const std::string folder = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const int dir_fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir_fd >= 0) {
+    ::fsync(dir_fd);
+    ::close(dir_fd);
+  }
+  return {};
+}
+
+}  // namespace daisy::mapping

@@ -1,0 +1,218 @@
+#include "mapping/target_map.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "geometry/rotation.hpp"
+
+namespace daisy::mapping {
+namespace {
+
+bool positiveDefinite(const Matrix6& M) {
+  if (!M.allFinite()) return false;
+  const Eigen::LLT<Matrix6> llt(0.5 * (M + M.transpose()));
+  return llt.info() == Eigen::Success;
+}
+
+double largestEigenvalue(const Eigen::Matrix3d& M) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
+  return std::max(0.0, solver.eigenvalues().maxCoeff());
+}
+
+bool finitePose(const Pose& T) { return T.matrix().allFinite(); }
+
+}  // namespace
+
+const char* toString(TargetStatus status) {
+  switch (status) {
+    case TargetStatus::kUnknown: return "unknown";
+    case TargetStatus::kSurveyed: return "surveyed";
+    case TargetStatus::kChained: return "chained";
+    case TargetStatus::kCalibrated: return "calibrated";
+  }
+  return "unknown";
+}
+
+std::optional<TargetStatus> targetStatusFromString(const std::string& name) {
+  for (auto s : {TargetStatus::kUnknown, TargetStatus::kSurveyed, TargetStatus::kChained, TargetStatus::kCalibrated}) {
+    if (name == toString(s)) return s;
+  }
+  return std::nullopt;
+}
+
+const char* toString(ObserveResult result) {
+  switch (result) {
+    case ObserveResult::kFused: return "fused";
+    case ObserveResult::kUnknownTarget: return "unknown_target";
+    case ObserveResult::kSurveyed: return "surveyed";
+    case ObserveResult::kDepthRejected: return "depth_rejected";
+    case ObserveResult::kNonFinite: return "non_finite";
+    case ObserveResult::kOutlier: return "outlier";
+  }
+  return "?";
+}
+
+std::vector<Eigen::Vector3d> targetCorners(const TargetInfo& info) {
+  const double w = info.width_m / 2, h = info.height_m / 2;
+  return {{-w, h, 0}, {w, h, 0}, {w, -h, 0}, {-w, -h, 0}};
+}
+
+double MapEntry::positionSigma() const { return std::sqrt(largestEigenvalue(covariance.topLeftCorner<3, 3>())); }
+double MapEntry::rotationSigma() const { return std::sqrt(largestEigenvalue(covariance.bottomRightCorner<3, 3>())); }
+
+Vector6 poseDifference(const Pose& z, const Pose& T) {
+  Vector6 d;
+  d.head<3>() = z.translation() - T.translation();
+  d.tail<3>() = geometry::logSO3(z.linear() * T.linear().transpose());
+  return d;
+}
+
+Pose applyPerturbation(const Vector6& delta, const Pose& T) {
+  Pose out = Pose::Identity();
+  out.linear() = geometry::nearestRotation(geometry::expSO3(delta.tail<3>()) * T.linear());
+  out.translation() = T.translation() + delta.head<3>();
+  return out;
+}
+
+void TargetMap::addTarget(const TargetInfo& info) {
+  auto it = entries_.find(info.target_id);
+  if (it != entries_.end()) {
+    it->second.info = info;
+    return;
+  }
+  MapEntry entry;
+  entry.info = info;
+  entries_.emplace(info.target_id, entry);
+}
+
+void TargetMap::addSurveyed(const TargetInfo& info, const Pose& T_G_T) {
+  MapEntry& entry = entries_[info.target_id];
+  entry.info = info;
+  entry.status = TargetStatus::kSurveyed;
+  entry.T_G_T = T_G_T;
+  entry.covariance.setZero();
+  entry.information.setZero();
+  entry.common_covariance.setZero();
+  entry.depth = 0;
+  ++entry.revision;
+  ++revision_;
+}
+
+const MapEntry* TargetMap::find(std::uint64_t target_id) const {
+  const auto it = entries_.find(target_id);
+  return it == entries_.end() ? nullptr : &it->second;
+}
+
+bool TargetMap::accepts(std::uint64_t target_id, int localizer_depth) const {
+  const MapEntry* entry = find(target_id);
+  return entry && entry->status != TargetStatus::kSurveyed && localizer_depth < entry->depth;
+}
+
+void TargetMap::updateReportedCovariance(MapEntry& entry) const {
+  const Matrix6 info_cov = entry.information.inverse();
+  entry.covariance = 0.5 * (info_cov + info_cov.transpose()) + entry.common_covariance;
+}
+
+void TargetMap::promote(MapEntry& entry) const {
+  if (entry.status == TargetStatus::kUnknown) entry.status = TargetStatus::kChained;
+  if (entry.status == TargetStatus::kChained && entry.observation_count >= rule_.min_observations &&
+      entry.positionSigma() <= rule_.max_position_sigma_m && entry.rotationSigma() <= rule_.max_rotation_sigma_rad) {
+    entry.status = TargetStatus::kCalibrated;
+  }
+}
+
+ObserveResult TargetMap::observe(std::uint64_t target_id, const TargetObservation& observation) {
+  auto it = entries_.find(target_id);
+  if (it == entries_.end()) return ObserveResult::kUnknownTarget;
+  MapEntry& entry = it->second;
+  if (entry.status == TargetStatus::kSurveyed) return ObserveResult::kSurveyed;
+  if (!finitePose(observation.T_G_T) || !positiveDefinite(observation.covariance) ||
+      !observation.common_covariance.allFinite()) {
+    return ObserveResult::kNonFinite;
+  }
+  if (observation.localizer_depth >= entry.depth) return ObserveResult::kDepthRejected;
+
+  const Matrix6 observation_information = observation.covariance.inverse();
+  if (entry.observation_count == 0) {
+    entry.T_G_T = observation.T_G_T;
+    entry.information = observation_information;
+    entry.common_covariance = observation.common_covariance;
+  } else {
+    const Vector6 innovation = poseDifference(observation.T_G_T, entry.T_G_T);
+    if (entry.observation_count >= rule_.min_observations) {
+      const Matrix6 S = entry.covariance + observation.covariance;
+      const double chi2 = innovation.dot(S.ldlt().solve(innovation));
+      if (!(chi2 <= rule_.outlier_chi2)) return ObserveResult::kOutlier;
+    }
+    const Matrix6 information = entry.information + observation_information;
+    const Vector6 step = information.ldlt().solve(observation_information * innovation);
+    entry.T_G_T = applyPerturbation(step, entry.T_G_T);
+    entry.information = 0.5 * (information + information.transpose());
+    if (observation.common_covariance.trace() < entry.common_covariance.trace()) {
+      entry.common_covariance = observation.common_covariance;
+    }
+  }
+  ++entry.observation_count;
+  entry.depth = std::min(entry.depth, observation.localizer_depth + 1);
+  entry.stamp_ns = std::max(entry.stamp_ns, observation.stamp_ns);
+  updateReportedCovariance(entry);
+  promote(entry);
+  ++entry.revision;
+  ++revision_;
+  return ObserveResult::kFused;
+}
+
+bool TargetMap::mergeExternal(std::uint64_t target_id, const ExternalEstimate& estimate) {
+  if (!find(target_id)) return false;
+  if (!finitePose(estimate.T_G_T) || !estimate.covariance.allFinite()) return false;
+  auto& by_source = externals_[target_id];
+  const auto it = by_source.find(estimate.source_id);
+  if (it != by_source.end() && it->second.revision > estimate.revision) return false;
+  by_source[estimate.source_id] = estimate;
+  return true;
+}
+
+const std::map<std::uint64_t, ExternalEstimate>* TargetMap::externals(std::uint64_t target_id) const {
+  const auto it = externals_.find(target_id);
+  return it == externals_.end() ? nullptr : &it->second;
+}
+
+std::optional<Localizer> TargetMap::localizer(std::uint64_t target_id) const {
+  const MapEntry* entry = find(target_id);
+  if (!entry) return std::nullopt;
+  if (entry->localizes()) return Localizer{entry->T_G_T, entry->covariance, entry->depth, 0};
+  const auto* others = externals(target_id);
+  if (!others) return std::nullopt;
+  std::optional<Localizer> best;
+  double best_variance = std::numeric_limits<double>::infinity();
+  for (const auto& [source, estimate] : *others) {
+    if (estimate.status != TargetStatus::kCalibrated && estimate.status != TargetStatus::kSurveyed) continue;
+    const double variance = estimate.covariance.topLeftCorner<3, 3>().trace();
+    if (variance < best_variance) {
+      best_variance = variance;
+      // Depth of another source's target is unknown here: deeper than anything of this vehicle's own
+      // chain, so none of this vehicle's own targets is re-estimated from it.
+      best = Localizer{estimate.T_G_T, estimate.covariance, MapEntry::kNoDepth / 2, source};
+    }
+  }
+  return best;
+}
+
+void TargetMap::adoptEstimates(const TargetMap& other) {
+  for (const auto& [id, loaded] : other.entries_) {
+    auto it = entries_.find(id);
+    if (it == entries_.end() || it->second.status == TargetStatus::kSurveyed) continue;
+    if (loaded.status == TargetStatus::kSurveyed) continue;
+    MapEntry entry = loaded;
+    entry.info = it->second.info;
+    it->second = entry;
+    ++revision_;
+  }
+}
+
+void TargetMap::restoreEntry(const MapEntry& entry) {
+  entries_[entry.info.target_id] = entry;
+  ++revision_;
+}
+
+}  // namespace daisy::mapping
