@@ -1,0 +1,84 @@
+# End-to-end tests of the services over DDS (issue 5, "What must hold"), driven by python3 scripts
+# that start real processes (pipeline.py), plus the helpers they use:
+#   pipeline_probe            passive reader: poses, heartbeats, features, homographies, map -> JSON lines
+#   pipeline_fault_publisher  malformed images, unknown targets/cameras, NaNs, stale stamps
+#   pipeline_evaluate         a report against the scenario's truth
+# DDS domains 180-230: aisle 180-182, restart 185-189 (and 190-194 on Cyclone DDS), bad input 195-197,
+# the benchmark (tests/bench/pipeline) 200-219, hand runs 220-230.
+# Every test is RUN_SERIAL: a whole pipeline fills the 2 cores, so latency, drops and the restart
+# time would measure the other tests.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+
+foreach(tool probe fault_publisher evaluate)
+  add_executable(pipeline_${tool} ${tool}.cpp)
+  target_compile_options(pipeline_${tool} PRIVATE ${DAISY_WARNINGS})
+  set_target_properties(pipeline_${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+endforeach()
+target_link_libraries(pipeline_probe PRIVATE daisy_transport nlohmann_json::nlohmann_json)
+target_link_libraries(pipeline_fault_publisher PRIVATE daisy_transport daisy_runtime)
+target_link_libraries(pipeline_evaluate PRIVATE daisy_scenario daisy_runtime nlohmann_json::nlohmann_json)
+add_custom_target(pipeline_test_tools DEPENDS pipeline_probe pipeline_fault_publisher pipeline_evaluate)
+
+set(dir ${CMAKE_CURRENT_SOURCE_DIR})
+set(aisle ${PROJECT_SOURCE_DIR}/deploy/scenarios/greenhouse-aisle.json)
+
+# pipeline_test(NAME DOMAIN... not used) helper: python3 script with --build.
+function(pipeline_test name timeout labels)
+  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} LABELS "${labels}" RUN_SERIAL TRUE)
+endfunction()
+
+pipeline_test(pipeline_evaluate_selftest 60 integration
+  ${dir}/evaluate_selftest.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle})
+
+set(backends)
+if(DAISY_WITH_FASTDDS)
+  list(APPEND backends fastdds)
+endif()
+if(DAISY_WITH_CYCLONEDDS)
+  list(APPEND backends cyclonedds)
+endif()
+if(DAISY_WITH_FASTDDS AND DAISY_WITH_CYCLONEDDS)
+  list(APPEND backends mixed)
+endif()
+
+# 1. Aisle accuracy: `daisy demo greenhouse` on each backend and mixed (the whole 68 s scenario).
+set(domain 180)
+foreach(backend ${backends})
+  pipeline_test(pipeline_aisle_accuracy_${backend} 400 "integration;heavy"
+    ${dir}/aisle_accuracy.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --dds ${backend} --domain ${domain})
+  math(EXPR domain "${domain} + 1")
+endforeach()
+
+# 2. kill -9 and restart of each service: poses again within 2 s.
+set(domain 185)
+foreach(service sim camera feature homography fusion)
+  if(DAISY_WITH_FASTDDS)
+    pipeline_test(pipeline_restart_${service}_fastdds 120 integration
+      ${dir}/fault_restart.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --service ${service}
+      --dds fastdds --domain ${domain})
+  endif()
+  if(DAISY_WITH_CYCLONEDDS)
+    math(EXPR cyclone_domain "${domain} + 5")
+    pipeline_test(pipeline_restart_${service}_cyclonedds 120 "integration;heavy"
+      ${dir}/fault_restart.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --service ${service}
+      --dds cyclonedds --domain ${cyclone_domain})
+  endif()
+  math(EXPR domain "${domain} + 1")
+endforeach()
+
+# 3. Bad input: malformed images to a feature service, bad homographies/features to fusion.
+if(DAISY_WITH_FASTDDS)
+  pipeline_test(pipeline_bad_images_fastdds 150 integration
+    ${dir}/bad_input.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --dds fastdds --domain 195
+    --kinds image_wrong_step,image_wrong_size,image_unknown_encoding,image_truncated)
+  pipeline_test(pipeline_bad_fusion_input_fastdds 150 integration
+    ${dir}/bad_input.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --dds fastdds --domain 196
+    --kinds homography_unknown_target,homography_unknown_camera,homography_nan,homography_stale,features_unknown_target,features_unknown_camera,features_nan,features_stale)
+endif()
+if(DAISY_WITH_CYCLONEDDS)
+  pipeline_test(pipeline_bad_input_cyclonedds 200 "integration;heavy"
+    ${dir}/bad_input.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --dds cyclonedds --domain 197
+    --kinds image_wrong_step,image_wrong_size,image_unknown_encoding,image_truncated,homography_unknown_target,homography_nan,features_unknown_camera,features_stale)
+endif()

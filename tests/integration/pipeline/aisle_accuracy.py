@@ -1,0 +1,156 @@
+#!/usr/bin/env python3
+"""Greenhouse aisle accuracy with real processes (issue 5, "What must hold"): runs
+`daisy demo greenhouse --scenario FILE --dds X --domain N --report R` and checks the report against the
+scenario's truth (pipeline_evaluate, common/scenario/truth):
+  - vehicle position RMSE <= 2 cm and yaw RMSE <= 0.5 deg over every pose of the run;
+  - every unknown (not surveyed) target seen at least 5 times is chained (status chained or calibrated),
+    within 3 cm of its truth. "Seen" counts the frames whose daisy/features named the target, recorded
+    by pipeline_probe on the same domain during the run;
+  - the report's summary states the numbers of both estimators (the seed method and the rig estimator).
+
+  aisle_accuracy.py --build BUILD --scenario FILE --dds fastdds|cyclonedds|mixed --domain N
+"""
+import argparse
+import collections
+import json
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pipeline as pl  # noqa: E402
+
+
+def flatten(obj, prefix=""):
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            yield from flatten(v, prefix + "." + str(k) if prefix else str(k))
+    elif isinstance(obj, list):
+        for i, v in enumerate(obj):
+            yield from flatten(v, "%s[%d]" % (prefix, i))
+    else:
+        yield prefix, obj
+
+
+def estimator_numbers(summary):
+    """Numeric summary entries about position/yaw error, grouped by which estimator they name."""
+    groups = {"seed": {}, "rig": {}}
+    for path, value in flatten(summary):
+        if not isinstance(value, (int, float)) or isinstance(value, bool):
+            continue
+        low = path.lower()
+        if not any(w in low for w in ("rmse", "error", "err")):
+            continue
+        if "rig" in low:
+            groups["rig"][path] = value
+        elif any(w in low for w in ("seed", "paper", "case")):
+            groups["seed"][path] = value
+    return groups
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--scenario", required=True)
+    ap.add_argument("--dds", required=True)
+    ap.add_argument("--domain", type=int, required=True)
+    ap.add_argument("--position-rmse-m", type=float, default=0.02)
+    ap.add_argument("--yaw-rmse-deg", type=float, default=0.5)
+    ap.add_argument("--target-error-m", type=float, default=0.03)
+    ap.add_argument("--min-sightings", type=int, default=5)
+    ap.add_argument("--duration", type=float, default=None, help="passed to daisy demo --duration")
+    args = ap.parse_args()
+
+    work = pl.temp_dir()
+    failures = []
+    report_path = os.path.join(work, "report.json")
+    probe = pl.Probe(args.build, "fastdds" if args.dds == "mixed" else args.dds, args.domain, work,
+                     topics="features,map").start()
+    cmd = [os.path.join(args.build, "bin", "daisy"), "demo", "greenhouse", "--scenario", args.scenario,
+           "--dds", args.dds, "--domain", str(args.domain), "--report", report_path]
+    if args.duration:
+        cmd += ["--duration", str(args.duration)]
+    scenario = pl.load_scenario(args.scenario)
+    length_s = max(v["trajectory"][-1]["t"] for v in scenario["vehicles"])
+    print("running:", " ".join(cmd), flush=True)
+    t0 = time.monotonic()
+    demo = pl.Proc("demo", cmd, work).start()
+    try:
+        demo.popen.wait(timeout=(args.duration or length_s) + 120)
+    except subprocess.TimeoutExpired:
+        demo.popen.send_signal(2)
+        try:
+            demo.popen.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            pass
+        demo.kill9()
+        failures.append("daisy demo did not end within the scenario's length + 120 s")
+    demo.kill9()
+    elapsed = time.monotonic() - t0
+    probe.stop()
+    with open(os.path.join(work, "demo.out"), errors="replace") as f:
+        print("--- daisy demo summary (%.0f s):\n%s---" % (elapsed, f.read()[-3000:]))
+    pl.check(demo.returncode() == 0, "daisy demo exits 0 (got %s)" % demo.returncode(), failures)
+    if not os.path.exists(report_path):
+        print(demo.stderr_tail(40))
+        pl.check(False, "daisy demo wrote the report", failures)
+        return 1
+    with open(report_path) as f:
+        report = json.load(f)
+    pl.check(report.get("dds") == args.dds, "report states dds %s (%s)" % (args.dds, report.get("dds")), failures)
+    ev_run = subprocess.run([os.path.join(args.build, "tests", "pipeline_evaluate"), "--scenario", args.scenario,
+                             "--report", report_path], capture_output=True, text=True)
+    if ev_run.returncode != 0:
+        print(ev_run.stderr)
+        pl.check(False, "pipeline_evaluate reads the report", failures)
+        return 1
+    ev = json.loads(ev_run.stdout)
+    pl.check(ev["unmatched_poses"] == 0, "every pose names a scenario vehicle (%d do not)" % ev["unmatched_poses"],
+             failures)
+    for vehicle in scenario["vehicles"]:
+        v = ev["vehicles"].get(vehicle["id"])
+        pl.check(v is not None and v["poses"] >= 10, "%s: %s poses in the report" % (
+            vehicle["id"], v["poses"] if v else 0), failures)
+        if not v:
+            continue
+        pl.check(v["position_rmse_m"] <= args.position_rmse_m, "%s: position RMSE %.2f cm (max %.2f cm) <= %.1f cm" % (
+            vehicle["id"], 100 * v["position_rmse_m"], 100 * v["position_max_m"], 100 * args.position_rmse_m), failures)
+        pl.check(v["yaw_rmse_deg"] <= args.yaw_rmse_deg, "%s: yaw RMSE %.3f deg (max %.3f) <= %.2f deg" % (
+            vehicle["id"], v["yaw_rmse_deg"], v["yaw_max_deg"], args.yaw_rmse_deg), failures)
+
+    sightings = collections.Counter()
+    for e in probe.snapshot("features"):
+        for tid in set(e["targets"]):
+            sightings[tid] += 1
+    chained_ok = 0
+    for name, t in sorted(ev["targets"].items()):
+        if t["surveyed"]:
+            continue
+        seen = sightings.get(t["daisy_id"], 0)
+        status = t.get("status", "-")
+        err = t.get("position_error_m")
+        line = "%-6s seen %4d, %s, status %s, error %s" % (
+            name, seen, "reported" if t["reported"] else "not reported", status,
+            "%.2f cm" % (100 * err) if err is not None else "-")
+        if seen < args.min_sightings:
+            print("     " + line + " (seen < %d: not required)" % args.min_sightings)
+            continue
+        good = t["reported"] and status in ("chained", "calibrated") and err <= args.target_error_m
+        chained_ok += good
+        pl.check(good, line, failures)
+    print("%d unknown targets chained within %.0f cm" % (chained_ok, 100 * args.target_error_m))
+    pl.check(not ev["unmatched_targets"], "every reported target is a scenario target (%s)" % ev["unmatched_targets"],
+             failures)
+    groups = estimator_numbers(report.get("summary", {}))
+    pl.check(bool(groups["seed"]) and bool(groups["rig"]),
+             "summary states both estimators' numbers: seed %s, rig %s" % (groups["seed"], groups["rig"]), failures)
+    if failures:
+        print(demo.stderr_tail(40))
+        print("%d check(s) failed" % len(failures))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
