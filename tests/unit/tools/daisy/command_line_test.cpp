@@ -1,0 +1,109 @@
+#include "command_line.hpp"
+
+#include <gtest/gtest.h>
+
+namespace daisy::tools {
+namespace {
+
+ParseOutcome parse(const std::vector<std::string>& args) { return parseCommandLine(args, "/opt/daisy/bin", "/src/deploy/scenarios"); }
+
+TEST(CommandLine, DemoDefaults) {
+  const ParseOutcome out = parse({"demo", "greenhouse"});
+  ASSERT_TRUE(out.command_line) << out.stderr_text;
+  const DemoOptions& demo = out.command_line->demo;
+  EXPECT_EQ(out.command_line->command, Command::kDemo);
+  EXPECT_EQ(demo.kind, "greenhouse");
+  EXPECT_EQ(demo.scenario_path, "/src/deploy/scenarios/greenhouse-aisle.json");
+  EXPECT_EQ(demo.bin_dir, "/opt/daisy/bin");
+  EXPECT_EQ(demo.dds, "fastdds");
+  EXPECT_EQ(demo.estimator, "rig");
+  EXPECT_FALSE(demo.domain.has_value());
+  EXPECT_FALSE(demo.duration_s.has_value());
+  EXPECT_DOUBLE_EQ(demo.rate, 1.0);
+}
+
+TEST(CommandLine, DemoOptionsAreRead) {
+  const ParseOutcome out = parse({"demo", "mothership", "--dds", "mixed", "--domain", "42", "--duration", "12.5",
+                                  "--report", "r.json", "--estimator", "seed", "--rate", "2", "--bin-dir", "/tmp"});
+  ASSERT_TRUE(out.command_line) << out.stderr_text;
+  const DemoOptions& demo = out.command_line->demo;
+  EXPECT_EQ(demo.scenario_path, "/src/deploy/scenarios/mothership.json");
+  EXPECT_EQ(demo.dds, "mixed");
+  EXPECT_EQ(*demo.domain, 42u);
+  EXPECT_DOUBLE_EQ(*demo.duration_s, 12.5);
+  EXPECT_EQ(demo.report_path, "r.json");
+  EXPECT_EQ(demo.estimator, "seed");
+  EXPECT_DOUBLE_EQ(demo.rate, 2.0);
+  EXPECT_EQ(demo.bin_dir, "/tmp");
+}
+
+TEST(CommandLine, RejectsUnknownDemoKind) {
+  const ParseOutcome out = parse({"demo", "orchard"});
+  EXPECT_FALSE(out.command_line);
+  EXPECT_EQ(out.exit_code, 2);
+  EXPECT_EQ(out.stderr_text, "daisy: kind: orchard not in {greenhouse,mothership}\n");
+}
+
+TEST(CommandLine, RejectsBadDdsAndDomain) {
+  ParseOutcome out = parse({"demo", "greenhouse", "--dds", "opendds"});
+  EXPECT_EQ(out.exit_code, 2);
+  EXPECT_EQ(out.stderr_text, "daisy: --dds: opendds not in {fastdds,cyclonedds,mixed}\n");
+  out = parse({"demo", "greenhouse", "--domain", "233"});
+  EXPECT_EQ(out.exit_code, 2);
+  EXPECT_EQ(out.stderr_text, "daisy: --domain: Value 233 not in range 0 to 232\n");
+  out = parse({"demo", "greenhouse", "--rate", "0"});
+  EXPECT_EQ(out.exit_code, 2);
+  EXPECT_NE(out.stderr_text.find("--rate"), std::string::npos) << out.stderr_text;
+}
+
+TEST(CommandLine, RejectsMissingScenarioFile) {
+  const ParseOutcome out = parse({"demo", "greenhouse", "--scenario", "/no/such/file.json"});
+  EXPECT_EQ(out.exit_code, 2);
+  EXPECT_EQ(out.stderr_text, "daisy: --scenario: File does not exist: /no/such/file.json\n");
+}
+
+TEST(CommandLine, NeedsACommand) {
+  const ParseOutcome out = parse({});
+  EXPECT_EQ(out.exit_code, 2);
+  EXPECT_EQ(out.stderr_text.rfind("daisy: ", 0), 0u);
+}
+
+TEST(CommandLine, HelpGoesToStdoutWithExitZero) {
+  const ParseOutcome out = parse({"demo", "--help"});
+  EXPECT_FALSE(out.command_line);
+  EXPECT_EQ(out.exit_code, 0);
+  EXPECT_NE(out.stdout_text.find("--estimator"), std::string::npos);
+}
+
+TEST(CommandLine, TopicsAndEcho) {
+  ParseOutcome out = parse({"topics", "--domain", "7", "--seconds", "1.5", "--loopback", "--dds", "cyclonedds"});
+  ASSERT_TRUE(out.command_line) << out.stderr_text;
+  EXPECT_EQ(out.command_line->command, Command::kTopics);
+  EXPECT_EQ(out.command_line->inspect.domain, 7u);
+  EXPECT_DOUBLE_EQ(out.command_line->inspect.seconds, 1.5);
+  EXPECT_TRUE(out.command_line->inspect.loopback);
+  EXPECT_EQ(out.command_line->inspect.dds, "cyclonedds");
+  out = parse({"echo", "daisy/camera/wmr1-fwd/image", "--count", "3"});
+  ASSERT_TRUE(out.command_line) << out.stderr_text;
+  EXPECT_EQ(out.command_line->command, Command::kEcho);
+  EXPECT_EQ(out.command_line->inspect.topic, "daisy/camera/wmr1-fwd/image");
+  EXPECT_EQ(out.command_line->inspect.count, 3u);
+}
+
+TEST(CommandLine, EchoRejectsUnknownTopic) {
+  const ParseOutcome out = parse({"echo", "daisy/poses"});
+  EXPECT_EQ(out.exit_code, 2);
+  EXPECT_EQ(out.stderr_text.rfind("daisy: echo: unknown topic daisy/poses (", 0), 0u) << out.stderr_text;
+}
+
+TEST(CommandLine, TopicTypes) {
+  EXPECT_EQ(messageTypeOfTopic("daisy/vehicle/pose"), "VehiclePose");
+  EXPECT_EQ(messageTypeOfTopic("daisy/heartbeat"), "Heartbeat");
+  EXPECT_EQ(messageTypeOfTopic("daisy/camera/wmr1-fwd/image"), "Image");
+  EXPECT_EQ(messageTypeOfTopic("daisy/camera//image"), "");
+  EXPECT_EQ(messageTypeOfTopic("daisy/camera/a/b/image"), "");
+  EXPECT_EQ(messageTypeOfTopic("daisy/camera/info"), "CameraInfo");
+}
+
+}  // namespace
+}  // namespace daisy::tools

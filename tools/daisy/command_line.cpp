@@ -1,0 +1,121 @@
+#include "command_line.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <sstream>
+
+namespace daisy::tools {
+
+std::string messageTypeOfTopic(const std::string& topic) {
+  static const std::pair<const char*, const char*> kTopics[] = {
+      {"daisy/camera/info", "CameraInfo"},   {"daisy/features", "FrameFeatures"},
+      {"daisy/homography", "HomographyEstimate"}, {"daisy/vehicle/pose", "VehiclePose"},
+      {"daisy/map/targets", "TargetEstimate"}, {"daisy/uav/error", "UavError"},
+      {"daisy/sim/truth", "SimTruth"},       {"daisy/heartbeat", "Heartbeat"}};
+  for (const auto& [name, type] : kTopics)
+    if (topic == name) return type;
+  const std::string prefix = "daisy/camera/", suffix = "/image";
+  if (topic.size() > prefix.size() + suffix.size() && topic.compare(0, prefix.size(), prefix) == 0 &&
+      topic.compare(topic.size() - suffix.size(), suffix.size(), suffix) == 0 &&
+      topic.find('/', prefix.size()) == topic.size() - suffix.size())
+    return "Image";
+  return {};
+}
+
+ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::string& default_bin_dir,
+                              const std::string& default_scenario_dir) {
+  CommandLine line;
+  DemoOptions& demo = line.demo;
+  InspectOptions& inspect = line.inspect;
+  if (const char* env = std::getenv("DAISY_DDS")) inspect.dds = env;
+  if (inspect.dds.empty()) inspect.dds = "fastdds";
+
+  CLI::App app("daisy: runs and inspects the daisy services (DESIGN.md)", "daisy");
+  app.require_subcommand(1);
+  CLI::App* demo_cmd = app.add_subcommand("demo", "Start every service as its own process, run a scenario, report");
+  demo_cmd->add_option("kind", demo.kind, "greenhouse or mothership")->required()->check(CLI::IsMember({"greenhouse", "mothership"}));
+  demo_cmd->add_option("--scenario", demo.scenario_path, "Scenario file (default: deploy/scenarios/greenhouse-aisle.json)")
+      ->check(CLI::ExistingFile);
+  double duration = 0;
+  CLI::Option* duration_opt =
+      demo_cmd->add_option("--duration", duration, "Simulated seconds to run (default: the scenario's)")->check(CLI::PositiveNumber);
+  demo_cmd->add_option("--dds", demo.dds, "fastdds, cyclonedds or mixed (camera and feature on cyclonedds)")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds", "mixed"}))
+      ->capture_default_str();
+  std::uint32_t domain = 0;
+  CLI::Option* domain_opt = demo_cmd->add_option("--domain", domain, "DDS domain id 0-232 (default: a free one)")->check(CLI::Range(0, 232));
+  demo_cmd->add_option("--report", demo.report_path, "Write the JSON report here");
+  demo_cmd->add_option("--estimator", demo.estimator, "Fusion's primary estimator: rig or seed")
+      ->check(CLI::IsMember({"rig", "seed"}))
+      ->capture_default_str();
+  demo_cmd->add_option("--rate", demo.rate, "Simulated seconds per wall second")->check(CLI::PositiveNumber)->capture_default_str();
+  demo_cmd->add_option("--bin-dir", demo.bin_dir, "Directory of the daisy-<service> executables (default: daisy's own)")
+      ->check(CLI::ExistingDirectory);
+  demo_cmd->add_option("--run-dir", demo.run_dir, "Keep logs and maps here (default: a temporary directory, removed)");
+  demo_cmd->add_option("--log-level", demo.log_level, "The services' log level")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+  demo_cmd->add_option("--startup-timeout", demo.startup_timeout_s, "Seconds to wait for every service's heartbeat")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
+  auto addInspect = [&](CLI::App* cmd) {
+    cmd->add_option("--dds", inspect.dds, "fastdds or cyclonedds (default: $DAISY_DDS, else fastdds)")
+        ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
+    cmd->add_option("--domain", inspect.domain, "DDS domain id 0-232")->check(CLI::Range(0, 232))->capture_default_str();
+    cmd->add_flag("--loopback", inspect.loopback, "Loopback only (127.0.0.1), as `daisy demo` runs the services");
+  };
+  CLI::App* topics_cmd = app.add_subcommand("topics", "Writers and samples/s of every daisy topic");
+  addInspect(topics_cmd);
+  topics_cmd->add_option("--seconds", inspect.seconds, "How long to count")->check(CLI::PositiveNumber)->capture_default_str();
+  CLI::App* echo_cmd = app.add_subcommand("echo", "Print every sample of a topic as one JSON object per line");
+  echo_cmd->add_option("topic", inspect.topic, "e.g. daisy/vehicle/pose or daisy/camera/wmr1-fwd/image")->required();
+  addInspect(echo_cmd);
+  echo_cmd->add_option("--count", inspect.count, "Stop after this many samples (default: until Ctrl-C)");
+  echo_cmd->add_option("--timeout", inspect.timeout_s, "Stop after this many seconds (default: no limit)")->check(CLI::NonNegativeNumber);
+
+  ParseOutcome outcome;
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  try {
+    app.parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    const CLI::App* which = demo_cmd->parsed() ? demo_cmd : topics_cmd->parsed() ? topics_cmd : echo_cmd->parsed() ? echo_cmd : &app;
+    outcome.stdout_text = which->help();
+    return outcome;
+  } catch (const CLI::ParseError& e) {
+    outcome.exit_code = 2;
+    outcome.stderr_text = std::string("daisy: ") + e.what() + "\n";
+    return outcome;
+  }
+  if (demo_cmd->parsed()) {
+    line.command = Command::kDemo;
+    if (duration_opt->count() > 0) demo.duration_s = duration;
+    if (domain_opt->count() > 0) demo.domain = domain;
+    if (demo.bin_dir.empty()) demo.bin_dir = default_bin_dir;
+    if (demo.scenario_path.empty()) {
+      demo.scenario_path = default_scenario_dir + "/" +
+                           (demo.kind == "greenhouse" ? "greenhouse-aisle.json" : "mothership.json");
+    }
+  } else if (topics_cmd->parsed()) {
+    line.command = Command::kTopics;
+  } else {
+    line.command = Command::kEcho;
+    if (messageTypeOfTopic(inspect.topic).empty()) {
+      outcome.exit_code = 2;
+      outcome.stderr_text = "daisy: echo: unknown topic " + inspect.topic +
+                            " (daisy/camera/info, daisy/features, daisy/homography, daisy/vehicle/pose, "
+                            "daisy/map/targets, daisy/uav/error, daisy/sim/truth, daisy/heartbeat, "
+                            "daisy/camera/<camera>/image)\n";
+      return outcome;
+    }
+  }
+  if (line.command != Command::kDemo && inspect.dds != "fastdds" && inspect.dds != "cyclonedds") {
+    outcome.exit_code = 2;
+    outcome.stderr_text = "daisy: --dds: " + inspect.dds + " is not fastdds or cyclonedds (from $DAISY_DDS)\n";
+    return outcome;
+  }
+  outcome.command_line = line;
+  return outcome;
+}
+
+}  // namespace daisy::tools

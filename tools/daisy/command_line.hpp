@@ -1,0 +1,66 @@
+#pragma once
+/// The `daisy` command line: `daisy demo greenhouse|mothership [...]`, `daisy topics [...]`,
+/// `daisy echo TOPIC [...]`. Parsing and validation only (no DDS, no processes), so that every
+/// message for a bad argument is tested.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace daisy::tools {
+
+/// Options of `daisy demo`.
+struct DemoOptions {
+  std::string kind;            ///< greenhouse | mothership
+  std::string scenario_path;   ///< default: deploy/scenarios/greenhouse-aisle.json (mothership.json)
+  std::optional<double> duration_s;  ///< simulated seconds (default: the scenario's)
+  std::string dds = "fastdds";       ///< fastdds | cyclonedds | mixed
+  std::optional<std::uint32_t> domain;  ///< default: a free one
+  std::string report_path;     ///< JSON report; empty: none written
+  std::string estimator = "rig";  ///< fusion's primary estimator: rig | seed
+  double rate = 1.0;           ///< simulated seconds per wall second
+  std::string bin_dir;         ///< where daisy-<service> live; default: the daisy executable's directory
+  std::string run_dir;         ///< logs and maps; default: a temporary directory removed at the end
+  std::string log_level = "info";  ///< the services' --log-level
+  double startup_timeout_s = 20.0; ///< how long to wait for every service's heartbeat before the sim starts
+};
+
+/// Options of `daisy topics` and `daisy echo`.
+struct InspectOptions {
+  std::string dds;             ///< fastdds | cyclonedds; default $DAISY_DDS, else fastdds
+  std::uint32_t domain = 0;
+  bool loopback = false;       ///< 127.0.0.1 only, as `daisy demo` runs the services
+  double seconds = 3.0;        ///< topics: how long to count
+  std::string topic;           ///< echo: the topic
+  std::uint64_t count = 0;     ///< echo: stop after this many samples; 0: until Ctrl-C
+  double timeout_s = 0;        ///< echo: stop after this many seconds; 0: no limit
+};
+
+enum class Command { kDemo, kTopics, kEcho };
+
+struct CommandLine {
+  Command command = Command::kDemo;
+  DemoOptions demo;
+  InspectOptions inspect;
+};
+
+/// The outcome of parsing: a command to run, or an exit code with text to print (help on stdout,
+/// one line "daisy: <problem>" on stderr).
+struct ParseOutcome {
+  std::optional<CommandLine> command_line;
+  int exit_code = 0;
+  std::string stdout_text;
+  std::string stderr_text;
+};
+
+/// Parses `args` (without argv[0]). `default_bin_dir` is the daisy executable's directory,
+/// `default_scenario_dir` where the shipped scenarios are.
+ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::string& default_bin_dir,
+                              const std::string& default_scenario_dir);
+
+/// The message type name ("VehiclePose", "Image", ...) read on `topic`, or empty when daisy has no
+/// such topic. Images: daisy/camera/<camera>/image.
+std::string messageTypeOfTopic(const std::string& topic);
+
+}  // namespace daisy::tools

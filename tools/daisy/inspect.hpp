@@ -1,0 +1,16 @@
+#pragma once
+/// `daisy topics` and `daisy echo`: looking at a live system over DDS.
+
+#include "command_line.hpp"
+#include "runtime/stop_signal.hpp"
+
+namespace daisy::tools {
+
+/// For every topic of DESIGN.md's table and every camera image topic named in CameraInfo samples:
+/// matched writers, samples and samples/s over --seconds. Returns the exit code.
+int runTopics(const InspectOptions& options, runtime::StopSignal& stop);
+
+/// One JSON object per sample of options.topic on stdout. Returns the exit code.
+int runEcho(const InspectOptions& options, runtime::StopSignal& stop);
+
+}  // namespace daisy::tools
