@@ -6,7 +6,7 @@ JOBS           ?= $(shell nproc)
 GENERATOR      := $(shell command -v ninja >/dev/null 2>&1 && echo Ninja || echo "Unix Makefiles")
 CTEST_ARGS     ?=
 
-.PHONY: all deps configure build test test-asan bench demo format clean
+.PHONY: all deps configure build test test-asan bench demo paper-experiment format clean
 
 all: build
 
@@ -37,6 +37,10 @@ bench: build
 
 demo: build
 	./scripts/demo.sh $(BUILD_DIR)
+
+# The greenhouse paper's experiment (section 4) from the paper's own numbers.
+paper-experiment: build
+	$(BUILD_DIR)/bin/daisy-paper-experiment
 
 format:
 	find common services tools tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
