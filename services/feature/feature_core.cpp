@@ -1,0 +1,184 @@
+#include "feature/feature_core.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "runtime/ids.hpp"
+
+namespace daisy::feature {
+
+namespace {
+
+bool allFinite(std::initializer_list<double> values) {
+  return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+}
+
+}  // namespace
+
+std::optional<DetectorKind> parseDetector(const std::string& text, DetectorKind fallback) {
+  if (text == "apriltag") return DetectorKind::kAprilTag;
+  if (text == "rectangle") return DetectorKind::kRectangle;
+  if (text == "auto") return fallback;
+  return std::nullopt;
+}
+
+DetectorKind defaultDetector(const scenario::Scenario* scenario) {
+  if (scenario == nullptr || scenario->targets.empty()) return DetectorKind::kAprilTag;
+  const bool all_rectangles = std::all_of(scenario->targets.begin(), scenario->targets.end(), [](const auto& t) {
+    return t.family == scenario::TargetFamily::kRectangle;
+  });
+  return all_rectangles ? DetectorKind::kRectangle : DetectorKind::kAprilTag;
+}
+
+const char* reasonName(InputStatus status) {
+  switch (status) {
+    case InputStatus::kOk: return "ok";
+    case InputStatus::kNoCameraInfo: return "no_camera_info";
+    case InputStatus::kWrongCamera: return "wrong_camera";
+    case InputStatus::kBadEncoding: return "bad_encoding";
+    case InputStatus::kBadStep: return "bad_step";
+    case InputStatus::kByteCount: return "byte_count";
+    case InputStatus::kSizeMismatch: return "size_mismatch";
+    case InputStatus::kDetectorRejected: return "detector_rejected";
+  }
+  return "unknown";
+}
+
+CameraInfoCheck cameraModelFrom(const msg::CameraInfo& info) {
+  CameraInfoCheck out;
+  if (info.width_px == 0 || info.height_px == 0 || !(info.fx_px > 0) || !(info.fy_px > 0) ||
+      !allFinite({info.fx_px, info.fy_px, info.cx_px, info.cy_px, info.skew_px}) ||
+      info.width_px > 1u << 16 || info.height_px > 1u << 16) {
+    out.reason = "invalid_intrinsics";
+    return out;
+  }
+  const bool extra_distortion =
+      std::any_of(info.distortion.begin() + std::min<std::size_t>(5, info.distortion.size()), info.distortion.end(),
+                  [](double d) { return d != 0.0; });
+  if (info.skew_px != 0.0 || extra_distortion ||
+      !std::all_of(info.distortion.begin(), info.distortion.end(), [](double d) { return std::isfinite(d); })) {
+    out.reason = "unsupported_distortion";
+    return out;
+  }
+  geometry::CameraModel model;
+  model.width_px = static_cast<int>(info.width_px);
+  model.height_px = static_cast<int>(info.height_px);
+  model.fx = info.fx_px;
+  model.fy = info.fy_px;
+  model.cx = info.cx_px;
+  model.cy = info.cy_px;
+  for (std::size_t i = 0; i < 5 && i < info.distortion.size(); ++i) model.distortion[i] = info.distortion[i];
+  if (!model.isValid()) {
+    out.reason = "invalid_intrinsics";
+    return out;
+  }
+  out.model = model;
+  return out;
+}
+
+FeatureCore::FeatureCore(std::uint64_t camera_id, DetectorKind kind, vision::AprilTagDetectorParams apriltag,
+                         vision::RectangleDetectorParams rectangle)
+    : camera_id_(camera_id), kind_(kind), apriltag_(std::move(apriltag)), rectangle_(std::move(rectangle)) {}
+
+bool FeatureCore::offerCameraInfo(const msg::CameraInfo& info, std::string* reason) {
+  if (reason) reason->clear();
+  if (info.camera_id != camera_id_) return false;
+  CameraInfoCheck check = cameraModelFrom(info);
+  if (!check.model) {
+    if (reason) *reason = check.reason;
+    return false;
+  }
+  model_ = check.model;
+  return true;
+}
+
+InputStatus FeatureCore::checkImage(const msg::Image& image, std::string* detail) const {
+  auto fail = [&](InputStatus status, std::string text) {
+    if (detail) *detail = std::move(text);
+    return status;
+  };
+  if (image.camera_id != camera_id_) return fail(InputStatus::kWrongCamera, "image of camera id " + std::to_string(image.camera_id));
+  if (!model_) return fail(InputStatus::kNoCameraInfo, "no CameraInfo of this camera yet");
+  std::size_t channels = 0;
+  if (image.encoding == "mono8") channels = 1;
+  if (image.encoding == "bgr8" || image.encoding == "rgb8") channels = 3;
+  if (channels == 0 || (kind_ == DetectorKind::kRectangle && channels != 3)) {
+    return fail(InputStatus::kBadEncoding, "encoding '" + image.encoding + "' (the " +
+                                               (kind_ == DetectorKind::kRectangle ? "rectangle detector takes bgr8 or rgb8"
+                                                                                  : "AprilTag detector takes mono8, bgr8 or rgb8") +
+                                               ")");
+  }
+  if (static_cast<std::size_t>(image.step_bytes) < static_cast<std::size_t>(image.width_px) * channels) {
+    return fail(InputStatus::kBadStep, "step " + std::to_string(image.step_bytes) + " < width " +
+                                           std::to_string(image.width_px) + " x " + std::to_string(channels));
+  }
+  if (image.pixels.size() != static_cast<std::size_t>(image.height_px) * image.step_bytes) {
+    return fail(InputStatus::kByteCount, std::to_string(image.pixels.size()) + " bytes for " +
+                                             std::to_string(image.height_px) + " rows of " +
+                                             std::to_string(image.step_bytes));
+  }
+  if (static_cast<int>(image.width_px) != model_->width_px || static_cast<int>(image.height_px) != model_->height_px) {
+    return fail(InputStatus::kSizeMismatch, std::to_string(image.width_px) + "x" + std::to_string(image.height_px) +
+                                                " image, CameraInfo says " + std::to_string(model_->width_px) + "x" +
+                                                std::to_string(model_->height_px));
+  }
+  return InputStatus::kOk;
+}
+
+FrameOutcome FeatureCore::process(const msg::Image& image) {
+  FrameOutcome out;
+  out.status = checkImage(image, &out.detail);
+  if (out.status != InputStatus::kOk) return out;
+
+  const int type = image.encoding == "mono8" ? CV_8UC1 : CV_8UC3;
+  // A view of the message's pixels: no copy (the detectors only read).
+  const cv::Mat view(static_cast<int>(image.height_px), static_cast<int>(image.width_px), type,
+                     const_cast<std::uint8_t*>(image.pixels.data()), image.step_bytes);
+  cv::Mat bgr;
+  const cv::Mat* input = &view;
+  if (image.encoding == "rgb8") {
+    cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
+    input = &bgr;
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  const vision::DetectionResult result =
+      kind_ == DetectorKind::kAprilTag ? apriltag_.detect(*input, *model_) : rectangle_.detect(*input, *model_);
+  out.detect_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  if (!result.ok()) {
+    out.status = InputStatus::kDetectorRejected;
+    out.detail = result.reason;
+    return out;
+  }
+
+  out.features.camera_id = image.camera_id;
+  out.features.vehicle_id = image.vehicle_id;
+  out.features.stamp_ns = image.stamp_ns;
+  out.features.sequence_number = image.sequence_number;
+  out.features.targets.reserve(result.detections.size());
+  for (const vision::TargetDetection& d : result.detections) {
+    if (d.id < 0) continue;
+    msg::TargetObservation obs;
+    const bool tag = d.family == vision::TargetFamily::kAprilTag36h11;
+    obs.family = std::string(tag ? runtime::kAprilTagFamily : runtime::kColourFamily);
+    obs.code = static_cast<std::uint32_t>(d.id);
+    obs.target_id = runtime::targetKey(obs.family, obs.code);
+    for (int i = 0; i < 4; ++i) {
+      obs.corners_px[2 * i] = d.undistorted_corners_px[i].x();
+      obs.corners_px[2 * i + 1] = d.undistorted_corners_px[i].y();
+      const Eigen::Matrix2d& C = d.undistorted_covariances_px2[i];
+      obs.corner_covariance_px2[4 * i + 0] = C(0, 0);
+      // Symmetric to the last bit (the propagation J C J^T leaves rounding asymmetry).
+      const double xy = 0.5 * (C(0, 1) + C(1, 0));
+      obs.corner_covariance_px2[4 * i + 1] = xy;
+      obs.corner_covariance_px2[4 * i + 2] = xy;
+      obs.corner_covariance_px2[4 * i + 3] = C(1, 1);
+    }
+    out.features.targets.push_back(std::move(obs));
+  }
+  return out;
+}
+
+}  // namespace daisy::feature

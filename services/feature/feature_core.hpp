@@ -1,0 +1,85 @@
+#pragma once
+/// The feature service's pure logic: checks an Image against the camera's CameraInfo, runs the target
+/// detector and builds FrameFeatures with undistorted corners (an ideal pinhole camera with the same K)
+/// and their covariances. No DDS.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "geometry/camera.hpp"
+#include "scenario/scenario.hpp"
+#include "transport/messages.hpp"
+#include "vision/apriltag_detector.hpp"
+#include "vision/rectangle_detector.hpp"
+
+namespace daisy::feature {
+
+enum class DetectorKind { kAprilTag, kRectangle };
+
+/// "apriltag", "rectangle"; "auto" gives `fallback`. nullopt for anything else.
+std::optional<DetectorKind> parseDetector(const std::string& text, DetectorKind fallback);
+/// Rectangles when every target of the scenario is a coloured rectangle, else AprilTags (also without
+/// a scenario).
+DetectorKind defaultDetector(const scenario::Scenario* scenario);
+
+/// Why an input was not turned into FrameFeatures. Each non-ok status has a counter name.
+enum class InputStatus {
+  kOk,
+  kNoCameraInfo,     ///< no usable CameraInfo of this camera yet
+  kWrongCamera,      ///< image of another camera (camera_id differs)
+  kBadEncoding,      ///< encoding the detector does not take (rectangles need colour)
+  kBadStep,          ///< step_bytes smaller than width * bytes per pixel
+  kByteCount,        ///< pixels.size() != height * step
+  kSizeMismatch,     ///< width x height differ from the CameraInfo's
+  kDetectorRejected, ///< the detector refused the image (vision::DetectionStatus)
+};
+/// Counter suffix of a status: "no_camera_info", "wrong_camera", "bad_encoding", "bad_step",
+/// "byte_count", "size_mismatch", "detector_rejected"; "ok" for kOk.
+const char* reasonName(InputStatus status);
+
+/// A CameraInfo turned into a camera model, or why it cannot be used.
+struct CameraInfoCheck {
+  std::optional<geometry::CameraModel> model;
+  /// "invalid_intrinsics" (size or focal lengths not positive, non-finite values), "unsupported_distortion"
+  /// (more than OpenCV's five coefficients non-zero, or non-zero skew); empty when usable.
+  std::string reason;
+};
+CameraInfoCheck cameraModelFrom(const msg::CameraInfo& info);
+
+/// Result of one frame.
+struct FrameOutcome {
+  InputStatus status = InputStatus::kOk;
+  std::string detail;              ///< human-readable detail of a failure
+  msg::FrameFeatures features;     ///< filled when status is kOk (targets may be empty)
+  double detect_us = 0.0;          ///< time spent in the detector
+};
+
+/// Detects targets in one camera's images.
+class FeatureCore {
+ public:
+  FeatureCore(std::uint64_t camera_id, DetectorKind kind, vision::AprilTagDetectorParams apriltag = {},
+              vision::RectangleDetectorParams rectangle = {});
+
+  /// Offers a CameraInfo from the topic. Returns true when it is this camera's and usable (it then replaces
+  /// the previous one); other cameras' infos are ignored (false, empty reason); an unusable one of this
+  /// camera gives false and `reason` (see CameraInfoCheck).
+  bool offerCameraInfo(const msg::CameraInfo& info, std::string* reason = nullptr);
+  bool hasCameraInfo() const { return model_.has_value(); }
+
+  /// Checks an image's header against the camera (no detection).
+  InputStatus checkImage(const msg::Image& image, std::string* detail = nullptr) const;
+  /// Checks, detects and builds the frame's features (same stamp and sequence as the image).
+  FrameOutcome process(const msg::Image& image);
+
+  DetectorKind detectorKind() const { return kind_; }
+
+ private:
+  std::uint64_t camera_id_;
+  DetectorKind kind_;
+  std::optional<geometry::CameraModel> model_;
+  vision::AprilTagDetector apriltag_;
+  vision::RectangleDetector rectangle_;
+};
+
+}  // namespace daisy::feature

@@ -1,0 +1,123 @@
+#include "feature/feature_node.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include "runtime/ids.hpp"
+#include "runtime/latest_slot.hpp"
+
+namespace daisy::feature {
+
+namespace {
+
+/// Logs at most once a second per key (a flood of bad input must not flood stderr).
+class RateLimitedLog {
+ public:
+  bool allow() {
+    const auto now = std::chrono::steady_clock::now();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (now - last_ < std::chrono::seconds(1)) return false;
+    last_ = now;
+    return true;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace
+
+int runFeature(runtime::Service& service, const FeatureOptions& options) {
+  const auto kind = parseDetector(options.detector, defaultDetector(service.scenario()));
+  if (!kind) throw std::runtime_error("--detector: '" + options.detector + "' (apriltag, rectangle, auto)");
+  const std::uint64_t camera_id = runtime::stableId(options.camera);
+  auto& log = service.log();
+  auto& health = service.health();
+
+  FeatureCore core(camera_id, *kind);
+  std::mutex core_mutex;  // CameraInfo arrives on a DDS thread, frames are processed on the worker
+  runtime::LatestSlot<msg::Image> mailbox;
+  RateLimitedLog bad_input_log, info_log;
+
+  auto participant = service.makeParticipant();
+  service.startHeartbeat(participant);
+  health.count("received.frames", 0);
+  health.count("processed.frames", 0);
+  health.count("dropped.behind", 0);
+  auto writer = participant.createWriter<msg::FrameFeatures>(transport::topics::kFeatures);
+
+  auto info_reader = participant.createReader<msg::CameraInfo>(
+      transport::topics::kCameraInfo, [&](transport::Sample<msg::CameraInfo>&& sample) {
+        if (!sample.info.valid_data) return;
+        std::string reason;
+        bool accepted = false;
+        {
+          std::lock_guard<std::mutex> lock(core_mutex);
+          accepted = core.offerCameraInfo(sample.data, &reason);
+        }
+        if (accepted) {
+          health.count("received.camera_info");
+          if (info_log.allow()) {
+            log.info("camera info of {}: {}x{}, fx {:.1f}", sample.data.camera_name, sample.data.width_px,
+                     sample.data.height_px, sample.data.fx_px);
+          }
+        } else if (!reason.empty()) {
+          health.drop("camera_info." + reason);
+          if (info_log.allow()) log.warn("unusable camera info of {}: {}", sample.data.camera_name, reason);
+        }
+      });
+  service.watchReader("camera_info", info_reader);
+
+  auto image_reader = participant.createReader<msg::Image>(
+      transport::topics::image(options.camera),
+      [&](transport::Sample<msg::Image>&& sample) {
+        if (!sample.info.valid_data) return;
+        health.count("received.frames");
+        if (mailbox.put(std::move(sample.data))) health.drop("behind");
+      },
+      transport::qosProfile(transport::QosProfile::kSensorData));
+  service.watchReader("image", image_reader);
+
+  std::thread worker([&] {
+    while (!service.stopRequested()) {
+      auto image = mailbox.take(std::chrono::milliseconds(200));
+      if (!image) continue;
+      FrameOutcome outcome;
+      {
+        std::lock_guard<std::mutex> lock(core_mutex);
+        outcome = core.process(*image);
+      }
+      if (outcome.status != InputStatus::kOk) {
+        health.drop(reasonName(outcome.status));
+        if (bad_input_log.allow()) log.warn("dropped frame {}: {}: {}", image->sequence_number,
+                                            reasonName(outcome.status), outcome.detail);
+        continue;
+      }
+      const std::size_t seen = outcome.features.targets.size();
+      if (!writer.write(std::move(outcome.features))) {
+        health.drop("write_failed");
+        continue;
+      }
+      const std::int64_t latency_ns = runtime::nowNs() - image->stamp_ns;
+      health.count("processed.frames");
+      health.count("time_us.detect_total", static_cast<std::uint64_t>(outcome.detect_us));
+      if (latency_ns > 0) health.count("latency_us.stamp_to_features_total", static_cast<std::uint64_t>(latency_ns / 1000));
+      log.debug("frame {} stamp {}: {} targets, detect {:.0f} us, stamp to features {:.0f} us",
+                image->sequence_number, image->stamp_ns, seen, outcome.detect_us,
+                static_cast<double>(latency_ns) * 1e-3);
+    }
+  });
+
+  health.setState(msg::ServiceState::kRunning);
+  log.info("detecting {} targets in {} ({})", *kind == DetectorKind::kAprilTag ? "AprilTag" : "rectangle",
+           transport::topics::image(options.camera), options.camera);
+  service.waitForStop();
+  mailbox.close();
+  worker.join();
+  return 0;
+}
+
+}  // namespace daisy::feature

@@ -1,0 +1,15 @@
+// daisy-feature: detects targets in one camera's images and publishes them on daisy/features.
+#include "feature/feature_node.hpp"
+#include "runtime/service.hpp"
+
+int main(int argc, char** argv) {
+  daisy::runtime::Service service("feature", "Detects targets in one camera's images (daisy/features).");
+  daisy::feature::FeatureOptions options;
+  service.cli().add_option("--camera", options.camera, "camera name (its images: daisy/camera/<name>/image)")->required();
+  service.cli()
+      .add_option("--detector", options.detector, "apriltag, rectangle or auto (rectangles when the scenario has only those)")
+      ->check(CLI::IsMember({"apriltag", "rectangle", "auto"}))
+      ->capture_default_str();
+  if (auto exit_code = service.parse(argc, argv)) return *exit_code;
+  return service.run([&](daisy::runtime::Service& s) { return daisy::feature::runFeature(s, options); });
+}

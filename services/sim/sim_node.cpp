@@ -1,0 +1,58 @@
+#include "sim/sim_node.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "sim/sim_core.hpp"
+
+namespace daisy::sim {
+
+int runSim(runtime::Service& service, const SimOptions& options) {
+  const scenario::Scenario& scenario = service.requireScenario();
+  const double duration_s = options.duration_s >= 0 ? options.duration_s : lastWaypointTime(scenario);
+  const std::int64_t epoch_ns = options.epoch_given ? options.epoch_ns : runtime::nowNs() + 500'000'000;
+
+  auto participant = service.makeParticipant();
+  service.startHeartbeat(participant);
+  auto writer = participant.createWriter<msg::SimTruth>(transport::topics::kSimTruth);
+
+  SimCore core(scenario, epoch_ns);
+  TickSchedule schedule(scenario, duration_s);
+  auto& log = service.log();
+  log.info("playing scenario '{}' for {:.3f} s at rate {} (epoch {} ns)", scenario.name, duration_s,
+           options.rate, epoch_ns);
+  service.health().setState(msg::ServiceState::kRunning);
+
+  std::int64_t last_t_ns = 0;
+  while (auto tick = schedule.next()) {
+    // Wall time of this tick: the stamp, with scenario time scaled by the rate.
+    const auto wall_target_ns =
+        epoch_ns + static_cast<std::int64_t>(std::llround(static_cast<double>(tick->t_ns) / options.rate));
+    for (;;) {
+      const std::int64_t remaining_ns = wall_target_ns - runtime::nowNs();
+      if (remaining_ns <= 0) break;
+      if (service.waitForStop(std::chrono::nanoseconds(remaining_ns))) return 0;
+    }
+    if (service.stopRequested()) return 0;
+    const std::int64_t late_ns = runtime::nowNs() - wall_target_ns;
+    if (late_ns > 20'000'000) service.health().count("late.ticks");
+    for (const msg::SimTruth& truth : core.truthAt(*tick)) {
+      if (writer.write(truth)) {
+        service.health().count("published.truth");
+      } else {
+        service.health().drop("write_failed");
+      }
+    }
+    service.health().count("published.ticks");
+    last_t_ns = tick->t_ns;
+  }
+  log.info("scenario ended at t = {:.3f} s", static_cast<double>(last_t_ns) * 1e-9);
+  if (options.on_end == "wait") {
+    service.health().setState(msg::ServiceState::kRunning, "scenario ended");
+    service.waitForStop();
+  }
+  return 0;
+}
+
+}  // namespace daisy::sim

@@ -1,0 +1,222 @@
+// daisy-sim, daisy-camera and daisy-feature as real processes on loopback: FrameFeatures arrive with the
+// codes of the targets the renderer drew, corners close to truth; SIGTERM ends each within 1 s with 0.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "runtime/ids.hpp"
+#include "runtime/service.hpp"
+#include "scenario/loader.hpp"
+#include "scenario/truth.hpp"
+#include "transport/child_process.hpp"
+#include "transport/participant.hpp"
+
+namespace daisy {
+namespace {
+
+using namespace std::chrono_literals;
+using transport::testing::ChildProcess;
+using transport::testing::TempDir;
+
+constexpr std::uint32_t kDomain = 119;  // helper A's range is 100-119
+
+std::string scenarioPath() { return std::string(DAISY_SCENARIO_DIR) + "/greenhouse-aisle.json"; }
+
+std::vector<std::string> common(std::vector<std::string> args) {
+  for (const char* a : {"--loopback", "--domain", "119", "--dds", "fastdds", "--heartbeat-period", "0.25"})
+    args.emplace_back(a);
+  return args;
+}
+
+std::size_t lineCount(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+/// Runs a binary to its end (at most 10 s); its exit code and stderr.
+std::pair<std::optional<int>, std::string> runToEnd(const std::vector<std::string>& argv) {
+  TempDir dir;
+  ChildProcess child(argv, dir.path(), "child");
+  const auto code = child.wait(10s);
+  return {code, child.errors() + child.output()};
+}
+
+TEST(ServiceCommandLine, HelpExitsZeroAndABadOptionExitsTwoWithOneLine) {
+  for (const std::string binary : {DAISY_SIM, DAISY_CAMERA, DAISY_FEATURE}) {
+    TempDir dir;
+    ChildProcess help({binary, "--help"}, dir.path(), "help");
+    EXPECT_EQ(help.wait(10s), 0) << binary;
+    EXPECT_NE(help.output().find("--domain"), std::string::npos) << binary;
+    ChildProcess bad({binary, "--no-such-option"}, dir.path(), "bad");
+    EXPECT_EQ(bad.wait(10s), 2) << binary;
+    EXPECT_EQ(lineCount(bad.errors()), 1u) << binary << ": " << bad.errors();
+    EXPECT_EQ(bad.errors().rfind("daisy-", 0), 0u) << bad.errors();
+  }
+}
+
+TEST(ServiceCommandLine, BadSourcesAndMissingScenarioExitTwoWithOneLine) {
+  const std::string scenario = scenarioPath();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{DAISY_CAMERA, "--scenario", scenario, "--camera", "wmr1-fwd", "--source", "webcam"}, "unknown source 'webcam'"},
+      {{DAISY_CAMERA, "--scenario", scenario, "--camera", "wmr1-fwd", "--source", "folder:/nonexistent/daisy"},
+       "does not exist"},
+      {{DAISY_CAMERA, "--scenario", scenario, "--camera", "wmr1-fwd", "--source", "video:/nonexistent.mp4"},
+       "does not exist"},
+      {{DAISY_CAMERA, "--scenario", scenario, "--camera", "nope"}, "no camera 'nope'"},
+      {{DAISY_CAMERA, "--camera", "wmr1-fwd"}, "--scenario FILE is required"},
+      {{DAISY_SIM}, "--scenario FILE is required"},
+      {{DAISY_SIM, "--scenario", scenario, "--rate", "0"}, "--rate"},
+      {{DAISY_FEATURE}, "--camera"},
+      {{DAISY_FEATURE, "--camera", "c", "--detector", "sift"}, "--detector"},
+  };
+  for (const auto& [argv, expected] : cases) {
+    const auto [code, errors] = runToEnd(argv);
+    EXPECT_EQ(code, 2) << argv[0] << " " << argv.back() << ": " << errors;
+    EXPECT_EQ(lineCount(errors), 1u) << errors;
+    EXPECT_NE(errors.find(expected), std::string::npos) << errors;
+  }
+}
+
+struct Percentiles {
+  double p50 = 0, p99 = 0, max = 0;
+};
+Percentiles percentiles(std::vector<double> v) {
+  if (v.empty()) return {};
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)]; };
+  return {at(0.5), at(0.99), v.back()};
+}
+
+TEST(SimCameraFeature, FeaturesCarryTheRenderedTargetsAndEveryProcessStopsOnSigterm) {
+  auto loaded = scenario::loadScenario(scenarioPath());
+  ASSERT_TRUE(loaded.ok()) << loaded.message();
+  const scenario::Scenario& s = *loaded.scenario;
+  const scenario::Vehicle& vehicle = s.vehicles[0];
+  const scenario::Camera& camera = vehicle.cameras[0];
+  const std::uint64_t camera_id = runtime::stableId(camera.id);
+  constexpr double kDuration_s = 4.0;
+
+  transport::Participant participant(transport::ParticipantOptions::loopback(transport::Backend::kFastDds, kDomain));
+  auto features = participant.createReader<msg::FrameFeatures>(transport::topics::kFeatures, {},
+                                                               transport::defaultQos<msg::FrameFeatures>(), 4096);
+  auto heartbeats = participant.createReader<msg::Heartbeat>(transport::topics::kHeartbeat, {},
+                                                             transport::defaultQos<msg::Heartbeat>(), 4096);
+
+  TempDir dir;
+  ChildProcess feature(common({DAISY_FEATURE, "--camera", camera.id, "--scenario", scenarioPath()}), dir.path(), "feature");
+  ChildProcess cam(common({DAISY_CAMERA, "--camera", camera.id, "--scenario", scenarioPath()}), dir.path(), "camera");
+  const std::int64_t epoch_ns = runtime::nowNs() + 3'000'000'000;
+  ChildProcess sim(common({DAISY_SIM, "--scenario", scenarioPath(), "--epoch-ns", std::to_string(epoch_ns), "--duration",
+                           std::to_string(kDuration_s), "--on-end", "wait"}),
+                   dir.path(), "sim");
+  ASSERT_TRUE(feature.started() && cam.started() && sim.started());
+
+  std::vector<std::pair<msg::FrameFeatures, std::int64_t>> received;  // with wall clock at reception
+  const std::int64_t end_ns = epoch_ns + static_cast<std::int64_t>(kDuration_s * 1e9) + 1'500'000'000;
+  while (runtime::nowNs() < end_ns) {
+    features.waitForSample(100ms);
+    const std::int64_t now = runtime::nowNs();
+    for (auto& sample : features.take()) received.emplace_back(std::move(sample.data), now);
+    ASSERT_TRUE(feature.running() && cam.running() && sim.running())
+        << "feature: " << feature.errors() << "\ncamera: " << cam.errors() << "\nsim: " << sim.errors();
+  }
+
+  // Every frame of the forward camera (30 Hz over 4 s: 121) should come through; allow for a loaded machine.
+  const std::size_t frames_due = static_cast<std::size_t>(kDuration_s * camera.rate_hz) + 1;
+  EXPECT_GE(received.size(), frames_due * 8 / 10) << feature.errors() << cam.errors();
+
+  std::size_t complete = 0, expected_total = 0;
+  double worst_corner_px = 0;
+  std::set<std::uint32_t> codes_seen;
+  std::vector<double> latency_ms;
+  std::uint64_t last_sequence = 0;
+  for (const auto& [f, wall_ns] : received) {
+    ASSERT_EQ(f.camera_id, camera_id);
+    EXPECT_EQ(f.vehicle_id, runtime::stableId(vehicle.id));
+    EXPECT_GT(f.sequence_number, last_sequence);
+    last_sequence = f.sequence_number;
+    latency_ms.push_back(static_cast<double>(wall_ns - f.stamp_ns) * 1e-6);
+    const std::int64_t t_ns = f.stamp_ns - epoch_ns;
+    ASSERT_GE(t_ns, 0);
+    const double t_s = static_cast<double>(t_ns) * 1e-9;
+    const auto T_G_C = scenario::cameraPoseAt(vehicle, camera, t_s);
+    std::map<std::uint32_t, scenario::TargetInImage> in_view, clearly_in_view;
+    for (std::size_t i = 0; i < s.targets.size(); ++i) {
+      const auto& target = s.targets[i];
+      if (target.family != scenario::TargetFamily::kAprilTag36h11) continue;
+      const auto seen = scenario::projectTarget(camera.intrinsics, T_G_C, target, i);
+      if (!seen.in_front || !seen.facing) continue;
+      in_view[static_cast<std::uint32_t>(target.code)] = seen;
+      if (seen.inside_image && seen.min_side_px >= 30) clearly_in_view[static_cast<std::uint32_t>(target.code)] = seen;
+    }
+    std::set<std::uint32_t> detected;
+    for (const auto& obs : f.targets) {
+      EXPECT_EQ(obs.family, "apriltag36h11");
+      EXPECT_EQ(obs.target_id, runtime::targetKey("apriltag36h11", obs.code));
+      EXPECT_TRUE(in_view.count(obs.code)) << "code " << obs.code << " is not in view at t = " << t_s;
+      detected.insert(obs.code);
+      codes_seen.insert(obs.code);
+      const auto it = clearly_in_view.find(obs.code);
+      if (it == clearly_in_view.end()) continue;
+      for (int i = 0; i < 4; ++i) {
+        // Features carry undistorted corners: K * normalize(exact projection).
+        const Eigen::Vector2d n = camera.intrinsics.normalize(it->second.corners_px[i]);
+        const Eigen::Vector2d truth(camera.intrinsics.fx * n.x() + camera.intrinsics.cx,
+                                    camera.intrinsics.fy * n.y() + camera.intrinsics.cy);
+        const Eigen::Vector2d seen(obs.corners_px[2 * i], obs.corners_px[2 * i + 1]);
+        worst_corner_px = std::max(worst_corner_px, (seen - truth).norm());
+      }
+    }
+    expected_total += clearly_in_view.size();
+    const bool all = std::all_of(clearly_in_view.begin(), clearly_in_view.end(),
+                                 [&](const auto& kv) { return detected.count(kv.first) > 0; });
+    if (all) ++complete;
+  }
+  EXPECT_GT(expected_total, 0u) << "no target in view: the test scene is wrong";
+  EXPECT_TRUE(codes_seen.count(0)) << "the surveyed tag 0 was never reported";
+  EXPECT_GE(static_cast<double>(complete), 0.95 * static_cast<double>(received.size()));
+  EXPECT_LT(worst_corner_px, 0.5);
+  const Percentiles latency = percentiles(latency_ms);
+  std::printf("frames %zu of %zu due, all clearly visible tags found in %zu, codes seen %zu, worst corner %.3f px, "
+              "stamp to features: p50 %.2f ms, p99 %.2f ms, max %.2f ms\n",
+              received.size(), frames_due, complete, codes_seen.size(), worst_corner_px, latency.p50, latency.p99,
+              latency.max);
+
+  // The heartbeats carry the counters the fleet test relies on.
+  std::map<std::string, std::uint64_t> feature_counters, camera_counters;
+  for (auto& beat : heartbeats.take()) {
+    auto& target = beat.data.service_name == "feature" ? feature_counters : camera_counters;
+    if (beat.data.service_name != "feature" && beat.data.service_name != "camera") continue;
+    for (const auto& c : beat.data.counters) target[c.name] = c.value;
+  }
+  EXPECT_TRUE(feature_counters.count("received.frames"));
+  EXPECT_TRUE(feature_counters.count("processed.frames"));
+  EXPECT_GT(feature_counters["processed.frames"], 0u);
+  EXPECT_GT(feature_counters["time_us.detect_total"], 0u);
+  EXPECT_GT(camera_counters["time_us.render_total"], 0u);
+  if (feature_counters["processed.frames"] > 0 && camera_counters["published.frames"] > 0) {
+    std::printf("mean render %.2f ms (%llu frames), mean detect %.2f ms (%llu frames), dropped.behind %llu\n",
+                1e-3 * static_cast<double>(camera_counters["time_us.render_total"]) /
+                    static_cast<double>(camera_counters["published.frames"]),
+                static_cast<unsigned long long>(camera_counters["published.frames"]),
+                1e-3 * static_cast<double>(feature_counters["time_us.detect_total"]) /
+                    static_cast<double>(feature_counters["processed.frames"]),
+                static_cast<unsigned long long>(feature_counters["processed.frames"]),
+                static_cast<unsigned long long>(feature_counters["dropped.behind"]));
+  }
+
+  for (ChildProcess* child : {&sim, &cam, &feature}) {
+    child->terminate();
+    const auto start = std::chrono::steady_clock::now();
+    const auto code = child->wait(1s);
+    const double took_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(code, 0) << child->errors();
+    EXPECT_LT(took_ms, 1000.0);
+  }
+}
+
+}  // namespace
+}  // namespace daisy
