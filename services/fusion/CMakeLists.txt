@@ -1,0 +1,11 @@
+# daisy-fusion: per vehicle, the greenhouse paper's seed method and daisy's rig estimator, and the
+# daisy-chaining of new targets into the vehicle's target map.
+# The core (no DDS) is a library of its own: its tests and the accuracy test run it in-process.
+add_library(daisy_fusion_core fusion_core.cpp)
+target_include_directories(daisy_fusion_core PUBLIC ${PROJECT_SOURCE_DIR}/services)
+target_link_libraries(daisy_fusion_core PUBLIC daisy_geometry daisy_scenario daisy_mapping daisy_runtime)
+target_compile_options(daisy_fusion_core PRIVATE ${DAISY_WARNINGS})
+
+add_executable(daisy-fusion main.cpp fusion_node.cpp)
+target_link_libraries(daisy-fusion PRIVATE daisy_fusion_core daisy_runtime)
+target_compile_options(daisy-fusion PRIVATE ${DAISY_WARNINGS})

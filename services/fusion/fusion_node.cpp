@@ -1,0 +1,220 @@
+#include "fusion/fusion_node.hpp"
+
+#include <chrono>
+#include <condition_variable>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "mapping/map_file.hpp"
+#include "runtime/ids.hpp"
+
+namespace daisy::services::fusion {
+namespace {
+
+/// Logs at most once a second (a flood of bad input must not flood stderr).
+class RateLimitedLog {
+ public:
+  bool allow() {
+    const auto now = std::chrono::steady_clock::now();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (now - last_ < std::chrono::seconds(1)) return false;
+    last_ = now;
+    return true;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace
+
+int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
+  const scenario::Scenario& site = service.requireScenario();
+  const Estimator primary = options.estimator == "seed" ? Estimator::kSeed : Estimator::kRig;
+  FusionOptions core_options = fusionOptionsFor(site, options.vehicle, primary);
+  core_options.reference_distance_m = options.reference_distance_m;
+  core_options.wait_timeout_ns = static_cast<std::int64_t>(options.wait_ms * 1e6);
+  auto& log = service.log();
+  auto& health = service.health();
+
+  mapping::TargetMap loaded(core_options.promotion);
+  if (!options.map_file.empty()) {
+    if (std::filesystem::exists(options.map_file)) {
+      auto result = mapping::loadMapFile(options.map_file, core_options.promotion);
+      if (!result.ok) throw std::runtime_error("--map-file: " + result.error);
+      loaded = std::move(result.map);
+      log.info("map {}: {} targets loaded", options.map_file, loaded.entries().size());
+    } else {
+      log.info("map {}: not there yet, starting from the site", options.map_file);
+    }
+  }
+  FusionCore core(core_options, siteTargets(site), loaded);
+  std::mutex mutex;  // the core: DDS callbacks feed it, the worker estimates
+  std::condition_variable wake;
+  bool input_arrived = false;
+  RateLimitedLog drop_log;
+
+  auto countInput = [&](const std::string& topic, const InputResult& r) {
+    switch (r.kind) {
+      case InputResult::Kind::kAccepted: health.count("received." + topic); break;
+      case InputResult::Kind::kIgnored: health.count("ignored." + r.reason); break;
+      case InputResult::Kind::kDropped:
+        health.drop(r.reason);
+        if (drop_log.allow()) log.warn("dropped a {} sample: {}", topic, r.reason);
+        break;
+    }
+  };
+  auto offer = [&](const std::string& topic, auto&& apply) {
+    InputResult r;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      r = apply();
+      if (r.kind == InputResult::Kind::kAccepted) input_arrived = true;
+    }
+    countInput(topic, r);
+    if (r.kind == InputResult::Kind::kAccepted) wake.notify_one();
+  };
+
+  auto participant = service.makeParticipant();
+  service.startHeartbeat(participant);
+  for (const char* name : {"processed.instants", "processed.poses", "dropped.stale", "dropped.unknown_target",
+                           "dropped.unknown_camera", "dropped.future_stamp"}) {
+    health.count(name, 0);
+  }
+  auto pose_writer = participant.createWriter<msg::VehiclePose>(transport::topics::kVehiclePose);
+  auto map_writer = participant.createWriter<msg::TargetEstimate>(transport::topics::kMapTargets);
+
+  auto info_reader = participant.createReader<msg::CameraInfo>(
+      transport::topics::kCameraInfo, [&](transport::Sample<msg::CameraInfo>&& s) {
+        if (!s.info.valid_data) return;
+        offer("camera_info", [&] { return core.onCameraInfo(s.data); });
+      });
+  service.watchReader("camera_info", info_reader);
+  auto features_reader = participant.createReader<msg::FrameFeatures>(
+      transport::topics::kFeatures, [&](transport::Sample<msg::FrameFeatures>&& s) {
+        if (!s.info.valid_data) return;
+        offer("features", [&] { return core.onFeatures(s.data, runtime::nowNs()); });
+      });
+  service.watchReader("features", features_reader);
+  auto homography_reader = participant.createReader<msg::HomographyEstimate>(
+      transport::topics::kHomography, [&](transport::Sample<msg::HomographyEstimate>&& s) {
+        if (!s.info.valid_data) return;
+        offer("homography", [&] { return core.onHomography(s.data, runtime::nowNs()); });
+      });
+  service.watchReader("homography", homography_reader);
+  auto map_reader = participant.createReader<msg::TargetEstimate>(
+      transport::topics::kMapTargets, [&](transport::Sample<msg::TargetEstimate>&& s) {
+        if (!s.info.valid_data) return;
+        offer("map_targets", [&] { return core.onMapTarget(s.data); });
+      });
+  service.watchReader("map_targets", map_reader);
+
+  // Map publication: every target with an estimate at start, then changed ones, at most map_publish_hz
+  // per target (a status change goes at once).
+  std::set<std::uint64_t> dirty;
+  std::map<std::uint64_t, std::pair<std::int64_t, mapping::TargetStatus>> published;  // last publish time, status
+  std::uint64_t saved_revision = 0;
+  std::int64_t last_save_ns = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& [id, entry] : core.map().entries())
+      if (entry.status != mapping::TargetStatus::kUnknown) dirty.insert(id);
+    saved_revision = options.map_file.empty() ? core.map().revision() : 0;
+  }
+  const std::int64_t publish_period_ns = static_cast<std::int64_t>(1e9 / options.map_publish_hz);
+  const std::int64_t save_period_ns = static_cast<std::int64_t>(1e9 / options.map_save_hz);
+
+  auto saveMap = [&](const mapping::TargetMap& map) {
+    const std::string error = mapping::saveMapFile(map, options.map_file);
+    if (error.empty()) {
+      health.count("map.saves");
+    } else {
+      health.count("map.save_failed");
+      if (drop_log.allow()) log.error("map file: {}", error);
+    }
+  };
+
+  std::thread worker([&] {
+    while (!service.stopRequested()) {
+      std::vector<InstantResult> results;
+      std::vector<msg::TargetEstimate> estimates;
+      std::optional<mapping::TargetMap> to_save;
+      double fusion_us = 0;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        const auto deadline = core.nextDeadline();
+        const std::int64_t now = runtime::nowNs();
+        std::int64_t wait_ns = 100'000'000;
+        if (deadline) wait_ns = std::clamp<std::int64_t>(*deadline - now, 0, wait_ns);
+        if (!dirty.empty()) wait_ns = std::min<std::int64_t>(wait_ns, publish_period_ns / 2);
+        if (wait_ns > 0 && !input_arrived) wake.wait_for(lock, std::chrono::nanoseconds(wait_ns), [&] { return input_arrived; });
+        input_arrived = false;
+        const auto t0 = std::chrono::steady_clock::now();
+        results = core.poll(runtime::nowNs());
+        fusion_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+        const std::int64_t after = runtime::nowNs();
+        for (const auto& r : results) dirty.insert(r.changed_targets.begin(), r.changed_targets.end());
+        for (auto it = dirty.begin(); it != dirty.end();) {
+          const mapping::MapEntry* entry = core.map().find(*it);
+          const auto last = published.find(*it);
+          const bool status_changed = last == published.end() || !entry || last->second.second != entry->status;
+          if (!status_changed && after - last->second.first < publish_period_ns) {
+            ++it;
+            continue;
+          }
+          if (auto e = core.targetEstimate(*it, after)) {
+            estimates.push_back(*e);
+            published[*it] = {after, entry->status};
+          }
+          it = dirty.erase(it);
+        }
+        if (!options.map_file.empty() && core.map().revision() != saved_revision && after - last_save_ns >= save_period_ns) {
+          to_save = core.map();
+          saved_revision = core.map().revision();
+          last_save_ns = after;
+        }
+      }
+      if (!results.empty()) health.count("time_us.fusion_total", static_cast<std::uint64_t>(fusion_us));
+      for (auto& r : results) {
+        for (const auto& c : r.counters) health.count(c);
+        for (auto& pose : r.poses) {
+          if (!pose_writer.write(pose)) health.drop("write_failed");
+        }
+        if (!r.poses.empty()) {
+          const std::int64_t latency_ns = runtime::nowNs() - r.stamp_ns;
+          if (latency_ns > 0) health.count("latency_us.stamp_to_pose_total", static_cast<std::uint64_t>(latency_ns / 1000));
+          log.debug("stamp {}: {} poses, {} targets changed, {:.0f} us", r.stamp_ns, r.poses.size(),
+                    r.changed_targets.size(), fusion_us);
+        }
+      }
+      for (const auto& e : estimates) {
+        if (!map_writer.write(e)) health.drop("write_failed");
+        log.debug("target {} {}: {} observations, revision {}", e.target_name, static_cast<int>(e.status),
+                  e.observation_count, e.revision);
+      }
+      if (to_save) saveMap(*to_save);
+    }
+  });
+
+  health.setState(msg::ServiceState::kRunning);
+  log.info("fusion of {} ({} vehicle), primary estimator {}, map file {}", options.vehicle,
+           core_options.air_vehicle ? "air" : "ground", toString(primary),
+           options.map_file.empty() ? "(none)" : options.map_file);
+  service.waitForStop();
+  wake.notify_all();
+  worker.join();
+  if (!options.map_file.empty()) {
+    std::optional<mapping::TargetMap> last;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (core.map().revision() != saved_revision) last = core.map();
+    }
+    if (last) saveMap(*last);
+  }
+  return 0;
+}
+
+}  // namespace daisy::services::fusion

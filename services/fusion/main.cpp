@@ -1,0 +1,26 @@
+// daisy-fusion: localizes one vehicle from the targets its cameras see and daisy-chains new targets.
+#include "fusion/fusion_node.hpp"
+#include "runtime/service.hpp"
+
+int main(int argc, char** argv) {
+  daisy::runtime::Service service(
+      "fusion", "Localizes one vehicle (daisy/vehicle/pose) and daisy-chains its targets (daisy/map/targets).");
+  daisy::services::fusion::FusionNodeOptions options;
+  auto& cli = service.cli();
+  cli.add_option("--vehicle", options.vehicle, "vehicle name (in the scenario)")->required();
+  cli.add_option("--estimator", options.estimator, "primary estimator: rig (daisy's) or seed (the greenhouse paper's)")
+      ->check(CLI::IsMember({"rig", "seed"}))
+      ->capture_default_str();
+  cli.add_option("--map-file", options.map_file, "the vehicle's target map (JSON), loaded at start, written on change");
+  cli.add_option("--reference-distance", options.reference_distance_m, "d* of the reference views (m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cli.add_option("--wait-ms", options.wait_ms, "longest wait for an instant's pieces (ms)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  cli.add_option("--map-publish-hz", options.map_publish_hz, "most map samples per target and second")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  if (auto exit_code = service.parse(argc, argv)) return *exit_code;
+  return service.run([&](daisy::runtime::Service& s) { return daisy::services::fusion::runFusion(s, options); });
+}

@@ -1,0 +1,11 @@
+daisy_test(services_fusion_core_test SOURCES fusion_core_test.cpp LIBS daisy_fusion_core daisy_homography_core LABELS unit)
+target_compile_definitions(services_fusion_core_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+daisy_test(services_fusion_accuracy_test SOURCES fusion_accuracy_test.cpp
+  LIBS daisy_fusion_core daisy_homography_core daisy_vision LABELS integration TIMEOUT 1800)
+target_compile_definitions(services_fusion_accuracy_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+daisy_test(services_fusion_node_test SOURCES fusion_node_test.cpp
+  LIBS daisy_fusion_core daisy_mapping daisy_transport daisy_runtime LABELS integration TIMEOUT 120)
+target_include_directories(services_fusion_node_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
+target_compile_definitions(services_fusion_node_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DAISY_FUSION="$<TARGET_FILE:daisy-fusion>")
+add_dependencies(services_fusion_node_test daisy-fusion)

@@ -1,0 +1,266 @@
+#include "fusion/fusion_core.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "fusion_test_support.hpp"
+#include "geometry/rotation.hpp"
+#include "homography/homography_core.hpp"
+
+namespace daisy::services::fusion {
+namespace {
+
+using testing::cameraInfo;
+using testing::exactFeatures;
+
+constexpr std::int64_t kEpoch = 1'700'000'000'000'000'000;
+std::int64_t stampAt(double t_s) { return kEpoch + static_cast<std::int64_t>(std::llround(t_s * 1e9)); }
+
+class FusionCoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    site_ = testing::loadOrDie("greenhouse-aisle.json");
+    vehicle_ = &site_.vehicles.at(0);
+  }
+  FusionCore makeCore(Estimator primary = Estimator::kRig) {
+    FusionCore core(fusionOptionsFor(site_, vehicle_->id, primary), siteTargets(site_));
+    for (const auto& c : vehicle_->cameras) EXPECT_EQ(core.onCameraInfo(cameraInfo(*vehicle_, c)).kind, InputResult::Kind::kAccepted);
+    return core;
+  }
+  homography::HomographyCore makeHomographyCore() {
+    homography::HomographyCore h(homography::coreOptionsFor(site_, vehicle_->id, 2.0), homography::siteTargets(site_));
+    for (const auto& c : vehicle_->cameras) h.setCamera(cameraInfo(*vehicle_, c));
+    return h;
+  }
+  /// Feeds one instant (every camera, and the homographies when `h` is given) and polls at the end.
+  std::vector<InstantResult> feed(FusionCore& core, double t_s, homography::HomographyCore* h, std::int64_t now_ns) {
+    for (const auto& c : vehicle_->cameras) {
+      const auto f = exactFeatures(site_, *vehicle_, c, t_s, stampAt(t_s));
+      EXPECT_EQ(core.onFeatures(f, now_ns).kind, InputResult::Kind::kAccepted);
+      if (h) {
+        for (const auto& e : h->process(f)) core.onHomography(e, now_ns);
+      }
+    }
+    auto results = core.poll(now_ns + 1);
+    if (h) {
+      for (const auto& r : results)
+        for (auto id : r.changed_targets)
+          if (auto e = core.targetEstimate(id, stampAt(t_s))) h->setTarget(*e);
+    }
+    return results;
+  }
+  double positionError(const Pose& T_G_V, double t_s) const {
+    return (T_G_V.translation() - scenario::vehiclePoseAt(*vehicle_, t_s).translation()).norm();
+  }
+  double yawError(const Pose& T_G_V, double t_s) const {
+    return geometry::rotationAngle(T_G_V.linear() * scenario::vehiclePoseAt(*vehicle_, t_s).linear().transpose());
+  }
+
+  scenario::Scenario site_;
+  const scenario::Vehicle* vehicle_ = nullptr;
+};
+
+TEST_F(FusionCoreTest, SiteCarriesOnlySurveyedPoses) {
+  const auto site = siteTargets(site_);
+  ASSERT_EQ(site.size(), site_.targets.size());
+  for (std::size_t i = 0; i < site.size(); ++i) EXPECT_EQ(site[i].surveyed_T_G_T.has_value(), site_.targets[i].surveyed);
+}
+
+TEST_F(FusionCoreTest, RigAndSeedLocalizeFromTheSurveyedTargetWithExactCorners) {
+  FusionCore core = makeCore();
+  auto h = makeHomographyCore();
+  const auto results = feed(core, 0.5, &h, stampAt(0.5));
+  ASSERT_EQ(results.size(), 1u);
+  const InstantResult& r = results[0];
+  ASSERT_TRUE(r.rig);
+  ASSERT_TRUE(r.seed);
+  EXPECT_LT(positionError(r.rig->T_G_V, 0.5), 1e-6);
+  EXPECT_LT(yawError(r.rig->T_G_V, 0.5), 1e-8);
+  EXPECT_LT(positionError(r.seed->T_G_V, 0.5), 1e-4);
+  EXPECT_LT(yawError(r.seed->T_G_V, 0.5), 1e-5);
+  ASSERT_EQ(r.poses.size(), 2u);
+  EXPECT_EQ(r.poses[0].source_id, runtime::stableId("fusion/wmr1"));
+  EXPECT_EQ(r.poses[1].source_id, runtime::stableId("fusion/wmr1/seed"));
+  ASSERT_FALSE(r.seed->sources.empty());
+  for (const auto& s : r.seed->sources) EXPECT_TRUE(s.paper_case == 2 || s.paper_case == 3);
+  for (const auto& s : r.rig->sources) EXPECT_EQ(s.paper_case, 0);
+  // A planar estimate: covariance only over x, y, yaw, positive there.
+  EXPECT_GT(r.rig->covariance(0, 0), 0);
+  EXPECT_GT(r.rig->covariance(5, 5), 0);
+  EXPECT_EQ(r.rig->covariance(2, 2), 0);
+  EXPECT_GT(r.seed->covariance(0, 0), 0);
+}
+
+TEST_F(FusionCoreTest, ChainsTargetsAlongTheAisleWithinTwoMillimetresFromExactCorners) {
+  for (Estimator primary : {Estimator::kRig, Estimator::kSeed}) {
+    FusionCore core = makeCore(primary);
+    auto h = makeHomographyCore();
+    int poses = 0;
+    double worst = 0;
+    for (double t = 0; t <= 17.0; t += 0.1) {
+      for (const auto& r : feed(core, t, &h, stampAt(t))) {
+        if (r.poses.empty()) continue;
+        ++poses;
+        worst = std::max(worst, positionError(toPose(r.poses[0].T_G_V), t));
+      }
+    }
+    // The seed method loses the vehicle when a00 leaves the view unless a chained target is calibrated.
+    EXPECT_GT(poses, primary == Estimator::kRig ? 160 : 25) << toString(primary);
+    EXPECT_LT(worst, 0.002) << toString(primary);
+    int calibrated = 0, chained = 0;
+    for (const auto& t : site_.targets) {
+      const auto* e = core.map().find(testing::targetIdOf(t));
+      ASSERT_NE(e, nullptr);
+      if (e->status == mapping::TargetStatus::kUnknown) continue;
+      calibrated += e->status == mapping::TargetStatus::kCalibrated;
+      ++chained;
+      EXPECT_LT((e->T_G_T.translation() - t.T_G_T.translation()).norm(), 0.002) << t.id << " " << toString(primary);
+    }
+    // The vehicle reaches x = 7.3 m: the rig estimator calibrates a01..a08 on the way. The seed method's
+    // decomposition of four corners is much less certain (its covariance says so, and the rule keeps its
+    // targets chained at 0.05 px corner noise); its chained targets are still exact.
+    if (primary == Estimator::kRig) {
+      EXPECT_GE(calibrated, 7);
+    }
+    EXPECT_GE(chained, 1) << toString(primary);
+  }
+}
+
+TEST_F(FusionCoreTest, WaitsForEveryCameraUntilTheTimeout) {
+  FusionCore core = makeCore();
+  const auto& fwd = vehicle_->cameras.at(0);
+  const auto& rev = vehicle_->cameras.at(1);
+  const std::int64_t now = stampAt(0.5);
+  // Both cameras have been live.
+  core.onFeatures(exactFeatures(site_, *vehicle_, fwd, 0.4, stampAt(0.4)), now - 100'000'000);
+  core.onFeatures(exactFeatures(site_, *vehicle_, rev, 0.4, stampAt(0.4)), now - 100'000'000);
+  EXPECT_EQ(core.poll(now - 100'000'000).size(), 1u);
+  core.onFeatures(exactFeatures(site_, *vehicle_, fwd, 0.5, stampAt(0.5)), now);
+  EXPECT_TRUE(core.poll(now + 5'000'000).empty());
+  ASSERT_TRUE(core.nextDeadline());
+  EXPECT_EQ(*core.nextDeadline(), now + core.options().wait_timeout_ns);
+  const auto results = core.poll(now + core.options().wait_timeout_ns);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].cameras, 1);
+  EXPECT_TRUE(results[0].rig);
+  // The reverse camera's late frame is stale now.
+  const auto late = core.onFeatures(exactFeatures(site_, *vehicle_, rev, 0.5, stampAt(0.5)), now + 30'000'000);
+  EXPECT_EQ(late.kind, InputResult::Kind::kDropped);
+  EXPECT_EQ(late.reason, "stale");
+}
+
+TEST_F(FusionCoreTest, CompleteInstantIsEstimatedAtOnce) {
+  FusionCore core = makeCore();
+  auto h = makeHomographyCore();
+  feed(core, 0.4, &h, stampAt(0.4));
+  const std::int64_t now = stampAt(0.5);
+  for (const auto& c : vehicle_->cameras) {
+    const auto f = exactFeatures(site_, *vehicle_, c, 0.5, stampAt(0.5));
+    core.onFeatures(f, now);
+    if (&c == &vehicle_->cameras.front()) {
+      EXPECT_TRUE(core.poll(now).empty());  // the reverse camera is missing
+    }
+    for (const auto& e : h.process(f)) core.onHomography(e, now);
+  }
+  EXPECT_EQ(core.poll(now).size(), 1u);  // no timeout needed
+}
+
+TEST_F(FusionCoreTest, DeadHomographyServiceIsNotWaitedFor) {
+  FusionCore core = makeCore();
+  auto h = makeHomographyCore();
+  feed(core, 0.4, &h, stampAt(0.4));  // homographies alive at 0.4 s
+  const std::int64_t later = stampAt(0.4) + core.options().liveness_ns + 1;
+  for (const auto& c : vehicle_->cameras) core.onFeatures(exactFeatures(site_, *vehicle_, c, 1.0, stampAt(1.0)), later);
+  const auto results = core.poll(later);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_TRUE(results[0].rig);
+  EXPECT_FALSE(results[0].seed);
+  EXPECT_EQ(results[0].poses.size(), 1u);
+}
+
+TEST_F(FusionCoreTest, DropsBadInputByReason) {
+  FusionCore core = makeCore();
+  const auto& fwd = vehicle_->cameras.at(0);
+  const std::int64_t now = stampAt(1.0);
+  auto f = exactFeatures(site_, *vehicle_, fwd, 1.0, stampAt(1.0));
+
+  auto other = f;
+  other.vehicle_id = runtime::stableId("someone-else");
+  EXPECT_EQ(core.onFeatures(other, now).kind, InputResult::Kind::kIgnored);
+  auto unknown_camera = f;
+  unknown_camera.camera_id = runtime::stableId("no-such-camera");
+  EXPECT_EQ(core.onFeatures(unknown_camera, now).reason, "unknown_camera");
+  auto future = f;
+  future.stamp_ns = now + 10'000'000'000;
+  EXPECT_EQ(core.onFeatures(future, now).reason, "future_stamp");
+  auto nan = f;
+  ASSERT_FALSE(nan.targets.empty());
+  nan.targets[0].corners_px[3] = std::nan("");
+  EXPECT_EQ(core.onFeatures(nan, now).reason, "non_finite");
+  EXPECT_EQ(core.onFeatures(f, now).kind, InputResult::Kind::kAccepted);
+  EXPECT_EQ(core.onFeatures(f, now).reason, "duplicate");
+
+  msg::HomographyEstimate e;
+  e.camera_id = runtime::stableId(fwd.id);
+  e.vehicle_id = runtime::stableId(vehicle_->id);
+  e.stamp_ns = stampAt(1.0);
+  e.target_id = runtime::targetKey("apriltag36h11", 400);
+  EXPECT_EQ(core.onHomography(e, now).reason, "unknown_target");
+  e.target_id = runtime::targetKey("apriltag36h11", 0);
+  e.camera_id = runtime::stableId("no-such-camera");
+  EXPECT_EQ(core.onHomography(e, now).reason, "unknown_camera");
+
+  msg::CameraInfo bad = cameraInfo(*vehicle_, fwd);
+  bad.fx_px = -1;
+  EXPECT_EQ(core.onCameraInfo(bad).reason, "invalid_camera_info");
+
+  // After the instant at 1.0 s is estimated, anything at or before it is stale.
+  core.poll(now + core.options().wait_timeout_ns);
+  auto old = exactFeatures(site_, *vehicle_, fwd, 0.9, stampAt(0.9));
+  EXPECT_EQ(core.onFeatures(old, now + 30'000'000).reason, "stale");
+  // A stream that restarts far in the past (a restarted simulator) is accepted again.
+  auto restarted = exactFeatures(site_, *vehicle_, fwd, 0.1, stampAt(1.0) - 6'000'000'000);
+  EXPECT_EQ(core.onFeatures(restarted, now + 30'000'000).kind, InputResult::Kind::kAccepted);
+}
+
+TEST_F(FusionCoreTest, AnotherVehiclesCalibratedTargetsLocalize) {
+  FusionCore first = makeCore();
+  for (double t = 0; t <= 17.0; t += 0.1) feed(first, t, nullptr, stampAt(t));
+  // A second vehicle (same site) starts at x = 5.3 m, where the surveyed target is out of view.
+  FusionCore second = makeCore();
+  const double t_far = 13.0;
+  EXPECT_TRUE(feed(second, t_far, nullptr, stampAt(t_far)).at(0).poses.empty());
+  int shared = 0;
+  for (const auto& [id, entry] : first.map().entries()) {
+    (void)entry;
+    auto e = first.targetEstimate(id, stampAt(17));
+    if (!e) continue;
+    e->source_id = runtime::stableId("fusion/wmr2");  // as published by another vehicle's fusion
+    shared += second.onMapTarget(*e).kind == InputResult::Kind::kAccepted;
+  }
+  EXPECT_GE(shared, 6);
+  const auto results = feed(second, t_far + 0.1, nullptr, stampAt(t_far + 0.1));
+  ASSERT_EQ(results.size(), 1u);
+  ASSERT_FALSE(results[0].poses.empty());
+  EXPECT_LT(positionError(toPose(results[0].poses[0].T_G_V), t_far + 0.1), 0.005);
+  // Its own echo is ignored.
+  auto own = second.targetEstimate(runtime::targetKey("apriltag36h11", 0), 1);
+  ASSERT_TRUE(own);
+  EXPECT_EQ(second.onMapTarget(*own).kind, InputResult::Kind::kIgnored);
+}
+
+TEST_F(FusionCoreTest, MapCarriedOverARestartKeepsLocalizing) {
+  FusionCore first = makeCore();
+  for (double t = 0; t <= 17.0; t += 0.1) feed(first, t, nullptr, stampAt(t));
+  FusionCore restarted(fusionOptionsFor(site_, vehicle_->id, Estimator::kRig), siteTargets(site_), first.map());
+  for (const auto& c : vehicle_->cameras) restarted.onCameraInfo(cameraInfo(*vehicle_, c));
+  const auto results = feed(restarted, 13.0, nullptr, stampAt(13.0));
+  ASSERT_EQ(results.size(), 1u);
+  ASSERT_FALSE(results[0].poses.empty());
+  EXPECT_LT(positionError(toPose(results[0].poses[0].T_G_V), 13.0), 0.005);
+}
+
+}  // namespace
+}  // namespace daisy::services::fusion

@@ -1,0 +1,74 @@
+#pragma once
+/// Helpers of the fusion tests: messages a camera and a feature service would publish for a scenario.
+
+#include <string>
+
+#include "fusion/fusion_core.hpp"
+#include "runtime/ids.hpp"
+#include "scenario/loader.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/truth.hpp"
+#include "transport/messages.hpp"
+
+namespace daisy::services::fusion::testing {
+
+inline std::string scenarioPath(const std::string& name) { return std::string(DAISY_SOURCE_DIR) + "/deploy/scenarios/" + name; }
+
+inline scenario::Scenario loadOrDie(const std::string& name) {
+  const auto loaded = scenario::loadScenario(scenarioPath(name));
+  if (!loaded.ok()) throw std::runtime_error(loaded.message());
+  return *loaded.scenario;
+}
+
+inline msg::CameraInfo cameraInfo(const scenario::Vehicle& vehicle, const scenario::Camera& camera) {
+  msg::CameraInfo info;
+  info.camera_id = runtime::stableId(camera.id);
+  info.vehicle_id = runtime::stableId(vehicle.id);
+  info.camera_name = camera.id;
+  info.stamp_ns = 1;
+  info.width_px = static_cast<std::uint32_t>(camera.intrinsics.width_px);
+  info.height_px = static_cast<std::uint32_t>(camera.intrinsics.height_px);
+  info.fx_px = camera.intrinsics.fx;
+  info.fy_px = camera.intrinsics.fy;
+  info.cx_px = camera.intrinsics.cx;
+  info.cy_px = camera.intrinsics.cy;
+  info.distortion.assign(camera.intrinsics.distortion.begin(), camera.intrinsics.distortion.end());
+  info.T_V_C = toMessage(camera.T_V_C);
+  return info;
+}
+
+inline std::uint64_t targetIdOf(const scenario::Target& t) {
+  return t.family == scenario::TargetFamily::kAprilTag36h11
+             ? runtime::targetKey(runtime::kAprilTagFamily, static_cast<std::uint32_t>(t.code))
+             : runtime::targetKey(runtime::kColourFamily, static_cast<std::uint32_t>(t.colour));
+}
+
+/// FrameFeatures with the exact projections of every target fully inside the image (no distortion in
+/// the scenarios used), each corner with covariance sigma² I.
+inline msg::FrameFeatures exactFeatures(const scenario::Scenario& site, const scenario::Vehicle& vehicle,
+                                        const scenario::Camera& camera, double t_s, std::int64_t stamp_ns,
+                                        double sigma_px = 0.05) {
+  msg::FrameFeatures f;
+  f.camera_id = runtime::stableId(camera.id);
+  f.vehicle_id = runtime::stableId(vehicle.id);
+  f.stamp_ns = stamp_ns;
+  const Pose T_G_C = scenario::cameraPoseAt(vehicle, camera, t_s);
+  for (std::size_t i = 0; i < site.targets.size(); ++i) {
+    const auto seen = scenario::projectTarget(camera.intrinsics, T_G_C, site.targets[i], i);
+    if (!seen.in_front || !seen.facing || !seen.inside_image) continue;
+    msg::TargetObservation o;
+    o.target_id = targetIdOf(site.targets[i]);
+    o.code = static_cast<std::uint32_t>(site.targets[i].code);
+    o.family = "apriltag36h11";
+    for (int k = 0; k < 4; ++k) {
+      o.corners_px[2 * k] = seen.corners_px[k].x();
+      o.corners_px[2 * k + 1] = seen.corners_px[k].y();
+      o.corner_covariance_px2[4 * k] = sigma_px * sigma_px;
+      o.corner_covariance_px2[4 * k + 3] = sigma_px * sigma_px;
+    }
+    f.targets.push_back(o);
+  }
+  return f;
+}
+
+}  // namespace daisy::services::fusion::testing
