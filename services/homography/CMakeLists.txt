@@ -5,3 +5,11 @@ add_library(daisy_homography_core homography_core.cpp)
 target_include_directories(daisy_homography_core PUBLIC ${PROJECT_SOURCE_DIR}/services)
 target_link_libraries(daisy_homography_core PUBLIC daisy_geometry daisy_scenario daisy_runtime)
 target_compile_options(daisy_homography_core PRIVATE ${DAISY_WARNINGS})
+
+add_library(daisy_homography_node homography_node.cpp)
+target_link_libraries(daisy_homography_node PUBLIC daisy_homography_core daisy_runtime daisy_transport)
+target_compile_options(daisy_homography_node PRIVATE ${DAISY_WARNINGS})
+
+add_executable(daisy-homography main.cpp)
+target_link_libraries(daisy-homography PRIVATE daisy_homography_node)
+target_compile_options(daisy-homography PRIVATE ${DAISY_WARNINGS})

@@ -22,6 +22,7 @@ constexpr double kPi = 3.14159265358979323846;
 /// Reprojection error reported for a candidate that puts a corner behind the current camera.
 constexpr double kBehindCameraErrorPx = 1e6;
 constexpr double kQuaternionTolerance = 1e-6;
+constexpr const char* kNotCalibratedReason = "target not calibrated";
 
 template <class Matrix>
 std::array<double, 9> rowMajor(const Matrix& M) {
@@ -237,9 +238,9 @@ FrameResult HomographyCore::processFrame(const msg::FrameFeatures& frame) {
     }
     result.estimates.push_back(estimate(frame, observation, camera->second, target->second));
     const auto& e = result.estimates.back();
-    result.counters.emplace_back(e.chosen_index >= 0          ? "estimates.chosen"
-                                 : e.reference_camera_id == 0 ? "estimates.not_calibrated"
-                                                              : "estimates.no_choice");
+    result.counters.emplace_back(e.chosen_index >= 0                          ? "estimates.chosen"
+                                 : e.choice_reason == kNotCalibratedReason ? "estimates.not_calibrated"
+                                                                              : "estimates.no_choice");
   }
   return result;
 }
@@ -269,7 +270,7 @@ msg::HomographyEstimate HomographyCore::estimate(const msg::FrameFeatures& frame
   }
   e.G_plane = rowMajor(plane.G);
   if (!target.T_G_T) {
-    e.choice_reason = "target not calibrated";
+    e.choice_reason = kNotCalibratedReason;
     return e;
   }
   e.reference_camera_id = frame.camera_id;
