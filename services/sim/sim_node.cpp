@@ -37,7 +37,8 @@ int runSim(runtime::Service& service, const SimOptions& options) {
     if (service.stopRequested()) return 0;
     const std::int64_t late_ns = runtime::nowNs() - wall_target_ns;
     if (late_ns > 20'000'000) service.health().count("late.ticks");
-    for (const msg::SimTruth& truth : core.truthAt(*tick)) {
+    const std::vector<msg::SimTruth> truths = core.truthAt(*tick);
+    for (const msg::SimTruth& truth : truths) {
       if (writer.write(truth)) {
         service.health().count("published.truth");
       } else {
@@ -45,6 +46,9 @@ int runSim(runtime::Service& service, const SimOptions& options) {
       }
     }
     service.health().count("published.ticks");
+    log.debug("tick t = {:.3f} s: {} truths, woke {:.0f} us late, written {:.0f} us after the stamp",
+              static_cast<double>(tick->t_ns) * 1e-9, truths.size(), static_cast<double>(late_ns) * 1e-3,
+              static_cast<double>(runtime::nowNs() - wall_target_ns) * 1e-3);
     last_t_ns = tick->t_ns;
   }
   log.info("scenario ended at t = {:.3f} s", static_cast<double>(last_t_ns) * 1e-9);

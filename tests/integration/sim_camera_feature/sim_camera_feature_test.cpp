@@ -108,7 +108,18 @@ TEST(SimCameraFeature, FeaturesCarryTheRenderedTargetsAndEveryProcessStopsOnSigt
   TempDir dir;
   ChildProcess feature(common({DAISY_FEATURE, "--camera", camera.id, "--scenario", scenarioPath()}), dir.path(), "feature");
   ChildProcess cam(common({DAISY_CAMERA, "--camera", camera.id, "--scenario", scenarioPath()}), dir.path(), "camera");
-  const std::int64_t epoch_ns = runtime::nowNs() + 3'000'000'000;
+  // Start the simulator once camera and feature run (their set-up takes seconds on a loaded machine), with
+  // 4 s for the simulator's own start and discovery.
+  std::set<std::string> running;
+  const auto ready_deadline = std::chrono::steady_clock::now() + 30s;
+  while (running.size() < 2 && std::chrono::steady_clock::now() < ready_deadline) {
+    heartbeats.waitForSample(100ms);
+    for (auto& beat : heartbeats.take()) {
+      if (beat.data.state == msg::ServiceState::kRunning) running.insert(beat.data.service_name);
+    }
+  }
+  ASSERT_EQ(running.size(), 2u) << "feature: " << feature.errors() << "\ncamera: " << cam.errors();
+  const std::int64_t epoch_ns = runtime::nowNs() + 4'000'000'000;
   ChildProcess sim(common({DAISY_SIM, "--scenario", scenarioPath(), "--epoch-ns", std::to_string(epoch_ns), "--duration",
                            std::to_string(kDuration_s), "--on-end", "wait"}),
                    dir.path(), "sim");
@@ -130,6 +141,7 @@ TEST(SimCameraFeature, FeaturesCarryTheRenderedTargetsAndEveryProcessStopsOnSigt
 
   std::size_t complete = 0, expected_total = 0;
   double worst_corner_px = 0;
+  std::string worst_where;
   std::set<std::uint32_t> codes_seen;
   std::vector<double> latency_ms;
   std::uint64_t last_sequence = 0;
@@ -150,7 +162,15 @@ TEST(SimCameraFeature, FeaturesCarryTheRenderedTargetsAndEveryProcessStopsOnSigt
       const auto seen = scenario::projectTarget(camera.intrinsics, T_G_C, target, i);
       if (!seen.in_front || !seen.facing) continue;
       in_view[static_cast<std::uint32_t>(target.code)] = seen;
-      if (seen.inside_image && seen.min_side_px >= 30) clearly_in_view[static_cast<std::uint32_t>(target.code)] = seen;
+      // Clearly in view: big enough, and the white quiet zone (one cell, 1/8 of the side) inside the image too.
+      const double margin_px = 10 + seen.min_side_px / 8;
+      const bool clear_of_border = std::all_of(seen.corners_px.begin(), seen.corners_px.end(), [&](const auto& c) {
+        return c.x() > margin_px && c.y() > margin_px && c.x() < camera.intrinsics.width_px - margin_px &&
+               c.y() < camera.intrinsics.height_px - margin_px;
+      });
+      if (seen.inside_image && clear_of_border && seen.min_side_px >= 30) {
+        clearly_in_view[static_cast<std::uint32_t>(target.code)] = seen;
+      }
     }
     std::set<std::uint32_t> detected;
     for (const auto& obs : f.targets) {
@@ -167,7 +187,11 @@ TEST(SimCameraFeature, FeaturesCarryTheRenderedTargetsAndEveryProcessStopsOnSigt
         const Eigen::Vector2d truth(camera.intrinsics.fx * n.x() + camera.intrinsics.cx,
                                     camera.intrinsics.fy * n.y() + camera.intrinsics.cy);
         const Eigen::Vector2d seen(obs.corners_px[2 * i], obs.corners_px[2 * i + 1]);
-        worst_corner_px = std::max(worst_corner_px, (seen - truth).norm());
+        if ((seen - truth).norm() > worst_corner_px) {
+          worst_corner_px = (seen - truth).norm();
+          worst_where = "code " + std::to_string(obs.code) + " at t = " + std::to_string(t_s) + " s, shortest side " +
+                        std::to_string(it->second.min_side_px) + " px";
+        }
       }
     }
     expected_total += clearly_in_view.size();
@@ -178,7 +202,7 @@ TEST(SimCameraFeature, FeaturesCarryTheRenderedTargetsAndEveryProcessStopsOnSigt
   EXPECT_GT(expected_total, 0u) << "no target in view: the test scene is wrong";
   EXPECT_TRUE(codes_seen.count(0)) << "the surveyed tag 0 was never reported";
   EXPECT_GE(static_cast<double>(complete), 0.95 * static_cast<double>(received.size()));
-  EXPECT_LT(worst_corner_px, 0.5);
+  EXPECT_LT(worst_corner_px, 0.5) << worst_where;
   const Percentiles latency = percentiles(latency_ms);
   std::printf("frames %zu of %zu due, all clearly visible tags found in %zu, codes seen %zu, worst corner %.3f px, "
               "stamp to features: p50 %.2f ms, p99 %.2f ms, max %.2f ms\n",
