@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <map>
 
 #include "fusion/fusion_core.hpp"
@@ -44,8 +45,15 @@ struct Pipeline {
   FusionCore fusion;
   homography::HomographyCore homography;
   Errors rig, seed, primary;
-  std::vector<double> fusion_us;
+  std::vector<double> fusion_us;      ///< wall clock of poll() per instant
+  std::vector<double> fusion_cpu_us;  ///< this thread's CPU time of the intake and poll() per instant
 };
+
+double threadCpuUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return NAN;
@@ -66,7 +74,7 @@ TEST(FusionAccuracy, GreenhouseAisleMeetsTheIssuesBounds) {
     pipelines.push_back(Pipeline{FusionCore(fusionOptionsFor(site, vehicle.id, primary), siteTargets(site)),
                                  homography::HomographyCore(homography::coreOptionsFor(site, vehicle.id, 2.0),
                                                             homography::siteTargets(site)),
-                                 {}, {}, {}, {}});
+                                 {}, {}, {}, {}, {}});
     for (const auto& c : vehicle.cameras) {
       ASSERT_EQ(pipelines.back().fusion.onCameraInfo(testing::cameraInfo(vehicle, c)).kind, InputResult::Kind::kAccepted);
       pipelines.back().homography.setCamera(testing::cameraInfo(vehicle, c));
@@ -112,13 +120,17 @@ TEST(FusionAccuracy, GreenhouseAisleMeetsTheIssuesBounds) {
     ++instants;
     const Pose T_G_V_true = scenario::vehiclePoseAt(vehicle, t);
     for (auto& p : pipelines) {
+      std::vector<msg::HomographyEstimate> homographies;
       for (const auto& f : frame_features) {
-        p.fusion.onFeatures(f, stamp);
-        for (const auto& e : p.homography.process(f)) p.fusion.onHomography(e, stamp);
+        for (auto& e : p.homography.process(f)) homographies.push_back(std::move(e));
       }
+      const double cpu0 = threadCpuUs();
+      for (const auto& f : frame_features) p.fusion.onFeatures(f, stamp);
+      for (const auto& e : homographies) p.fusion.onHomography(e, stamp);
       const auto t0 = std::chrono::steady_clock::now();
       const auto results = p.fusion.poll(stamp);
       p.fusion_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      p.fusion_cpu_us.push_back(threadCpuUs() - cpu0);
       for (const auto& r : results) {
         auto error = [&](const Pose& T) {
           return std::make_pair((T.translation() - T_G_V_true.translation()).norm(),
@@ -147,11 +159,11 @@ TEST(FusionAccuracy, GreenhouseAisleMeetsTheIssuesBounds) {
   for (const auto& p : pipelines) {
     const char* name = toString(p.fusion.options().primary);
     std::printf("primary %-4s: poses %d/%d; primary RMSE %.2f mm, %.3f deg (max %.2f mm) | rig %.2f mm %.3f deg (%d) | "
-                "seed %.2f mm %.3f deg (%d); fusion per instant p50 %.0f us, p99 %.0f us\n",
+                "seed %.2f mm %.3f deg (%d); fusion per instant: wall p50 %.0f us, p99 %.0f us; CPU p50 %.0f us, p99 %.0f us\n",
                 name, p.primary.count, instants, p.primary.positionRmse() * 1e3, p.primary.yawRmseDeg(),
                 p.primary.max_position * 1e3, p.rig.positionRmse() * 1e3, p.rig.yawRmseDeg(), p.rig.count,
                 p.seed.positionRmse() * 1e3, p.seed.yawRmseDeg(), p.seed.count, percentile(p.fusion_us, 0.5),
-                percentile(p.fusion_us, 0.99));
+                percentile(p.fusion_us, 0.99), percentile(p.fusion_cpu_us, 0.5), percentile(p.fusion_cpu_us, 0.99));
     for (const auto& target : site.targets) {
       const auto id = testing::targetIdOf(target);
       const auto* e = p.fusion.map().find(id);

@@ -128,6 +128,21 @@ TEST_F(FusionCoreTest, ChainsTargetsAlongTheAisleWithinTwoMillimetresFromExactCo
   }
 }
 
+TEST_F(FusionCoreTest, AirVehicleIsEstimatedWithSixDegreesOfFreedom) {
+  site_.vehicles[0].kind = scenario::VehicleKind::kAir;
+  FusionCore core = makeCore();
+  EXPECT_TRUE(core.options().air_vehicle);
+  auto h = makeHomographyCore();
+  const auto results = feed(core, 0.5, &h, stampAt(0.5));
+  ASSERT_EQ(results.size(), 1u);
+  ASSERT_TRUE(results[0].rig);
+  EXPECT_LT(positionError(results[0].rig->T_G_V, 0.5), 1e-6);
+  EXPECT_LT(yawError(results[0].rig->T_G_V, 0.5), 1e-8);
+  // Height, roll and pitch are estimated too.
+  EXPECT_GT(results[0].rig->covariance(2, 2), 0);
+  EXPECT_GT(results[0].rig->covariance(3, 3), 0);
+}
+
 TEST_F(FusionCoreTest, WaitsForEveryCameraUntilTheTimeout) {
   FusionCore core = makeCore();
   const auto& fwd = vehicle_->cameras.at(0);
