@@ -86,7 +86,7 @@ int runFrameSource(runtime::Service& service, const CameraOptions& options, Fram
   const auto period = fps > 0 ? std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / fps)) : std::chrono::nanoseconds(0);
   health.count("published.frames", 0);
   health.setState(msg::ServiceState::kRunning);
-  log.info("camera {} reads {} at {}", options.camera, source.describe(), fps > 0 ? std::to_string(fps) + " fps" : "its own pace");
+  log.info("camera {} reads {} at {}", options.camera, source.describe(), fps > 0 ? fmt::format("{:.1f} fps", fps) : std::string("its own pace"));
 
   std::uint64_t sequence = 0;
   auto next_capture = std::chrono::steady_clock::now();

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "runtime/ids.hpp"
 #include "runtime/service.hpp"
@@ -78,6 +79,102 @@ TEST(ServiceCommandLine, BadSourcesAndMissingScenarioExitTwoWithOneLine) {
     EXPECT_EQ(lineCount(errors), 1u) << errors;
     EXPECT_NE(errors.find(expected), std::string::npos) << errors;
   }
+}
+
+/// Latest value of every counter of the heartbeats of `service_name` taken from `reader`.
+void collectCounters(transport::Reader<msg::Heartbeat>& reader, const std::string& service_name,
+                     std::map<std::string, std::uint64_t>& counters) {
+  for (auto& beat : reader.take()) {
+    if (beat.data.service_name != service_name) continue;
+    for (const auto& c : beat.data.counters) counters[c.name] = c.value;
+  }
+}
+
+TEST(Feature, DropsAndCountsMalformedImagesAndKeepsRunning) {
+  TempDir dir;
+  transport::Participant participant(transport::ParticipantOptions::loopback(transport::Backend::kFastDds, kDomain));
+  auto heartbeats = participant.createReader<msg::Heartbeat>(transport::topics::kHeartbeat, {},
+                                                             transport::defaultQos<msg::Heartbeat>(), 4096);
+  auto features = participant.createReader<msg::FrameFeatures>(transport::topics::kFeatures);
+  auto images = participant.createWriter<msg::Image>(transport::topics::image("bench-cam"),
+                                                     transport::qosProfile(transport::QosProfile::kSensorData));
+  auto infos = participant.createWriter<msg::CameraInfo>(transport::topics::kCameraInfo);
+  ChildProcess feature(common({DAISY_FEATURE, "--camera", "bench-cam"}), dir.path(), "feature");
+  ASSERT_TRUE(images.waitForReaders(1, 30s)) << feature.errors();
+
+  const std::uint64_t camera_id = runtime::stableId("bench-cam");
+  auto image = [&](std::uint32_t width, std::uint32_t height, std::string encoding, std::size_t bytes) {
+    msg::Image m;
+    m.camera_id = camera_id;
+    m.vehicle_id = 1;
+    m.stamp_ns = runtime::nowNs();
+    m.width_px = width;
+    m.height_px = height;
+    m.encoding = std::move(encoding);
+    m.step_bytes = width * (m.encoding == "mono16" ? 2 : 1);
+    m.pixels.assign(bytes, 128);
+    return m;
+  };
+  auto send = [&](msg::Image m) {
+    images.write(m);
+    std::this_thread::sleep_for(150ms);  // one at a time: none is replaced in the mailbox
+  };
+  // Before any CameraInfo; until the feature's reader has matched too, a best-effort image may be lost.
+  std::map<std::string, std::uint64_t> counters;
+  const auto match_deadline = std::chrono::steady_clock::now() + 20s;
+  while (counters["dropped.no_camera_info"] == 0 && std::chrono::steady_clock::now() < match_deadline) {
+    send(image(64, 48, "mono8", 64 * 48));
+    collectCounters(heartbeats, "feature", counters);
+  }
+  ASSERT_GT(counters["dropped.no_camera_info"], 0u) << feature.errors();
+  std::this_thread::sleep_for(500ms);  // the last heartbeat before the CameraInfo counts every no-info image
+  collectCounters(heartbeats, "feature", counters);
+  const std::uint64_t no_info = counters["dropped.no_camera_info"];
+  msg::CameraInfo info;
+  info.camera_id = camera_id;
+  info.vehicle_id = 1;
+  info.camera_name = "bench-cam";
+  info.stamp_ns = runtime::nowNs();
+  info.width_px = 64;
+  info.height_px = 48;
+  info.fx_px = info.fy_px = 60;
+  info.cx_px = 32;
+  info.cy_px = 24;
+  info.distortion = {0, 0, 0, 0, 0};
+  ASSERT_TRUE(infos.write(info));
+  std::this_thread::sleep_for(500ms);
+  send(image(64, 48, "mono8", 64 * 48));        // good
+  send(image(32, 24, "mono8", 32 * 24));        // size differs from the CameraInfo
+  send(image(64, 48, "mono16", 2 * 64 * 48));   // an encoding the detector does not take
+  send(image(64, 48, "mono8", 64 * 47));        // too few bytes: the transport drops it
+  msg::Image unstamped = image(64, 48, "mono8", 64 * 48);
+  unstamped.stamp_ns = 0;
+  send(unstamped);
+  send(image(64, 48, "mono8", 64 * 48));        // good again: still running
+
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < deadline && counters["processed.frames"] < 2) {
+    heartbeats.waitForSample(100ms);
+    collectCounters(heartbeats, "feature", counters);
+  }
+  EXPECT_EQ(counters["processed.frames"], 2u);
+  EXPECT_EQ(counters["received.frames"], no_info + 4);  // the transport's drops never reach the service
+  EXPECT_EQ(counters["dropped.no_camera_info"], no_info);
+  EXPECT_EQ(counters["dropped.size_mismatch"], 1u);
+  EXPECT_EQ(counters["dropped.bad_encoding"], 1u);
+  EXPECT_EQ(counters["dropped.image.image_size_mismatch"], 1u);
+  EXPECT_EQ(counters["dropped.image.zero_stamp"], 1u);
+  EXPECT_EQ(counters["dropped.behind"], 0u);
+  EXPECT_TRUE(feature.running());
+  std::size_t published = 0;
+  for (const auto& f : features.take()) {
+    EXPECT_EQ(f.data.camera_id, camera_id);
+    EXPECT_TRUE(f.data.targets.empty());
+    ++published;
+  }
+  EXPECT_EQ(published, 2u);
+  feature.terminate();
+  EXPECT_EQ(feature.wait(1s), 0) << feature.errors();
 }
 
 struct Percentiles {
