@@ -10,7 +10,13 @@
 /// HomographyEstimates of the site targets in them. An instant is estimated when it is complete or
 /// `wait_timeout_ns` after its first piece arrived, whichever is first (never later: the homography
 /// service may be dead, and then the rig estimator runs from the features alone); older pending
-/// instants are estimated first. Pieces older than the newest estimated instant are stale.
+/// instants are estimated first. A camera that delivered no features for `liveness_ns`, or a homography
+/// service that delivered nothing for as long, is not waited for at all. Pieces at or before the newest
+/// estimated instant are stale; pieces more than `stream_restart_ns` before it restart the stream.
+///
+/// Primary: the selected estimator's pose; when it has none at an instant (the seed method without
+/// homographies), the other estimator's, counted as "fallback.primary_from_<rig|seed>", so poses keep
+/// coming while the homography service restarts.
 ///
 /// Seed method, per localizing target T with a HomographyEstimate from camera C: the candidate (R, x_h, n)
 /// whose normal is closest to the known normal n = (0, 0, 1) of the reference view (the chosen one unless

@@ -59,7 +59,7 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
 
   auto countInput = [&](const std::string& topic, const InputResult& r) {
     switch (r.kind) {
-      case InputResult::Kind::kAccepted: health.count("received." + topic); break;
+      case InputResult::Kind::kAccepted: health.count("accepted." + topic); break;
       case InputResult::Kind::kIgnored: health.count("ignored." + r.reason); break;
       case InputResult::Kind::kDropped:
         health.drop(r.reason);

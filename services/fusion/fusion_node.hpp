@@ -20,7 +20,7 @@ struct FusionNodeOptions {
 };
 
 /// Runs the service until a stop is requested. Throws std::runtime_error naming the problem for a bad
-/// option or map file. Counters: received.<topic>, ignored.<reason>, dropped.<reason> (stale, future_stamp,
+/// option or map file. Counters: accepted.<topic> (and the transport's received.<topic>), ignored.<reason>, dropped.<reason> (stale, future_stamp,
 /// unknown_camera, unknown_target, duplicate, non_finite, invalid_camera_info, rig_failed, ...),
 /// processed.instants, processed.poses, processed.target_observations, latency_us.stamp_to_pose_total,
 /// time_us.fusion_total, map.saves, map.save_failed.

@@ -56,6 +56,7 @@ TEST(FusionNode, BadOptionsEndItWithOneLine) {
 struct Received {
   std::mutex mutex;
   std::vector<msg::VehiclePose> poses;
+  std::vector<double> latency_ms;  ///< arrival (wall clock) minus stamp of primary poses
   std::map<std::uint64_t, msg::TargetEstimate> targets;
   std::map<std::string, std::uint64_t> counters;
   std::uint32_t fusion_pid = 0;
@@ -76,7 +77,10 @@ TEST(FusionNode, LocalizesCountsDropsAndKeepsItsMapOverKill9) {
   auto pose_reader = participant.createReader<msg::VehiclePose>(transport::topics::kVehiclePose,
       [&](transport::Sample<msg::VehiclePose>&& s) {
         std::lock_guard<std::mutex> lock(received.mutex);
-        if (s.info.valid_data) received.poses.push_back(s.data);
+        if (!s.info.valid_data) return;
+        received.poses.push_back(s.data);
+        if (s.data.source_id == runtime::stableId("fusion/wmr1"))
+          received.latency_ms.push_back(static_cast<double>(runtime::nowNs() - s.data.stamp_ns) * 1e-6);
       });
   auto map_reader = participant.createReader<msg::TargetEstimate>(transport::topics::kMapTargets,
       [&](transport::Sample<msg::TargetEstimate>&& s) {
@@ -126,6 +130,15 @@ TEST(FusionNode, LocalizesCountsDropsAndKeepsItsMapOverKill9) {
       worst = std::max(worst, (toPose(p.T_G_V).translation() - scenario::vehiclePoseAt(vehicle, t).translation()).norm());
     }
     EXPECT_GE(primary, 80) << child->errors();
+    // Features to pose through DDS and the fusion process alone (no camera, feature or homography
+    // service; the instant is complete when both cameras' features are in).
+    auto sorted = received.latency_ms;
+    std::sort(sorted.begin(), sorted.end());
+    if (!sorted.empty()) {
+      std::printf("features -> pose latency over %zu poses: p50 %.2f ms, p99 %.2f ms; %zu heartbeat counters\n",
+                  sorted.size(), sorted[sorted.size() / 2], sorted[sorted.size() * 99 / 100], received.counters.size());
+    }
+    EXPECT_LT(received.counters.size(), 64u);  // the heartbeat carries at most 64
     EXPECT_LT(worst, 0.005);
     EXPECT_GE(received.counters["dropped.stale"], 1u);
     EXPECT_GE(received.counters["dropped.unknown_target"], 1u);
