@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <limits>
 #include <set>
-#include <tuple>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "geometry/homography.hpp"
@@ -45,16 +45,20 @@ bool finitePose(const msg::Pose& pose) {
   return std::abs(std::sqrt(norm2) - 1.0) <= kQuaternionTolerance;
 }
 
-
 }  // namespace
 
 const char* toString(UpdateStatus status) {
   switch (status) {
-    case UpdateStatus::kAccepted: return "accepted";
-    case UpdateStatus::kOtherVehicle: return "a camera of another vehicle";
-    case UpdateStatus::kInvalid: return "invalid values";
-    case UpdateStatus::kUnknownTarget: return "not a target of the site";
-    case UpdateStatus::kNotNewer: return "not newer than the source's last estimate";
+    case UpdateStatus::kAccepted:
+      return "accepted";
+    case UpdateStatus::kOtherVehicle:
+      return "a camera of another vehicle";
+    case UpdateStatus::kInvalid:
+      return "invalid values";
+    case UpdateStatus::kUnknownTarget:
+      return "not a target of the site";
+    case UpdateStatus::kNotNewer:
+      return "not newer than the source's last estimate";
   }
   return "unknown";
 }
@@ -148,7 +152,8 @@ UpdateStatus HomographyCore::setCamera(const msg::CameraInfo& info) {
   if (info.vehicle_id != options_.vehicle_id) return UpdateStatus::kOtherVehicle;
   const bool finite = std::isfinite(info.fx_px) && std::isfinite(info.fy_px) && std::isfinite(info.cx_px) &&
                       std::isfinite(info.cy_px) && std::isfinite(info.skew_px);
-  if (!finite || !(info.fx_px > 0) || !(info.fy_px > 0) || !finitePose(info.T_V_C)) return UpdateStatus::kInvalid;
+  if (!finite || !(info.fx_px > 0) || !(info.fy_px > 0) || !finitePose(info.T_V_C))
+    return UpdateStatus::kInvalid;
   Camera camera;
   camera.K = intrinsicMatrix(info);
   camera.K_inv = camera.K.inverse();
@@ -238,16 +243,16 @@ FrameResult HomographyCore::processFrame(const msg::FrameFeatures& frame) {
     }
     result.estimates.push_back(estimate(frame, observation, camera->second, target->second));
     const auto& e = result.estimates.back();
-    result.counters.emplace_back(e.chosen_index >= 0                          ? "estimates.chosen"
+    result.counters.emplace_back(e.chosen_index >= 0                       ? "estimates.chosen"
                                  : e.choice_reason == kNotCalibratedReason ? "estimates.not_calibrated"
-                                                                              : "estimates.no_choice");
+                                                                           : "estimates.no_choice");
   }
   return result;
 }
 
 msg::HomographyEstimate HomographyCore::estimate(const msg::FrameFeatures& frame,
-                                                 const msg::TargetObservation& observation, const Camera& camera,
-                                                 const TargetState& target) const {
+                                                 const msg::TargetObservation& observation,
+                                                 const Camera& camera, const TargetState& target) const {
   const double d_ref = options_.reference_distance_m;
   msg::HomographyEstimate e;
   e.camera_id = frame.camera_id;
@@ -289,7 +294,8 @@ msg::HomographyEstimate HomographyCore::estimate(const msg::FrameFeatures& frame
   // Eq. (27): G_cur_ref from the reference and current pixels; H = A⁻¹ G A.
   const geometry::HomographyResult projective = geometry::estimateHomography(p_ref, p_cur);
   if (!projective.ok()) {
-    e.choice_reason = std::string("degenerate reference homography: ") + geometry::toString(projective.status);
+    e.choice_reason =
+        std::string("degenerate reference homography: ") + geometry::toString(projective.status);
     return e;
   }
   e.G = rowMajor(projective.G);
@@ -328,7 +334,8 @@ msg::HomographyEstimate HomographyCore::estimate(const msg::FrameFeatures& frame
     c.reprojection_error_px = in_front ? std::sqrt(sum2 / 4.0) : kBehindCameraErrorPx;
     if (!std::isfinite(c.reprojection_error_px)) c.reprojection_error_px = kBehindCameraErrorPx;
     // A pure rotation's single solution has no normal; its visibility is that of the corners.
-    c.visible = decomposition.status == geometry::DecompositionStatus::kPureRotation ? in_front : s.positive_depth;
+    c.visible =
+        decomposition.status == geometry::DecompositionStatus::kPureRotation ? in_front : s.positive_depth;
     e.candidates.push_back(c);
     if (options_.ground_vehicle && c.visible) {
       // Planar constraint: V's z axis along G's, V's origin on the floor (greenhouse paper, section 3).
@@ -351,7 +358,8 @@ msg::HomographyEstimate HomographyCore::estimate(const msg::FrameFeatures& frame
     case geometry::DecompositionStatus::kNoPositiveDepth:
       e.choice_reason = std::string("decomposition: ") + geometry::toString(decomposition.status);
       return e;
-    default: break;
+    default:
+      break;
   }
   const int by_normal = decomposition.chosen;
   if (!options_.ground_vehicle) {
@@ -381,11 +389,12 @@ msg::HomographyEstimate HomographyCore::estimate(const msg::FrameFeatures& frame
   } else {
     const auto c = static_cast<std::size_t>(chosen), n = static_cast<std::size_t>(by_normal);
     char buffer[256];
-    std::snprintf(buffer, sizeof buffer,
-                  "planar constraint decided: candidate %d (normal error %.4f rad, planar %.4f) over the normal "
-                  "prior's %d (normal error %.4f rad, planar %.4f)",
-                  chosen, decomposition.solutions[c].normal_error_rad, planar_cost[c], by_normal,
-                  decomposition.solutions[n].normal_error_rad, planar_cost[n]);
+    std::snprintf(
+        buffer, sizeof buffer,
+        "planar constraint decided: candidate %d (normal error %.4f rad, planar %.4f) over the normal "
+        "prior's %d (normal error %.4f rad, planar %.4f)",
+        chosen, decomposition.solutions[c].normal_error_rad, planar_cost[c], by_normal,
+        decomposition.solutions[n].normal_error_rad, planar_cost[n]);
     e.choice_reason = buffer;
   }
   return e;

@@ -39,8 +39,8 @@ using geometry::Pose;
 struct SiteTarget {
   std::uint64_t target_id = 0;  ///< runtime::targetKey(family, code)
   std::string name;
-  std::string family;           ///< "apriltag36h11" or "colour"
-  std::uint32_t code = 0;       ///< tag code or colour index
+  std::string family;      ///< "apriltag36h11" or "colour"
+  std::uint32_t code = 0;  ///< tag code or colour index
   /// Corners s_i in the target frame (DESIGN.md order), z = 0.
   std::array<Eigen::Vector3d, 4> corners_T{};
   /// T_G_T when the site says the target is surveyed; never set for the others (simulator truth).
@@ -101,7 +101,9 @@ class HomographyCore {
   /// the frame's order). Empty for a frame of another vehicle, of an unknown camera, or out of order.
   FrameResult processFrame(const msg::FrameFeatures& frame);
   /// processFrame(frame).estimates.
-  std::vector<msg::HomographyEstimate> process(const msg::FrameFeatures& frame) { return processFrame(frame).estimates; }
+  std::vector<msg::HomographyEstimate> process(const msg::FrameFeatures& frame) {
+    return processFrame(frame).estimates;
+  }
 
   /// T_G_T of a calibrated target, nullopt when it is not calibrated (or not in the site).
   std::optional<Pose> calibratedPose(std::uint64_t target_id) const;
@@ -130,8 +132,8 @@ class HomographyCore {
                                    const Camera& camera, const TargetState& target) const;
 
   HomographyCoreOptions options_;
-  std::map<std::uint64_t, TargetState> targets_;   ///< by target_id
-  std::map<std::uint64_t, Camera> cameras_;        ///< by camera_id
+  std::map<std::uint64_t, TargetState> targets_;         ///< by target_id
+  std::map<std::uint64_t, Camera> cameras_;              ///< by camera_id
   std::map<std::uint64_t, std::int64_t> last_stamp_ns_;  ///< by camera_id
 };
 

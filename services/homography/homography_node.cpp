@@ -4,20 +4,21 @@
 
 namespace daisy::services::homography {
 
-HomographyNode::HomographyNode(runtime::Service& service, transport::Participant& participant, HomographyCore core)
+HomographyNode::HomographyNode(runtime::Service& service, transport::Participant& participant,
+                               HomographyCore core)
     : service_(service),
       core_(std::move(core)),
       writer_(participant.createWriter<msg::HomographyEstimate>(transport::topics::kHomography)),
-      camera_info_reader_(participant.createReader<msg::CameraInfo>(
-          transport::topics::kCameraInfo,
-          [this](transport::Sample<msg::CameraInfo>&& s) {
-            if (s.info.valid_data) onCameraInfo(s.data);
-          })),
-      target_reader_(participant.createReader<msg::TargetEstimate>(
-          transport::topics::kMapTargets,
-          [this](transport::Sample<msg::TargetEstimate>&& s) {
-            if (s.info.valid_data) onTarget(s.data);
-          })),
+      camera_info_reader_(
+          participant.createReader<msg::CameraInfo>(transport::topics::kCameraInfo,
+                                                    [this](transport::Sample<msg::CameraInfo>&& s) {
+                                                      if (s.info.valid_data) onCameraInfo(s.data);
+                                                    })),
+      target_reader_(
+          participant.createReader<msg::TargetEstimate>(transport::topics::kMapTargets,
+                                                        [this](transport::Sample<msg::TargetEstimate>&& s) {
+                                                          if (s.info.valid_data) onTarget(s.data);
+                                                        })),
       features_reader_(participant.createReader<msg::FrameFeatures>(
           transport::topics::kFeatures, [this](transport::Sample<msg::FrameFeatures>&& s) {
             if (s.info.valid_data) onFeatures(s.data);
@@ -40,7 +41,8 @@ void HomographyNode::count(const std::string& counter, const std::string& detail
 void HomographyNode::onFeatures(const msg::FrameFeatures& frame) {
   std::lock_guard<std::mutex> lock(mutex_);
   const FrameResult result = core_.processFrame(frame);
-  const std::string detail = "camera " + std::to_string(frame.camera_id) + ", stamp " + std::to_string(frame.stamp_ns);
+  const std::string detail =
+      "camera " + std::to_string(frame.camera_id) + ", stamp " + std::to_string(frame.stamp_ns);
   for (const auto& counter : result.counters) count(counter, detail);
   for (const auto& estimate : result.estimates) {
     if (writer_.write(estimate)) {
@@ -57,11 +59,15 @@ void HomographyNode::onCameraInfo(const msg::CameraInfo& info) {
   switch (status) {
     case UpdateStatus::kAccepted:
       service_.health().count("accepted.camera_info");
-      service_.log().info("camera '{}' ({}): fx {} fy {} cx {} cy {}", info.camera_name, info.camera_id, info.fx_px,
-                          info.fy_px, info.cx_px, info.cy_px);
+      service_.log().info("camera '{}' ({}): fx {} fy {} cx {} cy {}", info.camera_name, info.camera_id,
+                          info.fx_px, info.fy_px, info.cx_px, info.cy_px);
       break;
-    case UpdateStatus::kOtherVehicle: service_.health().count("ignored.camera_info_other_vehicle"); break;
-    default: count("dropped.camera_info_invalid", "camera '" + info.camera_name + "': " + toString(status)); break;
+    case UpdateStatus::kOtherVehicle:
+      service_.health().count("ignored.camera_info_other_vehicle");
+      break;
+    default:
+      count("dropped.camera_info_invalid", "camera '" + info.camera_name + "': " + toString(status));
+      break;
   }
 }
 
@@ -69,7 +75,8 @@ void HomographyNode::onTarget(const msg::TargetEstimate& estimate) {
   std::lock_guard<std::mutex> lock(mutex_);
   const bool was_calibrated = core_.calibratedPose(estimate.target_id).has_value();
   const UpdateStatus status = core_.setTarget(estimate);
-  const std::string detail = "target '" + estimate.target_name + "' from source " + std::to_string(estimate.source_id);
+  const std::string detail =
+      "target '" + estimate.target_name + "' from source " + std::to_string(estimate.source_id);
   switch (status) {
     case UpdateStatus::kAccepted: {
       service_.health().count("accepted.map_targets");
@@ -78,9 +85,15 @@ void HomographyNode::onTarget(const msg::TargetEstimate& estimate) {
         service_.log().info("{}: {}", detail, calibrated ? "calibrated" : "no longer calibrated");
       break;
     }
-    case UpdateStatus::kNotNewer: service_.health().count("ignored.map_target_not_newer"); break;
-    case UpdateStatus::kUnknownTarget: count("dropped.map_target_unknown", detail); break;
-    default: count("dropped.map_target_invalid", detail + ": " + toString(status)); break;
+    case UpdateStatus::kNotNewer:
+      service_.health().count("ignored.map_target_not_newer");
+      break;
+    case UpdateStatus::kUnknownTarget:
+      count("dropped.map_target_unknown", detail);
+      break;
+    default:
+      count("dropped.map_target_invalid", detail + ": " + toString(status));
+      break;
   }
 }
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <iostream>
 #include <optional>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 #include "homography/homography_core.hpp"
 #include "homography/homography_node.hpp"
@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
               d = std::stod(value);
             } catch (const std::exception&) {
             }
-            return d > 0 && std::isfinite(d) ? std::string() : "must be a distance in metres > 0, not '" + value + "'";
+            return d > 0 && std::isfinite(d) ? std::string()
+                                             : "must be a distance in metres > 0, not '" + value + "'";
           },
           "METRES > 0"));
   if (auto exit_code = service.parse(argc, argv)) return *exit_code;

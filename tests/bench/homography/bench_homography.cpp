@@ -35,8 +35,8 @@ SiteTarget tag(std::uint32_t code, const Eigen::Vector3d& position, bool surveye
   t.family = "apriltag36h11";
   t.code = code;
   t.target_id = runtime::targetKey(t.family, code);
-  t.corners_T = {Eigen::Vector3d(-0.15, 0.15, 0), Eigen::Vector3d(0.15, 0.15, 0), Eigen::Vector3d(0.15, -0.15, 0),
-                 Eigen::Vector3d(-0.15, -0.15, 0)};
+  t.corners_T = {Eigen::Vector3d(-0.15, 0.15, 0), Eigen::Vector3d(0.15, 0.15, 0),
+                 Eigen::Vector3d(0.15, -0.15, 0), Eigen::Vector3d(-0.15, -0.15, 0)};
   if (surveyed) t.surveyed_T_G_T = makePose(Eigen::Vector3d(1, -1, -1).asDiagonal(), position);
   return t;
 }
@@ -65,7 +65,8 @@ Bench makeBench(bool surveyed) {
   std::normal_distribution<double> noise(0, kSigmaPx);
   while (b.frames.size() < 64) {
     const Pose T_G_C =
-        makePose(geometry::yawRotation(0.1 * u(rng)), Eigen::Vector3d(-0.2 + 0.3 * u(rng), 0.2 * u(rng), 0)) * T_V_C;
+        makePose(geometry::yawRotation(0.1 * u(rng)), Eigen::Vector3d(-0.2 + 0.3 * u(rng), 0.2 * u(rng), 0)) *
+        T_V_C;
     msg::FrameFeatures f;
     f.camera_id = kCamera;
     f.vehicle_id = kVehicle;

@@ -8,3 +8,7 @@ if(DAISY_WITH_FASTDDS AND DAISY_WITH_CYCLONEDDS)
   target_compile_definitions(homography_process_test PRIVATE DAISY_HOMOGRAPHY_BIN="$<TARGET_FILE:daisy-homography>")
   add_dependencies(homography_process_test daisy-homography)
 endif()
+# The shipped greenhouse aisle, whole run, both cameras (geometry only, no images).
+daisy_test(homography_aisle_test SOURCES homography_aisle_test.cpp LIBS daisy_homography_core daisy_scenario LABELS unit TIMEOUT 120)
+target_compile_definitions(homography_aisle_test PRIVATE
+  DAISY_AISLE_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/greenhouse-aisle.json")

@@ -170,7 +170,8 @@ TEST(HomographyCore, ChosenCandidateRecoversTrueCameraPoseGroundVehicle) {
   int checked = 0;
   double worst_position = 0, worst_rotation = 0;
   for (int trial = 0; trial < 400 && checked < 100; ++trial) {
-    const Pose T_G_V = makePose(yawRotation(0.4 * u(rng)), Eigen::Vector3d(-1.0 + 0.8 * u(rng), 0.3 * u(rng), 0));
+    const Pose T_G_V =
+        makePose(yawRotation(0.4 * u(rng)), Eigen::Vector3d(-1.0 + 0.8 * u(rng), 0.3 * u(rng), 0));
     const Pose T_G_C = T_G_V * T_V_C;
     std::vector<msg::TargetObservation> seen;
     if (inFront(site.tag0, site.T_G_tag0, T_G_C)) seen.push_back(observe(site.tag0, site.T_G_tag0, T_G_C, K));
@@ -208,7 +209,8 @@ TEST(HomographyCore, ChosenCandidateRecoversTrueCameraPoseAirVehicle) {
   double worst_position = 0, worst_rotation = 0;
   for (int trial = 0; trial < 2000 && checked < 100; ++trial) {
     // A camera looking up at tag0 from 0.8..3 m below it, tilted up to ~35 deg, anywhere in yaw.
-    const Eigen::Matrix3d R_G_C = expSO3(0.6 * Eigen::Vector3d(u(rng), u(rng), 0)) * yawRotation(M_PI * u(rng));
+    const Eigen::Matrix3d R_G_C =
+        expSO3(0.6 * Eigen::Vector3d(u(rng), u(rng), 0)) * yawRotation(M_PI * u(rng));
     const Eigen::Vector3d t(0.8 * u(rng), 0.8 * u(rng), 2.5 - (1.9 + 1.1 * u(rng)));
     const Pose T_G_C = makePose(R_G_C, t);
     if (!inFront(site.tag0, site.T_G_tag0, T_G_C)) continue;
@@ -281,7 +283,8 @@ TEST(HomographyCore, UncalibratedTargetGetsPlaneHomographyOnly) {
   EXPECT_EQ(matrix(e.G), Eigen::Matrix3d::Zero());
   for (std::size_t i = 0; i < 4; ++i) {
     const Eigen::Vector2d p(observation.corners_px[2 * i], observation.corners_px[2 * i + 1]);
-    EXPECT_LT((geometry::applyHomography(matrix(e.G_plane), site.tag1.corners_T[i].head<2>()) - p).norm(), 1e-9);
+    EXPECT_LT((geometry::applyHomography(matrix(e.G_plane), site.tag1.corners_T[i].head<2>()) - p).norm(),
+              1e-9);
   }
 }
 
@@ -355,7 +358,8 @@ TEST(HomographyCore, MapCalibratedTargetLocalizesTheCamera) {
   const auto estimates = core.process(frame(10, {observe(site.tag1, site.T_G_tag1, T_G_C, K)}));
   ASSERT_EQ(estimates.size(), 1u);
   ASSERT_GE(estimates[0].chosen_index, 0);
-  const Pose T_G_C_est = site.T_G_tag1 * cameraInTarget(estimates[0], static_cast<std::size_t>(estimates[0].chosen_index));
+  const Pose T_G_C_est =
+      site.T_G_tag1 * cameraInTarget(estimates[0], static_cast<std::size_t>(estimates[0].chosen_index));
   EXPECT_LT((T_G_C_est.translation() - T_G_C.translation()).norm(), 1e-9);
 }
 
@@ -424,8 +428,10 @@ TEST(HomographyCore, DegenerateCornersGiveAStatusNotACrash) {
     const char* status;
   };
   const std::vector<Case> cases = {
-      {{100, 100, 200, 100, 300, 100, 150, 200}, geometry::toString(geometry::HomographyStatus::kCollinearPoints)},
-      {{100, 100, 100, 100, 200, 200, 100, 200}, geometry::toString(geometry::HomographyStatus::kDuplicatePoints)},
+      {{100, 100, 200, 100, 300, 100, 150, 200},
+       geometry::toString(geometry::HomographyStatus::kCollinearPoints)},
+      {{100, 100, 100, 100, 200, 200, 100, 200},
+       geometry::toString(geometry::HomographyStatus::kDuplicatePoints)},
       {{nan, 100, 200, 100, 200, 200, 100, 200}, geometry::toString(geometry::HomographyStatus::kNonFinite)},
       {{inf, 100, 200, 100, 200, 200, 100, 200}, geometry::toString(geometry::HomographyStatus::kNonFinite)},
       {{0, 0, 0, 0, 0, 0, 0, 0}, geometry::toString(geometry::HomographyStatus::kDuplicatePoints)},
@@ -449,8 +455,9 @@ TEST(HomographyCore, DegenerateCornersGiveAStatusNotACrash) {
   const auto estimates = core.process(frame(stamp++, {mirrored}));
   ASSERT_EQ(estimates.size(), 1u);
   EXPECT_EQ(estimates[0].chosen_index, -1);
-  EXPECT_EQ(estimates[0].choice_reason,
-            std::string("decomposition: ") + geometry::toString(geometry::DecompositionStatus::kNoPositiveDepth));
+  EXPECT_EQ(
+      estimates[0].choice_reason,
+      std::string("decomposition: ") + geometry::toString(geometry::DecompositionStatus::kNoPositiveDepth));
 }
 
 TEST(HomographyCore, RejectsBadCameraInfo) {
@@ -505,7 +512,8 @@ TEST(HomographyCore, PlanarConstraintDecidesWhenTheNormalPriorIsWrongUnderNoise)
   int decided = 0, improved = 0, trials = 0;
   double ground_error = 0, air_error = 0;
   for (int trial = 0; trial < 3000; ++trial) {
-    const Pose T_G_C = makePose(yawRotation(M_PI * u(rng)), Eigen::Vector3d(0.15 * u(rng), 0.15 * u(rng), 0)) * T_V_C;
+    const Pose T_G_C =
+        makePose(yawRotation(M_PI * u(rng)), Eigen::Vector3d(0.15 * u(rng), 0.15 * u(rng), 0)) * T_V_C;
     auto o = observe(site.tag0, site.T_G_tag0, T_G_C, K);
     for (double& c : o.corners_px) c += noise(rng);
     const auto g = ground.process(frame(10 + trial, {o})), a = air.process(frame(10 + trial, {o}));
@@ -529,9 +537,10 @@ TEST(HomographyCore, PlanarConstraintDecidesWhenTheNormalPriorIsWrongUnderNoise)
     ground_error += eg;
     air_error += ea;
   }
-  std::printf("planar constraint decided %d of %d (better in %d); mean error (m + rad) with it %.5f, normal prior "
-              "only %.5f\n",
-              decided, trials, improved, ground_error / trials, air_error / trials);
+  std::printf(
+      "planar constraint decided %d of %d (better in %d); mean error (m + rad) with it %.5f, normal prior "
+      "only %.5f\n",
+      decided, trials, improved, ground_error / trials, air_error / trials);
   EXPECT_GT(trials, 2900);
   EXPECT_GE(decided, 20) << "the normal prior was (almost) never overruled: the constraint is untested";
   EXPECT_GE(improved, decided * 3 / 4);

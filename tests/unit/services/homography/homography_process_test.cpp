@@ -91,8 +91,8 @@ TEST_P(HomographyProcess, PublishesHomographiesCountsDropsAndStopsCleanly) {
   const scenario::Vehicle& vehicle = site.vehicles[0];
   const scenario::Camera& camera = vehicle.cameras[0];
 
-  ChildProcess service({DAISY_HOMOGRAPHY_BIN, "--vehicle", "wmr1", "--scenario", scenario_path.string(), "--loopback",
-                        "--domain", std::to_string(backends.domain), "--dds",
+  ChildProcess service({DAISY_HOMOGRAPHY_BIN, "--vehicle", "wmr1", "--scenario", scenario_path.string(),
+                        "--loopback", "--domain", std::to_string(backends.domain), "--dds",
                         std::string(transport::backendName(backends.service)), "--heartbeat-period", "0.2"},
                        dir.path(), "homography");
   ASSERT_TRUE(service.started());
@@ -179,7 +179,8 @@ TEST_P(HomographyProcess, PublishesHomographiesCountsDropsAndStopsCleanly) {
     EXPECT_EQ(e.vehicle_id, vehicle_id);
     if (e.target_id == runtime::targetKey("apriltag36h11", 0)) {
       ASSERT_GE(e.chosen_index, 0) << e.choice_reason;
-      const Pose T_G_C_est = site.targets[0].T_G_T * cameraInTarget(e, static_cast<std::size_t>(e.chosen_index));
+      const Pose T_G_C_est =
+          site.targets[0].T_G_T * cameraInTarget(e, static_cast<std::size_t>(e.chosen_index));
       EXPECT_LT((T_G_C_est.translation() - T_G_C.translation()).norm(), 1e-8);
     } else {
       EXPECT_EQ(e.target_id, runtime::targetKey("apriltag36h11", 1));
@@ -215,14 +216,17 @@ TEST_P(HomographyProcess, PublishesHomographiesCountsDropsAndStopsCleanly) {
         if (s.data.stamp_ns != stampOf(t)) continue;
         ++received;
         if (s.data.target_id == calibrated.target_id && s.data.chosen_index >= 0) {
-          const Pose T_est = site.targets[1].T_G_T * cameraInTarget(s.data, static_cast<std::size_t>(s.data.chosen_index));
-          EXPECT_LT((T_est.translation() - scenario::cameraPoseAt(vehicle, camera, t).translation()).norm(), 1e-8);
+          const Pose T_est =
+              site.targets[1].T_G_T * cameraInTarget(s.data, static_cast<std::size_t>(s.data.chosen_index));
+          EXPECT_LT((T_est.translation() - scenario::cameraPoseAt(vehicle, camera, t).translation()).norm(),
+                    1e-8);
           localized_by_t1 = true;
         }
       }
     }
     if (received == 2)
-      latency_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count());
+      latency_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count());
     std::this_thread::sleep_for(10ms);
   }
   EXPECT_TRUE(localized_by_t1);
@@ -258,8 +262,8 @@ TEST_P(HomographyProcess, PublishesHomographiesCountsDropsAndStopsCleanly) {
       if (s.data.stamp_ns != degenerate_stamp) continue;
       degenerate_seen = true;
       EXPECT_EQ(s.data.chosen_index, -1);
-      EXPECT_EQ(s.data.choice_reason,
-                std::string("degenerate corners: ") + geometry::toString(geometry::HomographyStatus::kCollinearPoints));
+      EXPECT_EQ(s.data.choice_reason, std::string("degenerate corners: ") +
+                                          geometry::toString(geometry::HomographyStatus::kCollinearPoints));
     }
   }
   EXPECT_TRUE(degenerate_seen);
@@ -273,9 +277,10 @@ TEST_P(HomographyProcess, PublishesHomographiesCountsDropsAndStopsCleanly) {
     for (auto& s : heartbeat_reader.take()) {
       if (s.data.service_name != "homography") continue;
       last = s.data;
-      counted = counterOf(last, "dropped.unknown_target") >= 1 && counterOf(last, "dropped.features.non_finite") >= 1 &&
-                counterOf(last, "ignored.other_vehicle") >= 1 && counterOf(last, "dropped.unknown_camera") >= 1 &&
-                counterOf(last, "estimates.no_choice") >= 1;
+      counted = counterOf(last, "dropped.unknown_target") >= 1 &&
+                counterOf(last, "dropped.features.non_finite") >= 1 &&
+                counterOf(last, "ignored.other_vehicle") >= 1 &&
+                counterOf(last, "dropped.unknown_camera") >= 1 && counterOf(last, "estimates.no_choice") >= 1;
     }
   }
   std::string counters;
@@ -299,7 +304,8 @@ TEST_P(HomographyProcess, PublishesHomographiesCountsDropsAndStopsCleanly) {
 INSTANTIATE_TEST_SUITE_P(
     Backends, HomographyProcess,
     ::testing::Values(Backends{transport::Backend::kFastDds, transport::Backend::kFastDds, 121, "fastdds"},
-                      Backends{transport::Backend::kCycloneDds, transport::Backend::kCycloneDds, 122, "cyclonedds"},
+                      Backends{transport::Backend::kCycloneDds, transport::Backend::kCycloneDds, 122,
+                               "cyclonedds"},
                       Backends{transport::Backend::kFastDds, transport::Backend::kCycloneDds, 123, "mixed"}),
     [](const ::testing::TestParamInfo<Backends>& info) { return std::string(info.param.name); });
 
