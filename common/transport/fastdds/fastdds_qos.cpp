@@ -22,6 +22,10 @@ dds::DomainParticipantQos participantQos(const ParticipantOptions& options) {
   udp->sendBufferSize = options.large.socket_buffer_bytes;
   udp->receiveBufferSize = options.large.socket_buffer_bytes;
   udp->maxMessageSize = options.large.max_message_bytes;
+  // Unicast discovery sends SPDP to the ports of participant ids 0..maxInitialPeersRange-1 of each peer
+  // (vendor default 4): two participants of one host with ids above that never met, so a pipeline of
+  // eight processes on loopback lost camera -> feature. 60, as Cyclone's MaxAutoParticipantIndex.
+  udp->maxInitialPeersRange = 60;
   for (const auto& address : options.interfaces) udp->interfaceWhiteList.push_back(address);
   pqos.transport().user_transports.push_back(udp);
   if (options.shared_memory) {

@@ -22,31 +22,14 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pipeline as pl  # noqa: E402
 
 
-def flatten(obj, prefix=""):
-    if isinstance(obj, dict):
-        for k, v in obj.items():
-            yield from flatten(v, prefix + "." + str(k) if prefix else str(k))
-    elif isinstance(obj, list):
-        for i, v in enumerate(obj):
-            yield from flatten(v, "%s[%d]" % (prefix, i))
-    else:
-        yield prefix, obj
-
-
 def estimator_numbers(summary):
-    """Numeric summary entries about position/yaw error, grouped by which estimator they name."""
-    groups = {"seed": {}, "rig": {}}
-    for path, value in flatten(summary):
-        if not isinstance(value, (int, float)) or isinstance(value, bool):
-            continue
-        low = path.lower()
-        if not any(w in low for w in ("rmse", "error", "err")):
-            continue
-        if "rig" in low:
-            groups["rig"][path] = value
-        elif any(w in low for w in ("seed", "paper", "case")):
-            groups["seed"][path] = value
-    return groups
+    """{vehicle: {method: (position_rmse_m, yaw_rmse_deg)}} from the report's summary
+    (tools/daisy/report.cpp: summary.vehicles[].estimators.{rig,seed})."""
+    out = {}
+    for v in summary.get("vehicles", []):
+        out[v.get("vehicle")] = {m: (e.get("position_rmse_m"), e.get("yaw_rmse_deg"))
+                                 for m, e in v.get("estimators", {}).items()}
+    return out
 
 
 def main():
@@ -142,9 +125,13 @@ def main():
     print("%d unknown targets chained within %.0f cm" % (chained_ok, 100 * args.target_error_m))
     pl.check(not ev["unmatched_targets"], "every reported target is a scenario target (%s)" % ev["unmatched_targets"],
              failures)
-    groups = estimator_numbers(report.get("summary", {}))
-    pl.check(bool(groups["seed"]) and bool(groups["rig"]),
-             "summary states both estimators' numbers: seed %s, rig %s" % (groups["seed"], groups["rig"]), failures)
+    stated = estimator_numbers(report.get("summary", {}))
+    for vehicle in scenario["vehicles"]:
+        methods = stated.get(vehicle["id"], {})
+        both = all(m in methods and None not in methods[m] for m in ("seed", "rig"))
+        pl.check(both, "%s: summary states both estimators' position and yaw RMSE: %s" % (
+            vehicle["id"], ", ".join("%s %.2f cm %.3f deg" % (m, 100 * p, y) if p is not None and y is not None
+                                     else "%s -" % m for m, (p, y) in sorted(methods.items())) or "none"), failures)
     if failures:
         print(demo.stderr_tail(40))
         print("%d check(s) failed" % len(failures))
