@@ -206,7 +206,7 @@ std::optional<Pose> HomographyCore::calibratedPose(std::uint64_t target_id) cons
   return it->second.T_G_T;
 }
 
-FrameResult HomographyCore::processFrame(const msg::FrameFeatures& frame) {
+FrameResult HomographyCore::processFrame(const msg::FrameFeatures& frame, std::int64_t now_ns) {
   FrameResult result;
   if (frame.vehicle_id != options_.vehicle_id) {
     result.counters.emplace_back("ignored.other_vehicle");
@@ -217,16 +217,23 @@ FrameResult HomographyCore::processFrame(const msg::FrameFeatures& frame) {
     result.counters.emplace_back("dropped.unknown_camera");
     return result;
   }
-  const auto last = last_stamp_ns_.find(frame.camera_id);
-  if (last != last_stamp_ns_.end() && frame.stamp_ns <= last->second) {
-    if (last->second - frame.stamp_ns < options_.stream_restart_ns) {
-      result.counters.emplace_back(frame.stamp_ns == last->second ? "dropped.duplicate_frame"
-                                                                  : "dropped.out_of_order_frame");
+  const auto stream = streams_.find(frame.camera_id);
+  if (stream != streams_.end() && frame.stamp_ns <= stream->second.last_stamp_ns) {
+    Stream& s = stream->second;
+    if (frame.stamp_ns == s.last_stamp_ns) {
+      result.counters.emplace_back("dropped.duplicate_frame");
+      return result;
+    }
+    if (now_ns != 0 && s.first_rejected_now_ns == 0) s.first_rejected_now_ns = now_ns;
+    const bool live = now_ns != 0 && std::abs(now_ns - frame.stamp_ns) <= options_.restart_window_ns;
+    const bool stalled = now_ns != 0 && now_ns - s.first_rejected_now_ns >= options_.restart_after_ns;
+    if (!live && !stalled) {
+      result.counters.emplace_back("dropped.out_of_order_frame");
       return result;
     }
     result.counters.emplace_back("restarted.camera_stream");
   }
-  last_stamp_ns_[frame.camera_id] = frame.stamp_ns;
+  streams_[frame.camera_id] = Stream{frame.stamp_ns, 0};
   result.counters.emplace_back("processed.frames");
 
   std::set<std::uint64_t> seen;

@@ -57,9 +57,12 @@ struct HomographyCoreOptions {
   bool ground_vehicle = true;
   /// d*: distance of the reference camera to the target plane (m), > 0.
   double reference_distance_m = 2.0;
-  /// A frame whose stamp is this much (ns) or more before the camera's last one starts a new stream
-  /// (a restarted simulator or camera) instead of being dropped as out of order.
-  std::int64_t stream_restart_ns = 1'000'000'000;
+  /// A frame older than (or as old as) its camera's last one is dropped ("dropped.out_of_order_frame",
+  /// e.g. a stale frame), unless the camera's stream restarted (a restarted simulator or camera):
+  /// the frame's stamp is within `restart_window_ns` of the wall clock `now_ns` given to processFrame,
+  /// or only older frames came for `restart_after_ns` of wall-clock time. Without a clock, never.
+  std::int64_t restart_window_ns = 2'000'000'000;
+  std::int64_t restart_after_ns = 3'000'000'000;
 };
 
 /// The options for vehicle `vehicle_name` of `site` (its id and kind). Throws std::invalid_argument
@@ -99,7 +102,8 @@ class HomographyCore {
 
   /// The homographies of every site target seen in `frame` (one estimate per distinct target id, in
   /// the frame's order). Empty for a frame of another vehicle, of an unknown camera, or out of order.
-  FrameResult processFrame(const msg::FrameFeatures& frame);
+  /// `now_ns`: the wall clock (CLOCK_REALTIME, what stamps are in) for the restart rule; 0 for none.
+  FrameResult processFrame(const msg::FrameFeatures& frame, std::int64_t now_ns = 0);
   /// processFrame(frame).estimates.
   std::vector<msg::HomographyEstimate> process(const msg::FrameFeatures& frame) {
     return processFrame(frame).estimates;
@@ -132,9 +136,13 @@ class HomographyCore {
                                    const Camera& camera, const TargetState& target) const;
 
   HomographyCoreOptions options_;
-  std::map<std::uint64_t, TargetState> targets_;         ///< by target_id
-  std::map<std::uint64_t, Camera> cameras_;              ///< by camera_id
-  std::map<std::uint64_t, std::int64_t> last_stamp_ns_;  ///< by camera_id
+  std::map<std::uint64_t, TargetState> targets_;  ///< by target_id
+  std::map<std::uint64_t, Camera> cameras_;       ///< by camera_id
+  struct Stream {
+    std::int64_t last_stamp_ns = 0;
+    std::int64_t first_rejected_now_ns = 0;  ///< wall clock of the first drop since the last accepted frame
+  };
+  std::map<std::uint64_t, Stream> streams_;  ///< by camera_id
 };
 
 /// T_T_Cref = [Rx(pi), (0, 0, d)]: the reference camera of a target at distance d on its printed side.

@@ -40,7 +40,7 @@ void HomographyNode::count(const std::string& counter, const std::string& detail
 
 void HomographyNode::onFeatures(const msg::FrameFeatures& frame) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const FrameResult result = core_.processFrame(frame);
+  const FrameResult result = core_.processFrame(frame, runtime::nowNs());
   const std::string detail =
       "camera " + std::to_string(frame.camera_id) + ", stamp " + std::to_string(frame.stamp_ns);
   for (const auto& counter : result.counters) count(counter, detail);

@@ -397,15 +397,35 @@ TEST(HomographyCore, DropsAndCountsFramesItCannotUse) {
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.duplicate_frame"});
   r = core.processFrame(frame(99, {tag0}));
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
-  // Far back: a restarted stream, taken.
+  // Far back (a stale frame): dropped without a clock, and with a clock that says it is old.
   r = core.processFrame(frame(200'000'000'000, {tag0}));
   EXPECT_EQ(r.estimates.size(), 1u);
-  r = core.processFrame(frame(1'000, {tag0}));
+  // The wall clock is behind the old stream (a simulator that ran faster than real time).
+  const std::int64_t now = 150'000'000'000;
+  r = core.processFrame(frame(90'000'000'000, {tag0}), now);
+  EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
+  r = core.processFrame(frame(90'100'000'000, {tag0}));
+  EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
+  // A restarted camera stamping with the clock again: taken.
+  r = core.processFrame(frame(now - 50'000'000, {tag0}));
+  EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"}) << "no clock, no restart";
+  r = core.processFrame(frame(now - 50'000'000, {tag0}), now);
   EXPECT_EQ(r.estimates.size(), 1u);
   EXPECT_TRUE(contains(r.counters, "restarted.camera_stream"));
+  // A restarted stream on an old epoch: taken once only older frames came for 3 s of wall clock.
+  r = core.processFrame(frame(1'000, {tag0}), now + 1'000'000'000);
+  EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
+  r = core.processFrame(frame(2'000, {tag0}), now + 3'500'000'000);
+  EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
+  r = core.processFrame(frame(3'000, {tag0}), now + 4'100'000'000);
+  EXPECT_EQ(r.estimates.size(), 1u);
+  EXPECT_TRUE(contains(r.counters, "restarted.camera_stream"));
+  r = core.processFrame(frame(4'000, {tag0}), now + 4'200'000'000);
+  EXPECT_EQ(r.estimates.size(), 1u);
+  EXPECT_FALSE(contains(r.counters, "restarted.camera_stream"));
 
   // An empty frame is processed and yields nothing.
-  r = core.processFrame(frame(2'000, {}));
+  r = core.processFrame(frame(5'000, {}));
   EXPECT_TRUE(r.estimates.empty());
   EXPECT_EQ(r.counters, std::vector<std::string>{"processed.frames"});
 }
