@@ -41,7 +41,15 @@ Qos defaultQos(MessageType type) {
 }
 
 namespace topics {
-std::string image(const std::string& camera_name) { return "daisy/camera/" + camera_name + "/image"; }
+std::string image(const std::string& camera_name) {
+  // Cyclone DDS 0.10 takes topic names of [A-Za-z0-9_/] only ("wmr1-fwd" fails dds_create_topic).
+  std::string name = camera_name;
+  for (char& c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+    if (!ok) c = '_';
+  }
+  return "daisy/camera/" + name + "/image";
+}
 }  // namespace topics
 
 }  // namespace daisy::transport

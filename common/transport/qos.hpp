@@ -41,7 +41,9 @@ Qos defaultQos() {
 
 /// Topic names of DESIGN.md's table.
 namespace topics {
-std::string image(const std::string& camera_name);  ///< daisy/camera/<camera_name>/image
+/// daisy/camera/<camera_name>/image, every character of the name outside [A-Za-z0-9_] replaced by '_'
+/// (Cyclone DDS 0.10 refuses topic names with '-', '.', ...): "wmr1-fwd" -> daisy/camera/wmr1_fwd/image.
+std::string image(const std::string& camera_name);
 inline constexpr const char* kCameraInfo = "daisy/camera/info";
 inline constexpr const char* kFeatures = "daisy/features";
 inline constexpr const char* kHomography = "daisy/homography";

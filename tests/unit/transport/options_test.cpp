@@ -95,7 +95,10 @@ TEST(Qos, ProfilesMatchTheTopicTable) {
   EXPECT_EQ(pose.reliability, Reliability::kReliable);
   EXPECT_EQ(pose.depth, 1);
   EXPECT_EQ(defaultQos<msg::UavError>().reliability, Reliability::kReliable);
-  EXPECT_EQ(topics::image("wmr1-fwd"), "daisy/camera/wmr1-fwd/image");
+  // Cyclone DDS 0.10 takes [A-Za-z0-9_/] only: other characters of a camera name become '_'.
+  EXPECT_EQ(topics::image("wmr1-fwd"), "daisy/camera/wmr1_fwd/image");
+  EXPECT_EQ(topics::image("cam.1/left"), "daisy/camera/cam_1_left/image");
+  EXPECT_EQ(topics::image("Cam_2"), "daisy/camera/Cam_2/image");
 }
 
 }  // namespace
