@@ -23,13 +23,16 @@ using namespace std::chrono_literals;
 using transport::testing::ChildProcess;
 using transport::testing::TempDir;
 
-constexpr std::uint32_t kDomain = 119;  // helper A's range is 100-119
+// Helper A's range is 100-119 (the transport's receive-validation test uses it too, on other topics).
+constexpr std::uint32_t kDomain = 119;
 
 std::string scenarioPath() { return std::string(DAISY_SCENARIO_DIR) + "/greenhouse-aisle.json"; }
 
-std::vector<std::string> common(std::vector<std::string> args) {
-  for (const char* a : {"--loopback", "--domain", "119", "--dds", "fastdds", "--heartbeat-period", "0.25"})
-    args.emplace_back(a);
+std::vector<std::string> common(std::vector<std::string> args, std::uint32_t domain = kDomain,
+                                const std::string& dds = "fastdds") {
+  const std::vector<std::string> extra = {"--loopback", "--domain", std::to_string(domain), "--dds", dds,
+                                          "--heartbeat-period", "0.25"};
+  args.insert(args.end(), extra.begin(), extra.end());
   return args;
 }
 
@@ -187,7 +190,24 @@ Percentiles percentiles(std::vector<double> v) {
   return {at(0.5), at(0.99), v.back()};
 }
 
-TEST(SimCameraFeature, FeaturesCarryTheRenderedTargetsAndEveryProcessStopsOnSigterm) {
+/// DDS vendor of each process and the test's own participant; mixed runs camera and feature on Cyclone DDS.
+struct Vendors {
+  const char* name;
+  std::uint32_t domain;
+  const char* sim;
+  const char* camera;
+  const char* feature;
+  transport::Backend test;
+};
+
+class SimCameraFeature : public ::testing::TestWithParam<Vendors> {};
+
+TEST_P(SimCameraFeature, FeaturesCarryTheRenderedTargetsAndEveryProcessStopsOnSigterm) {
+  const Vendors vendors = GetParam();
+  if (!transport::backendAvailable(transport::Backend::kFastDds) ||
+      !transport::backendAvailable(transport::Backend::kCycloneDds)) {
+    GTEST_SKIP() << "needs both DDS vendors";
+  }
   auto loaded = scenario::loadScenario(scenarioPath());
   ASSERT_TRUE(loaded.ok()) << loaded.message();
   const scenario::Scenario& s = *loaded.scenario;
@@ -196,15 +216,19 @@ TEST(SimCameraFeature, FeaturesCarryTheRenderedTargetsAndEveryProcessStopsOnSigt
   const std::uint64_t camera_id = runtime::stableId(camera.id);
   constexpr double kDuration_s = 4.0;
 
-  transport::Participant participant(transport::ParticipantOptions::loopback(transport::Backend::kFastDds, kDomain));
+  transport::Participant participant(transport::ParticipantOptions::loopback(vendors.test, vendors.domain));
   auto features = participant.createReader<msg::FrameFeatures>(transport::topics::kFeatures, {},
                                                                transport::defaultQos<msg::FrameFeatures>(), 4096);
   auto heartbeats = participant.createReader<msg::Heartbeat>(transport::topics::kHeartbeat, {},
                                                              transport::defaultQos<msg::Heartbeat>(), 4096);
 
   TempDir dir;
-  ChildProcess feature(common({DAISY_FEATURE, "--camera", camera.id, "--scenario", scenarioPath()}), dir.path(), "feature");
-  ChildProcess cam(common({DAISY_CAMERA, "--camera", camera.id, "--scenario", scenarioPath()}), dir.path(), "camera");
+  ChildProcess feature(common({DAISY_FEATURE, "--camera", camera.id, "--scenario", scenarioPath()}, vendors.domain,
+                              vendors.feature),
+                       dir.path(), "feature");
+  ChildProcess cam(common({DAISY_CAMERA, "--camera", camera.id, "--scenario", scenarioPath()}, vendors.domain,
+                          vendors.camera),
+                   dir.path(), "camera");
   // Start the simulator once camera and feature run (their set-up takes seconds on a loaded machine), with
   // 4 s for the simulator's own start and discovery.
   std::set<std::string> running;
@@ -218,7 +242,8 @@ TEST(SimCameraFeature, FeaturesCarryTheRenderedTargetsAndEveryProcessStopsOnSigt
   ASSERT_EQ(running.size(), 2u) << "feature: " << feature.errors() << "\ncamera: " << cam.errors();
   const std::int64_t epoch_ns = runtime::nowNs() + 4'000'000'000;
   ChildProcess sim(common({DAISY_SIM, "--scenario", scenarioPath(), "--epoch-ns", std::to_string(epoch_ns), "--duration",
-                           std::to_string(kDuration_s), "--on-end", "wait"}),
+                           std::to_string(kDuration_s), "--on-end", "wait"},
+                          vendors.domain, vendors.sim),
                    dir.path(), "sim");
   ASSERT_TRUE(feature.started() && cam.started() && sim.started());
 
@@ -301,9 +326,9 @@ TEST(SimCameraFeature, FeaturesCarryTheRenderedTargetsAndEveryProcessStopsOnSigt
   EXPECT_GE(static_cast<double>(complete), 0.95 * static_cast<double>(received.size()));
   EXPECT_LT(worst_corner_px, 0.5) << worst_where;
   const Percentiles latency = percentiles(latency_ms);
-  std::printf("frames %zu of %zu due, all clearly visible tags found in %zu, codes seen %zu, worst corner %.3f px, "
+  std::printf("[%s] frames %zu of %zu due, all clearly visible tags found in %zu, codes seen %zu, worst corner %.3f px, "
               "stamp to features: p50 %.2f ms, p99 %.2f ms, max %.2f ms\n",
-              received.size(), frames_due, complete, codes_seen.size(), worst_corner_px, latency.p50, latency.p99,
+              vendors.name, received.size(), frames_due, complete, codes_seen.size(), worst_corner_px, latency.p50, latency.p99,
               latency.max);
 
   // The heartbeats carry the counters the fleet test relies on.
@@ -338,6 +363,16 @@ TEST(SimCameraFeature, FeaturesCarryTheRenderedTargetsAndEveryProcessStopsOnSigt
     EXPECT_LT(took_ms, 1000.0);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Dds, SimCameraFeature,
+                         ::testing::Values(Vendors{"fastdds", 119, "fastdds", "fastdds", "fastdds", transport::Backend::kFastDds},
+                                           Vendors{"cyclonedds", 118, "cyclonedds", "cyclonedds", "cyclonedds",
+                                                   transport::Backend::kCycloneDds},
+                                           Vendors{"mixed", 117, "fastdds", "cyclonedds", "cyclonedds",
+                                                   transport::Backend::kFastDds}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+void PrintTo(const Vendors& v, std::ostream* os) { *os << v.name; }
 
 }  // namespace
 }  // namespace daisy
