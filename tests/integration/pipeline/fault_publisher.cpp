@@ -5,7 +5,7 @@
 //
 //   pipeline_fault_publisher --dds fastdds --domain 190 --kind KIND [--count N] [--interval-ms M]
 //       [--camera NAME] [--vehicle NAME] [--code C] [--width W --height H] [--readers R]
-// It waits (at most 10 s) until R readers matched its writer before sending.
+// It waits (at most 10 s) until R readers matched its writer before sending. [--stale-ms MS]
 //
 // Kinds aimed at a feature service (topic daisy/camera/<camera>/image):
 //   image_wrong_step       step < width * bytes per pixel (pixels = height * step)
@@ -17,7 +17,9 @@
 //   homography_unknown_target, homography_unknown_camera, homography_nan, homography_stale,
 //   features_unknown_target, features_unknown_camera, features_nan, features_stale
 // "unknown target": an AprilTag code (--code, default 577) that is in no scenario; "unknown camera": a
-// camera name no scenario has; "stale": stamped 60 s before now; "nan": one NaN in G (homography) or in
+// camera name no scenario has; "stale": stamped --stale-ms (default 500) before now, an instant the fusion
+// has already estimated (much older stamps are taken for a restarted simulator's stream by the homography
+// (>= 1 s) and fusion (>= 5 s) services, by design); "nan": one NaN in G (homography) or in
 // a corner (features). Prints one JSON line when done: {"kind", "topic", "sent", "matched"}.
 
 #include <time.h>
@@ -60,13 +62,14 @@ struct Options {
   std::uint32_t width = 640;
   std::uint32_t height = 480;
   int readers = 1;
+  int stale_ms = 500;
 };
 
 int usage(const std::string& problem) {
   std::fprintf(stderr,
                "pipeline_fault_publisher: %s\nusage: pipeline_fault_publisher --dds fastdds|cyclonedds --domain N "
                "--kind KIND [--count N] [--interval-ms M] [--camera NAME] [--vehicle NAME] [--code C] "
-               "[--width W] [--height H] [--readers R]\n",
+               "[--width W] [--height H] [--readers R] [--stale-ms MS]\n",
                problem.c_str());
   return 2;
 }
@@ -165,6 +168,7 @@ int main(int argc, char** argv) {
     else if (arg == "--code") o.code = static_cast<std::uint32_t>(std::strtoul(value.c_str(), nullptr, 10));
     else if (arg == "--width") o.width = static_cast<std::uint32_t>(std::strtoul(value.c_str(), nullptr, 10));
     else if (arg == "--readers") o.readers = std::atoi(value.c_str());
+    else if (arg == "--stale-ms") o.stale_ms = std::atoi(value.c_str());
     else if (arg == "--height") o.height = static_cast<std::uint32_t>(std::strtoul(value.c_str(), nullptr, 10));
     else return usage("unknown option " + arg);
   }
@@ -178,7 +182,7 @@ int main(int argc, char** argv) {
       daisy::transport::ParticipantOptions::loopback(*backend, static_cast<std::uint32_t>(o.domain)));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::string image_topic = topics::image(o.camera);
-  const std::int64_t stale_ns = 60'000'000'000;
+  const std::int64_t stale_ns = std::int64_t{o.stale_ms} * 1'000'000;
 
   using Image = msg::Image;
   using Hom = msg::HomographyEstimate;

@@ -63,7 +63,8 @@ def main():
         kill_ns = pl.now_ns()
         victim.kill9()
         time.sleep(args.down_s)
-        pl.check(not pipe.dead(), "no other process died while %s was down: %s" % (victim.name, pipe.dead()),
+        others_dead = [d for d in pipe.dead() if d[0] != victim.name]
+        pl.check(not others_dead, "no other process died while %s was down: %s" % (victim.name, others_dead),
                  failures)
         mark = probe.count()
         victim.start()
