@@ -4,9 +4,11 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 #include <system_error>
 
 #include "runtime/ids.hpp"
@@ -264,8 +266,24 @@ vision::RenderedFrame SyntheticCamera::render(const msg::SimTruth& truth) {
   return renderer_.render(camera_.model, T_G_C, frameSeed(camera_.camera_id, truth.stamp_ns));
 }
 
+namespace {
+
+/// Silences OpenCV's own log while a capture is opened: a file or device that cannot be opened must give
+/// one message (ours), not the backends' warnings.
+class QuietOpenCV {
+ public:
+  QuietOpenCV() : previous_(cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT)) {}
+  ~QuietOpenCV() { cv::utils::logging::setLogLevel(previous_); }
+
+ private:
+  cv::utils::logging::LogLevel previous_;
+};
+
+}  // namespace
+
 std::unique_ptr<FrameSource> openFrameSource(const SourceSpec& spec, Encoding encoding, std::string& problem) {
   problem.clear();
+  const QuietOpenCV quiet;
   switch (spec.kind) {
     case SourceKind::kSynthetic:
       problem = "the synthetic source renders from the simulator's truth; it is not a frame source";
@@ -284,7 +302,9 @@ std::unique_ptr<FrameSource> openFrameSource(const SourceSpec& spec, Encoding en
         problem = "--source: video file " + spec.path + " does not exist";
         return nullptr;
       }
-      auto capture = std::make_unique<cv::VideoCapture>(spec.path);
+      // FFmpeg when the build has it: GStreamer prints its own errors on a file it cannot play.
+      const int api = cv::videoio_registry::hasBackend(cv::CAP_FFMPEG) ? cv::CAP_FFMPEG : cv::CAP_ANY;
+      auto capture = std::make_unique<cv::VideoCapture>(spec.path, api);
       if (!capture->isOpened()) {
         problem = "--source: cannot open video " + spec.path + " (not a video OpenCV can decode)";
         return nullptr;
