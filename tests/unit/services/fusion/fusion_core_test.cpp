@@ -277,5 +277,47 @@ TEST_F(FusionCoreTest, MapCarriedOverARestartKeepsLocalizing) {
   EXPECT_LT(positionError(toPose(results[0].poses[0].T_G_V), 13.0), 0.005);
 }
 
+TEST(FusionFleet, ThreeRobotsSharingTheirMapsStayWithinAMillimetre) {
+  const auto site = testing::loadOrDie("greenhouse-fleet.json");
+  std::vector<FusionCore> cores;
+  for (const auto& v : site.vehicles) {
+    cores.emplace_back(fusionOptionsFor(site, v.id, Estimator::kRig), siteTargets(site));
+    for (const auto& c : v.cameras) cores.back().onCameraInfo(cameraInfo(v, c));
+  }
+  std::vector<int> poses(cores.size(), 0);
+  std::vector<double> worst(cores.size(), 0);
+  int external_uses = 0;
+  for (double t = 0; t <= 70.8; t += 0.1) {
+    const std::int64_t stamp = stampAt(t);
+    std::vector<msg::TargetEstimate> shared;
+    for (std::size_t i = 0; i < cores.size(); ++i) {
+      const auto& v = site.vehicles[i];
+      for (const auto& c : v.cameras) cores[i].onFeatures(exactFeatures(site, v, c, t, stamp), stamp);
+      for (const auto& r : cores[i].poll(stamp + 1)) {
+        for (auto id : r.changed_targets)
+          if (auto e = cores[i].targetEstimate(id, stamp)) shared.push_back(*e);
+        if (r.poses.empty()) continue;
+        ++poses[i];
+        const Pose T = toPose(r.poses[0].T_G_V);
+        worst[i] = std::max(worst[i], (T.translation() - scenario::vehiclePoseAt(v, t).translation()).norm());
+        for (const auto& s : r.poses[0].sources) {
+          const auto* own = cores[i].map().find(s.target_id);
+          external_uses += own && !own->localizes();
+        }
+      }
+    }
+    for (auto& core : cores)
+      for (const auto& e : shared) core.onMapTarget(e);
+  }
+  for (std::size_t i = 0; i < cores.size(); ++i) {
+    std::printf("%s: %d poses, worst %.3f mm\n", site.vehicles[i].id.c_str(), poses[i], worst[i] * 1e3);
+    EXPECT_GT(poses[i], 250) << site.vehicles[i].id;
+    EXPECT_LT(worst[i], 0.001) << site.vehicles[i].id;
+  }
+  // Some poses rest on a target this robot has not calibrated itself (another robot's estimate).
+  std::printf("target uses resting on another robot's estimate: %d\n", external_uses);
+  EXPECT_GT(external_uses, 0);
+}
+
 }  // namespace
 }  // namespace daisy::services::fusion
