@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
   std::optional<services::homography::HomographyNode> node;
   return service.run([&](runtime::Service& s) {
     services::homography::HomographyCore core(options, services::homography::siteTargets(*s.scenario()));
+    // The site's cameras serve until their CameraInfo arrives (discovery takes a while after a restart).
+    for (const auto& info : services::homography::siteCameras(*s.scenario(), vehicle)) core.setCamera(info);
     s.log().info("vehicle '{}' ({}, {}), d* = {} m, {} site targets", vehicle, options.vehicle_id,
                  options.ground_vehicle ? "ground" : "air", options.reference_distance_m,
                  s.scenario()->targets.size());

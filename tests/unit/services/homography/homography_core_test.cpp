@@ -602,6 +602,24 @@ TEST(HomographyCore, SiteTargetsCarryOnlySurveyedPoses) {
   EXPECT_NEAR(targets[2].corners_T[1].x(), 0.2, 1e-15);
   EXPECT_NEAR(targets[2].corners_T[1].y(), 0.1, 1e-15);
 
+  scenario::Camera camera;
+  camera.id = "wmr1-up";
+  camera.intrinsics.width_px = 640;
+  camera.intrinsics.height_px = 480;
+  camera.intrinsics.fx = 500;
+  camera.intrinsics.fy = 501;
+  camera.intrinsics.cx = 320;
+  camera.intrinsics.cy = 240;
+  camera.T_V_C = overheadTarget({0.1, 0.2, 0.3}, 0.5);
+  site.vehicles[0].cameras = {camera};
+  const auto cameras = siteCameras(site, "wmr1");
+  ASSERT_EQ(cameras.size(), 1u);
+  EXPECT_EQ(cameras[0].camera_id, runtime::stableId("wmr1-up"));
+  EXPECT_EQ(cameras[0].vehicle_id, runtime::stableId("wmr1"));
+  EXPECT_EQ(cameras[0].fy_px, 501);
+  EXPECT_TRUE(toPose(cameras[0].T_V_C).isApprox(camera.T_V_C, 1e-12));
+  EXPECT_TRUE(siteCameras(site, "nope").empty());
+
   const auto o = coreOptionsFor(site, "wmr1", 1.5);
   EXPECT_EQ(o.vehicle_id, runtime::stableId("wmr1"));
   EXPECT_FALSE(o.ground_vehicle);
