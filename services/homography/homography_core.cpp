@@ -253,7 +253,8 @@ FrameResult HomographyCore::processFrame(const msg::FrameFeatures& frame, std::i
     if (now_ns != 0 && s.first_rejected_now_ns == 0) s.first_rejected_now_ns = now_ns;
     const bool live = now_ns != 0 && std::abs(now_ns - frame.stamp_ns) <= options_.restart_window_ns;
     const bool stalled = now_ns != 0 && now_ns - s.first_rejected_now_ns >= options_.restart_after_ns;
-    if (!live && !stalled) {
+    const bool far_back = s.last_stamp_ns - frame.stamp_ns >= options_.restart_back_ns;
+    if (!far_back || (!live && !stalled)) {
       result.counters.emplace_back("dropped.out_of_order_frame");
       return result;
     }

@@ -63,9 +63,11 @@ struct HomographyCoreOptions {
   /// d*: distance of the reference camera to the target plane (m), > 0.
   double reference_distance_m = 2.0;
   /// A frame older than (or as old as) its camera's last one is dropped ("dropped.out_of_order_frame",
-  /// e.g. a stale frame), unless the camera's stream restarted (a restarted simulator or camera):
-  /// the frame's stamp is within `restart_window_ns` of the wall clock `now_ns` given to processFrame,
-  /// or only older frames came for `restart_after_ns` of wall-clock time. Without a clock, never.
+  /// e.g. a stale frame), unless the camera's stream restarted (a simulator restarted on a fixed epoch, or
+  /// one that ran ahead of the clock): the frame is at least `restart_back_ns` older than the last one and
+  /// either within `restart_window_ns` of the wall clock `now_ns` given to processFrame, or only older
+  /// frames came for `restart_after_ns` of wall-clock time. Without a clock (now_ns = 0), never.
+  std::int64_t restart_back_ns = 1'000'000'000;
   std::int64_t restart_window_ns = 2'000'000'000;
   std::int64_t restart_after_ns = 3'000'000'000;
 };

@@ -406,6 +406,9 @@ TEST(HomographyCore, DropsAndCountsFramesItCannotUse) {
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
   r = core.processFrame(frame(90'100'000'000, {tag0}));
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
+  // Half a second back, near the clock: a stale frame, not a restart.
+  r = core.processFrame(frame(199'500'000'000, {tag0}), 199'600'000'000);
+  EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
   // A restarted camera stamping with the clock again: taken.
   r = core.processFrame(frame(now - 50'000'000, {tag0}));
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"}) << "no clock, no restart";
