@@ -9,7 +9,8 @@ Rows of the JSON written to --out:
   fleet/<rate>      greenhouse-fleet (six cameras) at <rate> Hz: feature drop rate (frames the feature
                     services received but dropped, from their heartbeats), frame loss (frames that never
                     became features, from the sequence numbers of daisy/features), latency
-  sustained_fleet_rate_hz   the highest fleet rate tried with both drop rates <= 1%
+  sustained_fleet_rate_hz   the highest fleet rate tried (in increasing order, stopping at the first
+                    failure) whose feature drop rate is <= 1%; ..._no_frame_loss: also frame loss <= 1%
   dds_overhead      latency p50 end to end / in-process stage sum p50
 Domains 200-219.
 """
@@ -67,7 +68,9 @@ def run_pipeline(build, scenario_path, dds, domain, duration_s, warmup_s, work):
         pipe.stop()
         probe.stop()
     events = probe.snapshot()
-    poses = [e for e in events if e["e"] == "pose" and t0 <= e["stamp_ns"] < t1]
+    # The primary estimator's poses (source fusion/<vehicle>); fusion also publishes each estimator's own.
+    primary = {pl.fnv1a64("fusion/" + v["id"]) for v in pl.load_scenario(scenario_path)["vehicles"]}
+    poses = [e for e in events if e["e"] == "pose" and t0 <= e["stamp_ns"] < t1 and e["source_id"] in primary]
     lat = [(e["recv_ns"] - e["stamp_ns"]) / 1e6 for e in poses]
     feats = [e for e in events if e["e"] == "features" and t0 <= e["stamp_ns"] < t1]
     by_camera = collections.defaultdict(list)
@@ -104,16 +107,32 @@ def run_pipeline(build, scenario_path, dds, domain, duration_s, warmup_s, work):
             if k.startswith("dropped.") and v > 0:
                 dropped += v
                 drop_reasons[k] += v
-    fusion_pids = {p.pid for k, p in pipe.procs.items() if k.startswith("fusion:")}
-    fusion_lat = []
-    for pid in fusion_pids:
-        mine = [e for e in events if e["e"] == "heartbeat" and e["pid"] == pid]
-        before = [e for e in mine if e["recv_ns"] <= t0]
-        after = [e for e in mine if e["recv_ns"] >= t1]
-        if before and after:
-            d = counters_delta(before[-1], after[0], "")
-            n = sum(v for k, v in d.items() if k.startswith("published.") or k == "processed.instants")
-            fusion_lat.append(d)
+    # Inside the services (their heartbeats): stamp -> features (feature) and stamp -> pose (fusion), mean ms.
+    def mean_from(prefix, total, count):
+        pids = {p.pid for k, p in pipe.procs.items() if k.startswith(prefix)}
+        tot = cnt = 0
+        for pid in pids:
+            mine = [e for e in events if e["e"] == "heartbeat" and e["pid"] == pid]
+            before = [e for e in mine if e["recv_ns"] <= t0]
+            after = [e for e in mine if e["recv_ns"] >= t1]
+            if before and after:
+                d = counters_delta(before[-1], after[0], "")
+                tot += d.get(total, 0)
+                cnt += d.get(count, 0)
+        return tot / cnt / 1000.0 if cnt else None
+    def counters_sum(prefix):
+        pids = {p.pid for k, p in pipe.procs.items() if k.startswith(prefix)}
+        total = collections.Counter()
+        for pid in pids:
+            mine = [e for e in events if e["e"] == "heartbeat" and e["pid"] == pid]
+            before = [e for e in mine if e["recv_ns"] <= t0]
+            after = [e for e in mine if e["recv_ns"] >= t1]
+            if before and after:
+                total.update({k: v for k, v in counters_delta(before[-1], after[0], "").items() if v})
+        return {k: v for k, v in total.items() if k.startswith(("dropped", "published", "late"))}
+    upstream = {"camera": counters_sum("camera:"), "sim": counters_sum("sim")}
+    inside = {"stamp_to_features_mean_ms": mean_from("feature:", "latency_us.stamp_to_features_total", "processed.frames"),
+              "stamp_to_pose_mean_ms": mean_from("fusion:", "latency_us.stamp_to_pose_total", "processed.instants")}
     row = {
         "dds": dds, "duration_s": duration_s, "poses": len(poses),
         "latency_ms": {"p50": pl.percentile(lat, 50), "p99": pl.percentile(lat, 99), "max": max(lat) if lat else None},
@@ -121,7 +140,8 @@ def run_pipeline(build, scenario_path, dds, domain, duration_s, warmup_s, work):
         "frame_loss": 1.0 - total_got / total_expected if total_expected else None,
         "feature_frames_received": received, "feature_frames_dropped": dropped,
         "feature_drop_rate": dropped / received if received else None,
-        "feature_drop_reasons": dict(drop_reasons), "cameras": cameras,
+        "feature_drop_reasons": dict(drop_reasons), "cameras": cameras, "inside_services": inside,
+        "upstream_counters": upstream,
         "dead_processes": [(n, c) for n, c, _ in dead],
     }
     return row
@@ -134,7 +154,7 @@ def main():
     ap.add_argument("--duration-s", type=float, default=15.0)
     ap.add_argument("--warmup-s", type=float, default=4.0)
     ap.add_argument("--fleet-rates", default="10,15,20,30")
-    ap.add_argument("--backends", default="fastdds,cyclonedds")
+    ap.add_argument("--backends", default="fastdds,cyclonedds,mixed")
     ap.add_argument("--quick", action="store_true", help="fastdds only, 8 s windows, rates 10,20")
     args = ap.parse_args()
     if args.quick:
@@ -169,14 +189,17 @@ def main():
         row = run_pipeline(args.build, path, "fastdds", domain, args.duration_s, args.warmup_s, work)
         domain += 1
         out["fleet"]["%g" % rate] = row
-        ok = row.get("feature_drop_rate") is not None and row["feature_drop_rate"] <= 0.01 and \
-            row.get("frame_loss") is not None and row["frame_loss"] <= 0.01
+        # The issue's measure: frames the feature services drop. Frames lost before them (sim late, camera
+        # behind) are in frame_loss and upstream_counters.
+        ok = row.get("feature_drop_rate") is not None and row["feature_drop_rate"] <= 0.01
         print("fleet %g Hz: %s" % (rate, json.dumps(row)), flush=True)
         if ok:
             sustained = rate
         else:
             break
     out["sustained_fleet_rate_hz"] = sustained
+    loss_ok = [float(r) for r, row in out["fleet"].items() if row.get("frame_loss") is not None and row["frame_loss"] <= 0.01]
+    out["sustained_fleet_rate_hz_no_frame_loss"] = max(loss_ok) if loss_ok else None
     base = out["baseline"].get("total_ms", {}).get("p50") if isinstance(out["baseline"], dict) else None
     lat = out["latency"].get("fastdds", {}).get("latency_ms", {}).get("p50")
     out["dds_overhead"] = {"end_to_end_p50_ms": lat, "in_process_p50_ms": base,
