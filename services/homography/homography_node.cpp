@@ -44,6 +44,9 @@ void HomographyNode::onFeatures(const msg::FrameFeatures& frame) {
   const std::string detail =
       "camera " + std::to_string(frame.camera_id) + ", stamp " + std::to_string(frame.stamp_ns);
   for (const auto& counter : result.counters) count(counter, detail);
+  if (!result.estimates.empty() && first_frame_logged_.insert(frame.camera_id).second)
+    service_.log().info("first homographies from camera {} (stamp {:.1f} ms ago)", frame.camera_id,
+                        static_cast<double>(runtime::nowNs() - frame.stamp_ns) * 1e-6);
   for (const auto& estimate : result.estimates) {
     if (writer_.write(estimate)) {
       service_.health().count("published.homographies");

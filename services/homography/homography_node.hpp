@@ -6,6 +6,7 @@
 #include <chrono>
 #include <map>
 #include <mutex>
+#include <set>
 #include <string>
 
 #include "homography/homography_core.hpp"
@@ -33,6 +34,7 @@ class HomographyNode {
   std::mutex mutex_;  ///< the core and the writer: callbacks come from several DDS threads
   HomographyCore core_;
   std::map<std::string, std::chrono::steady_clock::time_point> last_log_;
+  std::set<std::uint64_t> first_frame_logged_;  ///< cameras whose first homographies were logged
   transport::Writer<msg::HomographyEstimate> writer_;
   // Readers last: destroyed first, so no callback runs into a half-destroyed node.
   transport::Reader<msg::CameraInfo> camera_info_reader_;

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
     participant.emplace(s.participantOptions());
     s.startHeartbeat(*participant);
     node.emplace(s, *participant, std::move(core));
+    s.log().info("subscribed ({})", s.options().dds);
     s.health().setState(msg::ServiceState::kRunning);
     s.waitForStop();
     return 0;
