@@ -35,6 +35,9 @@ using Clock = std::chrono::steady_clock;
 constexpr auto kProbeQuiet = std::chrono::milliseconds(500);
 /// The simulator's t = 0 is this far after its start: time for it to join and match the services.
 constexpr std::int64_t kEpochLeadNs = 1'500'000'000;
+/// Pause between starting two services, so that they do not all load their scenario and join DDS in
+/// the same instant on a 2-core machine (0.2 s x 6 services for the aisle).
+constexpr auto kStartInterval = std::chrono::milliseconds(200);
 /// After the simulator's last tick: time for the last frames to reach fusion and the map.
 constexpr auto kDrain = std::chrono::milliseconds(1500);
 
@@ -242,6 +245,8 @@ int runDemo(const DemoOptions& options, runtime::StopSignal& stop) {
     for (const ProcessSpec& spec : plan.services) {
       std::fprintf(stderr, "  start %s\n", commandLine(spec).c_str());
       supervisor.start(spec);
+      // Let each service join DDS before the next one starts (see kStartInterval).
+      stop.waitFor(kStartInterval);
     }
     // Wait for every service's heartbeat (by pid), a death, a stop, or the timeout.
     const auto startup_deadline = Clock::now() + std::chrono::duration<double>(options.startup_timeout_s);
