@@ -125,7 +125,9 @@ std::optional<int> Service::parse(int argc, char** argv) {
     std::cerr << program << ": " << e.what() << "\n";
     return 2;
   }
-  if (options_.instance.empty()) options_.instance = name_;
+  if (options_.instance.empty()) {
+    options_.instance = instance_key_ != nullptr && !instance_key_->empty() ? name_ + "-" + *instance_key_ : name_;
+  }
   spdlog::drop(options_.instance);
   logger_ = spdlog::stderr_color_mt(options_.instance);
   logger_->set_pattern("%Y-%m-%dT%H:%M:%S.%e %n %^%l%$: %v");

@@ -68,6 +68,9 @@ class Service {
 
   /// Add service-specific options here before parse().
   CLI::App& cli() { return app_; }
+  /// Names the instance after an option of the service (e.g. its camera or vehicle): without
+  /// --instance, the instance becomes "<service>-<value>" once parsed. `value` must outlive parse().
+  void nameInstanceBy(const std::string& value) { instance_key_ = &value; }
   /// Parses the command line (and the --config file). Returns an exit code when the process should
   /// end now (0 after --help, 2 after one line naming the bad option), nullopt to go on. Also sets up
   /// logging and loads --scenario if given.
@@ -106,6 +109,7 @@ class Service {
 
  private:
   std::string name_;
+  const std::string* instance_key_ = nullptr;
   CLI::App app_;
   CommonOptions options_;
   std::unique_ptr<scenario::Scenario> scenario_;
@@ -118,9 +122,11 @@ class Service {
 /// Adds the transport's dropped_by_reason counts of `reader` to the heartbeat.
 template <class T>
 void Service::watchReader(const std::string& prefix, const transport::Reader<T>& reader) {
-  health_.addSource([prefix, &reader] {
+  // The source holds the reader's counters, not the reader: the last heartbeat, sent after the
+  // service's readers are gone, still reads them.
+  health_.addSource([prefix, source = reader.statsSource()] {
     std::vector<msg::Counter> out;
-    const auto stats = reader.stats();
+    const auto stats = source();
     out.push_back({"received." + prefix, stats.received});
     for (std::size_t i = 0; i < transport::kDropReasonCount; ++i) {
       if (stats.dropped_by_reason[i] == 0) continue;

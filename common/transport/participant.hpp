@@ -109,16 +109,10 @@ class Reader {
     std::unique_lock<std::mutex> lock(state_->mutex);
     return state_->cv.wait_for(lock, timeout, [&] { return !state_->queue.empty(); });
   }
-  ReaderStats stats() const {
-    ReaderStats s;
-    s.received = state_->received.load();
-    s.delivered = state_->delivered.load();
-    s.callback_errors = state_->callback_errors.load();
-    for (std::size_t i = 0; i < kDropReasonCount; ++i) {
-      s.dropped_by_reason[i] = state_->dropped[i].load();
-      s.dropped += s.dropped_by_reason[i];
-    }
-    return s;
+  ReaderStats stats() const { return state_->stats(); }
+  /// The counters as a function that stays valid after the reader is gone (for heartbeats).
+  std::function<ReaderStats()> statsSource() const {
+    return [state = state_] { return state->stats(); };
   }
   int matchedWriters() const { return backend_->matchedWriters(); }
   bool waitForWriters(int count, std::chrono::milliseconds timeout) const {
@@ -140,6 +134,18 @@ class Reader {
     std::atomic<std::uint64_t> callback_errors{0};
     std::array<std::atomic<std::uint64_t>, kDropReasonCount> dropped{};
     std::atomic<std::int64_t> last_log_ns{0};
+
+    ReaderStats stats() const {
+      ReaderStats s;
+      s.received = received.load();
+      s.delivered = delivered.load();
+      s.callback_errors = callback_errors.load();
+      for (std::size_t i = 0; i < kDropReasonCount; ++i) {
+        s.dropped_by_reason[i] = dropped[i].load();
+        s.dropped += s.dropped_by_reason[i];
+      }
+      return s;
+    }
 
     void drop(DropReason reason) {
       dropped[static_cast<std::size_t>(reason)].fetch_add(1);

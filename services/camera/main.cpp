@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   daisy::camera::CameraOptions options;
   auto& cli = service.cli();
   cli.add_option("--camera", options.camera, "camera name in the scenario (its vehicle follows)")->required();
+  service.nameInstanceBy(options.camera);
   cli.add_option("--source", options.source, "synthetic, folder:DIR, video:FILE or device:N")->capture_default_str();
   cli.add_option("--fps", options.fps, "frame rate of folder/video/device sources (default: folder 10, video its own)")
       ->check(CLI::PositiveNumber);

@@ -6,6 +6,7 @@ int main(int argc, char** argv) {
   daisy::runtime::Service service("feature", "Detects targets in one camera's images (daisy/features).");
   daisy::feature::FeatureOptions options;
   service.cli().add_option("--camera", options.camera, "camera name (its images: daisy/camera/<name>/image)")->required();
+  service.nameInstanceBy(options.camera);
   service.cli()
       .add_option("--detector", options.detector, "apriltag, rectangle or auto (rectangles when the scenario has only those)")
       ->check(CLI::IsMember({"apriltag", "rectangle", "auto"}))

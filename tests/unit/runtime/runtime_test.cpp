@@ -62,6 +62,7 @@ TEST(Service, ParsesCommonOptionsAndConfigFile) {
   Service service("feature", "test");
   std::string camera;
   service.cli().add_option("--camera", camera)->required();
+  service.nameInstanceBy(camera);
   EXPECT_EQ(parseArgs(service, {"--config", config.string(), "--dds", "cyclonedds"}), std::nullopt);
   EXPECT_EQ(camera, "wmr1-fwd");
   EXPECT_EQ(service.options().domain, 17u);
@@ -69,7 +70,7 @@ TEST(Service, ParsesCommonOptionsAndConfigFile) {
   EXPECT_EQ(p.domain_id, 17u);
   EXPECT_EQ(p.backend, transport::Backend::kCycloneDds);
   EXPECT_FALSE(p.multicast);
-  EXPECT_EQ(service.instanceName(), "feature");
+  EXPECT_EQ(service.instanceName(), "feature-wmr1-fwd");
   std::filesystem::remove_all(dir);
 }
 
@@ -115,6 +116,26 @@ TEST(StopSignal, SigtermRequestsStop) {
   kill(getpid(), SIGTERM);
   EXPECT_TRUE(stop.waitFor(std::chrono::seconds(1)));
   EXPECT_EQ(stop.signalNumber(), SIGTERM);
+}
+
+}  // namespace
+}  // namespace daisy::runtime
+
+namespace daisy::runtime {
+namespace {
+
+TEST(Service, WatchedReaderCountsOutliveTheReader) {
+  Service service("watch", "test");
+  EXPECT_EQ(parseArgs(service, {"--loopback", "--domain", "98"}), std::nullopt);
+  auto participant = service.makeParticipant();
+  {
+    auto reader = participant.createReader<msg::Heartbeat>("daisy/test/runtime_watch");
+    service.watchReader("test_topic", reader);
+  }
+  const auto snapshot = service.health().snapshot();  // the reader is gone; its counters are not
+  ASSERT_EQ(snapshot.size(), 1u);
+  EXPECT_EQ(snapshot[0].name, "received.test_topic");
+  EXPECT_EQ(snapshot[0].value, 0u);
 }
 
 }  // namespace
