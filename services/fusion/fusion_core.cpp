@@ -286,10 +286,12 @@ InputResult FusionCore::onFeatures(const msg::FrameFeatures& features, std::int6
   if (!cameras_.count(features.camera_id)) return InputResult::dropped("unknown_camera");
   for (const auto& t : features.targets)
     if (!finiteCorners(t)) return InputResult::dropped("non_finite");
+  // Even a stale frame says the camera is back (its feature service restarted): the next instants
+  // wait for it again instead of going on without it.
+  last_features_ns_[features.camera_id] = now_ns;
   if (auto r = checkStamp(features.stamp_ns, now_ns); r.kind != InputResult::Kind::kAccepted) return r;
   Pending& p = pendingFor(features.stamp_ns, now_ns);
   if (!p.features.emplace(features.camera_id, features).second) return InputResult::dropped("duplicate");
-  last_features_ns_[features.camera_id] = now_ns;
   return InputResult::accepted();
 }
 
@@ -297,12 +299,12 @@ InputResult FusionCore::onHomography(const msg::HomographyEstimate& estimate, st
   if (estimate.vehicle_id != options_.vehicle_id) return InputResult::ignored("other_vehicle");
   if (!cameras_.count(estimate.camera_id)) return InputResult::dropped("unknown_camera");
   if (!map_.find(estimate.target_id)) return InputResult::dropped("unknown_target");
+  last_homography_ns_ = now_ns;  // as for features: a stale estimate says the service is back
   if (auto r = checkStamp(estimate.stamp_ns, now_ns); r.kind != InputResult::Kind::kAccepted) return r;
   Pending& p = pendingFor(estimate.stamp_ns, now_ns);
   if (!p.homographies.emplace(std::make_pair(estimate.camera_id, estimate.target_id), estimate).second) {
     return InputResult::dropped("duplicate");
   }
-  last_homography_ns_ = now_ns;
   return InputResult::accepted();
 }
 
