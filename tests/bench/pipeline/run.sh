@@ -8,4 +8,4 @@ build="$(cd "${1:?usage: run.sh BUILD_DIR}" && pwd)"
 shift || true
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 mkdir -p "$build/bench"
-exec python3 "$here/bench.py" --build "$build" --out "$build/bench/pipeline.json" "$@"
+exec python3 -B "$here/bench.py" --build "$build" --out "$build/bench/pipeline.json" "$@"

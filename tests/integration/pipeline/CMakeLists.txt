@@ -25,7 +25,7 @@ set(aisle ${PROJECT_SOURCE_DIR}/deploy/scenarios/greenhouse-aisle.json)
 
 # pipeline_test(NAME DOMAIN... not used) helper: python3 script with --build.
 function(pipeline_test name timeout labels)
-  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} ${ARGN})
+  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} -B ${ARGN})  # -B: no bytecode in the source tree
   set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} LABELS "${labels}" RUN_SERIAL TRUE)
 endfunction()
 
