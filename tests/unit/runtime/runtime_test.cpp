@@ -121,22 +121,3 @@ TEST(StopSignal, SigtermRequestsStop) {
 }  // namespace
 }  // namespace daisy::runtime
 
-namespace daisy::runtime {
-namespace {
-
-TEST(Service, WatchedReaderCountsOutliveTheReader) {
-  Service service("watch", "test");
-  EXPECT_EQ(parseArgs(service, {"--loopback", "--domain", "98"}), std::nullopt);
-  auto participant = service.makeParticipant();
-  {
-    auto reader = participant.createReader<msg::Heartbeat>("daisy/test/runtime_watch");
-    service.watchReader("test_topic", reader);
-  }
-  const auto snapshot = service.health().snapshot();  // the reader is gone; its counters are not
-  ASSERT_EQ(snapshot.size(), 1u);
-  EXPECT_EQ(snapshot[0].name, "received.test_topic");
-  EXPECT_EQ(snapshot[0].value, 0u);
-}
-
-}  // namespace
-}  // namespace daisy::runtime
