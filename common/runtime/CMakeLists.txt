@@ -6,6 +6,7 @@ add_library(daisy_runtime
   health.cpp
   ids.cpp
   service.cpp
+  site_cameras.cpp
   stop_signal.cpp
 )
 target_include_directories(daisy_runtime PUBLIC ${PROJECT_SOURCE_DIR}/common)

@@ -7,6 +7,7 @@
 
 #include "runtime/ids.hpp"
 #include "runtime/latest_slot.hpp"
+#include "runtime/site_cameras.hpp"
 
 namespace daisy::feature {
 
@@ -39,6 +40,13 @@ int runFeature(runtime::Service& service, const FeatureOptions& options) {
 
   FeatureCore core(camera_id, *kind);
   std::mutex core_mutex;  // CameraInfo arrives on a DDS thread, frames are processed on the worker
+  if (const auto* site = service.scenario()) {
+    // The site's camera serves until the live CameraInfo arrives (a restarted service detects at once).
+    for (const auto& info : runtime::siteCameras(*site, runtime::vehicleOfCamera(*site, options.camera))) {
+      std::string reason;
+      if (info.camera_id == camera_id) core.offerCameraInfo(info, &reason);
+    }
+  }
   runtime::LatestSlot<msg::Image> mailbox;
   RateLimitedLog bad_input_log, info_log;
 

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "mapping/map_file.hpp"
+#include "runtime/site_cameras.hpp"
 #include "runtime/ids.hpp"
 
 namespace daisy::services::fusion {
@@ -52,6 +53,8 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
     }
   }
   FusionCore core(core_options, siteTargets(site), loaded);
+  // The site's cameras serve until their live CameraInfo arrives (a restarted service fuses at once).
+  for (const auto& info : runtime::siteCameras(site, options.vehicle)) core.onCameraInfo(info);
   std::mutex mutex;  // the core: DDS callbacks feed it, the worker estimates
   std::condition_variable wake;
   bool input_arrived = false;

@@ -84,32 +84,6 @@ std::vector<SiteTarget> siteTargets(const scenario::Scenario& site) {
   return out;
 }
 
-std::vector<msg::CameraInfo> siteCameras(const scenario::Scenario& site, const std::string& vehicle_name) {
-  std::vector<msg::CameraInfo> out;
-  for (const auto& vehicle : site.vehicles) {
-    if (vehicle.id != vehicle_name) continue;
-    for (const auto& camera : vehicle.cameras) {
-      msg::CameraInfo info;
-      info.camera_id = runtime::stableId(camera.id);
-      info.vehicle_id = runtime::stableId(vehicle.id);
-      info.camera_name = camera.id;
-      info.width_px = static_cast<std::uint32_t>(camera.intrinsics.width_px);
-      info.height_px = static_cast<std::uint32_t>(camera.intrinsics.height_px);
-      info.fx_px = camera.intrinsics.fx;
-      info.fy_px = camera.intrinsics.fy;
-      info.cx_px = camera.intrinsics.cx;
-      info.cy_px = camera.intrinsics.cy;
-      info.distortion.assign(camera.intrinsics.distortion.begin(), camera.intrinsics.distortion.end());
-      const Eigen::Quaterniond q(camera.T_V_C.linear());
-      info.T_V_C.position_m = {camera.T_V_C.translation().x(), camera.T_V_C.translation().y(),
-                               camera.T_V_C.translation().z()};
-      info.T_V_C.quaternion_wxyz = {q.w(), q.x(), q.y(), q.z()};
-      out.push_back(std::move(info));
-    }
-  }
-  return out;
-}
-
 HomographyCoreOptions coreOptionsFor(const scenario::Scenario& site, const std::string& vehicle_name,
                                      double reference_distance_m) {
   for (const auto& vehicle : site.vehicles) {

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "geometry/camera.hpp"
+#include "runtime/site_cameras.hpp"
 #include "scenario/scenario.hpp"
 #include "transport/messages.hpp"
 
@@ -50,10 +51,7 @@ struct SiteTarget {
 /// The targets of a scenario (site). Only `surveyed: true` targets carry their pose.
 std::vector<SiteTarget> siteTargets(const scenario::Scenario& site);
 
-/// CameraInfo of each camera of vehicle `vehicle_name` in `site` (intrinsics, T_V_C, names and ids as the
-/// camera service publishes them), for a start before the cameras' own CameraInfo arrives; empty when the
-/// site has no such vehicle.
-std::vector<msg::CameraInfo> siteCameras(const scenario::Scenario& site, const std::string& vehicle_name);
+using runtime::siteCameras;  // common/runtime/site_cameras.hpp
 
 struct HomographyCoreOptions {
   /// Frames of other vehicles are ignored.

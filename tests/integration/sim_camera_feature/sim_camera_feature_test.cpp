@@ -74,11 +74,11 @@ TEST(ServiceCommandLine, BadSourcesAndMissingScenarioExitTwoWithOneLine) {
       {{DAISY_CAMERA, "--scenario", scenario, "--camera", "wmr1-fwd", "--source", "device:97"},
        "cannot open device /dev/video97"},
       {{DAISY_CAMERA, "--scenario", scenario, "--camera", "nope"}, "no camera 'nope'"},
-      {{DAISY_CAMERA, "--camera", "wmr1-fwd"}, "--scenario FILE is required"},
+      {{DAISY_CAMERA, "--instance", "camera", "--camera", "wmr1-fwd"}, "--scenario FILE is required"},
       {{DAISY_SIM}, "--scenario FILE is required"},
       {{DAISY_SIM, "--scenario", scenario, "--rate", "0"}, "--rate"},
       {{DAISY_FEATURE}, "--camera"},
-      {{DAISY_FEATURE, "--camera", "c", "--detector", "sift"}, "--detector"},
+      {{DAISY_FEATURE, "--instance", "feature", "--camera", "c", "--detector", "sift"}, "--detector"},
   };
   for (const auto& [argv, expected] : cases) {
     const auto [code, errors] = runToEnd(argv);
@@ -106,7 +106,7 @@ TEST(Feature, DropsAndCountsMalformedImagesAndKeepsRunning) {
   auto images = participant.createWriter<msg::Image>(transport::topics::image("bench-cam"),
                                                      transport::qosProfile(transport::QosProfile::kSensorData));
   auto infos = participant.createWriter<msg::CameraInfo>(transport::topics::kCameraInfo);
-  ChildProcess feature(common({DAISY_FEATURE, "--camera", "bench-cam"}), dir.path(), "feature");
+  ChildProcess feature(common({DAISY_FEATURE, "--instance", "feature", "--camera", "bench-cam"}), dir.path(), "feature");
   ASSERT_TRUE(images.waitForReaders(1, 30s)) << feature.errors();
 
   const std::uint64_t camera_id = runtime::stableId("bench-cam");
@@ -227,10 +227,10 @@ TEST_P(SimCameraFeature, FeaturesCarryTheRenderedTargetsAndEveryProcessStopsOnSi
                                                              transport::defaultQos<msg::Heartbeat>(), 4096);
 
   TempDir dir;
-  ChildProcess feature(common({DAISY_FEATURE, "--camera", camera.id, "--scenario", scenarioPath()}, vendors.domain,
+  ChildProcess feature(common({DAISY_FEATURE, "--instance", "feature", "--camera", camera.id, "--scenario", scenarioPath()}, vendors.domain,
                               vendors.feature),
                        dir.path(), "feature");
-  ChildProcess cam(common({DAISY_CAMERA, "--camera", camera.id, "--scenario", scenarioPath()}, vendors.domain,
+  ChildProcess cam(common({DAISY_CAMERA, "--instance", "camera", "--camera", camera.id, "--scenario", scenarioPath()}, vendors.domain,
                           vendors.camera),
                    dir.path(), "camera");
   // Start the simulator once camera and feature run (their set-up takes seconds on a loaded machine), with
