@@ -7,29 +7,12 @@
 
 #include "runtime/ids.hpp"
 #include "runtime/latest_slot.hpp"
+#include "runtime/rate_limited_log.hpp"
 #include "runtime/site_cameras.hpp"
 
 namespace daisy::feature {
 
-namespace {
-
-/// Logs at most once a second per key (a flood of bad input must not flood stderr).
-class RateLimitedLog {
- public:
-  bool allow() {
-    const auto now = std::chrono::steady_clock::now();
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (now - last_ < std::chrono::seconds(1)) return false;
-    last_ = now;
-    return true;
-  }
-
- private:
-  std::mutex mutex_;
-  std::chrono::steady_clock::time_point last_{};
-};
-
-}  // namespace
+using runtime::RateLimitedLog;
 
 int runFeature(runtime::Service& service, const FeatureOptions& options) {
   const auto kind = parseDetector(options.detector, defaultDetector(service.scenario()));

@@ -8,29 +8,12 @@
 #include <thread>
 
 #include "mapping/map_file.hpp"
+#include "runtime/rate_limited_log.hpp"
 #include "runtime/site_cameras.hpp"
 #include "runtime/ids.hpp"
 
 namespace daisy::services::fusion {
-namespace {
-
-/// Logs at most once a second (a flood of bad input must not flood stderr).
-class RateLimitedLog {
- public:
-  bool allow() {
-    const auto now = std::chrono::steady_clock::now();
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (now - last_ < std::chrono::seconds(1)) return false;
-    last_ = now;
-    return true;
-  }
-
- private:
-  std::mutex mutex_;
-  std::chrono::steady_clock::time_point last_{};
-};
-
-}  // namespace
+using runtime::RateLimitedLog;
 
 int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
   const scenario::Scenario& site = service.requireScenario();
