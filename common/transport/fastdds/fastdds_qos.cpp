@@ -41,6 +41,10 @@ dds::DomainParticipantQos participantQos(const ParticipantOptions& options) {
     builtin.initialPeersList.push_back(locator);
   }
   builtin.avoid_builtin_multicast = true;
+  // A participant learns of one that was already running only from that one's periodic announcement
+  // (vendor default every 3 s): a restarted service then waited up to 3 s for its peers. Every 0.5 s
+  // brings a restart under the 2 s goal; the lease (20 s) is unchanged.
+  builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 500000000u);
   if (!options.multicast) {
     // Explicit metatraffic unicast locators and no multicast ones: SPDP goes to the peers only.
     const std::vector<std::string> addresses =

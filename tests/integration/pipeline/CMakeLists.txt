@@ -3,8 +3,8 @@
 #   pipeline_probe            passive reader: poses, heartbeats, features, homographies, map -> JSON lines
 #   pipeline_fault_publisher  malformed images, unknown targets/cameras, NaNs, stale stamps
 #   pipeline_evaluate         a report against the scenario's truth
-# DDS domains 180-230: aisle 180-182, restart 185-189 (and 190-194 on Cyclone DDS), bad input 195-197,
-# the benchmark (tests/bench/pipeline) 200-219, hand runs 220-230.
+# DDS domains 180-230: aisle 180-182, restart 185-189 (190-194 on Cyclone DDS, 225-229 mixed), bad input
+# 195-197, the benchmark (tests/bench/pipeline) 200-219, hand runs 220-224.
 # Every test is RUN_SERIAL: a whole pipeline fills the 2 cores, so latency, drops and the restart
 # time would measure the other tests.
 find_package(nlohmann_json 3 REQUIRED)
@@ -51,20 +51,25 @@ foreach(backend ${backends})
   math(EXPR domain "${domain} + 1")
 endforeach()
 
-# 2. kill -9 and restart of each service. The goal is poses again within 2 s; on a loaded 2-core machine
-# discovery alone has taken 1.3-2.5 s, so the test fails beyond 5 s and prints whether the goal was met.
+# 2. kill -9 and restart of each service: poses again within 2 s of the restart, on each backend and mixed.
 set(domain 185)
 foreach(service sim camera feature homography fusion)
   if(DAISY_WITH_FASTDDS)
     pipeline_test(pipeline_restart_${service}_fastdds 120 integration
       ${dir}/fault_restart.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --service ${service}
-      --dds fastdds --domain ${domain} --limit-s 5)
+      --dds fastdds --domain ${domain})
   endif()
   if(DAISY_WITH_CYCLONEDDS)
     math(EXPR cyclone_domain "${domain} + 5")
     pipeline_test(pipeline_restart_${service}_cyclonedds 120 "integration;heavy"
       ${dir}/fault_restart.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --service ${service}
-      --dds cyclonedds --domain ${cyclone_domain} --limit-s 5)
+      --dds cyclonedds --domain ${cyclone_domain})
+  endif()
+  if(DAISY_WITH_FASTDDS AND DAISY_WITH_CYCLONEDDS)
+    math(EXPR mixed_domain "${domain} + 40")
+    pipeline_test(pipeline_restart_${service}_mixed 120 "integration;heavy"
+      ${dir}/fault_restart.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --service ${service}
+      --dds mixed --domain ${mixed_domain})
   endif()
   math(EXPR domain "${domain} + 1")
 endforeach()

@@ -29,8 +29,7 @@ def main():
     ap.add_argument("--service", required=True, choices=pl.Pipeline.SERVICES)
     ap.add_argument("--domain", type=int, required=True)
     ap.add_argument("--dds", default="fastdds")
-    ap.add_argument("--limit-s", type=float, default=2.0, help="fail beyond this")
-    ap.add_argument("--goal-s", type=float, default=2.0, help="the issue's goal: reported, not failed")
+    ap.add_argument("--limit-s", type=float, default=2.0, help="fail beyond this (the issue's goal)")
     ap.add_argument("--run-before-s", type=float, default=4.0)
     ap.add_argument("--down-s", type=float, default=1.0)
     args = ap.parse_args()
@@ -94,8 +93,6 @@ def main():
         pl.check(pose is not None and resume_s <= args.limit_s,
                  "%s: poses resume %.3f s after the restart (limit %.1f s)" % (args.service, resume_s, args.limit_s),
                  failures)
-        print("%s goal: poses resume within %.1f s of the restart: %s (%.3f s)" %
-              (args.service, args.goal_s, "met" if resume_s <= args.goal_s else "NOT MET", resume_s))
         hb = probe.wait_for(lambda e: e["e"] == "heartbeat" and e["pid"] == victim.pid, 10, mark)
         pl.check(hb is not None and victim.pid != old_pid,
                  "the restarted %s (pid %d) publishes heartbeats" % (victim.name, victim.pid), failures)
