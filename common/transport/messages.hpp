@@ -151,16 +151,44 @@ struct TargetEstimate {
   }
 };
 
-/// Regulation errors of one drone (UAV paper eqs. (36)-(41)) (topic daisy/uav/error).
+enum class UavStatus : std::uint32_t { kTracked, kLost, kAmbiguous };
+
+/// Regulation errors of one drone (UAV paper eqs. (36)-(41)), in I_R (topic daisy/uav/error).
 struct UavError {
   std::uint64_t uav_id = 0;     ///< key
   std::uint64_t source_id = 0;  ///< key: the mothership that computed the errors
-  std::int64_t stamp_ns = 0;
+  std::int64_t stamp_ns = 0;    ///< stamp of the image the errors come from
+  UavStatus status = UavStatus::kTracked;
   std::array<double, 3> e_v{};
   std::array<double, 3> e_omega{};
-  std::array<double, 9> R_prime{};
-  std::vector<double> depth_ratios;  ///< at most 8
-  auto tie() const { return std::tie(uav_id, source_id, stamp_ns, e_v, e_omega, R_prime, depth_ratios); }
+  std::array<double, 36> covariance{};  ///< of (e_v, e_omega)
+  std::array<double, 9> R_prime{};      ///< F -> I_R, row-major
+  std::array<double, 9> R_rd{};         ///< F at its desired pose -> I_R
+  std::array<double, 3> m_e{};          ///< extended coordinates of point 1 in I_R, eq. (40)
+  double reference_depth_m = 0;         ///< z*_r1
+  std::vector<double> depth_ratios;     ///< at most 8
+  std::string detail;
+  auto tie() const {
+    return std::tie(uav_id, source_id, stamp_ns, status, e_v, e_omega, covariance, R_prime, R_rd, m_e,
+                    reference_depth_m, depth_ratios, detail);
+  }
+};
+
+enum class CommandMode : std::uint32_t { kSteer, kHold };
+
+/// A drone's velocity: twist of its target frame F, expressed in F (topic daisy/uav/command).
+struct VelocityCommand {
+  std::uint64_t uav_id = 0;     ///< key
+  std::uint64_t source_id = 0;  ///< key: the servo instance
+  std::int64_t stamp_ns = 0;    ///< stamp of the image the command comes from
+  CommandMode mode = CommandMode::kHold;
+  std::array<double, 3> linear_mps{};
+  std::array<double, 3> angular_radps{};
+  bool saturated = false;
+  std::string reason;
+  auto tie() const {
+    return std::tie(uav_id, source_id, stamp_ns, mode, linear_mps, angular_radps, saturated, reason);
+  }
 };
 
 enum class EntityKind : std::uint32_t { kVehicle, kCamera, kTarget, kUav };
@@ -221,6 +249,7 @@ DAISY_MSG_EQUALITY(PoseSource)
 DAISY_MSG_EQUALITY(VehiclePose)
 DAISY_MSG_EQUALITY(TargetEstimate)
 DAISY_MSG_EQUALITY(UavError)
+DAISY_MSG_EQUALITY(VelocityCommand)
 DAISY_MSG_EQUALITY(SimTruth)
 DAISY_MSG_EQUALITY(Counter)
 DAISY_MSG_EQUALITY(Heartbeat)

@@ -32,7 +32,8 @@ Qos defaultQos(MessageType type) {
       qos.depth = 16;
       return qos;
     }
-    case MessageType::kUavError: return qosProfile(QosProfile::kControl);
+    case MessageType::kUavError:
+    case MessageType::kVelocityCommand: return qosProfile(QosProfile::kControl);
     case MessageType::kVehiclePose:
     case MessageType::kSimTruth:
     case MessageType::kHeartbeat: return qosProfile(QosProfile::kState);

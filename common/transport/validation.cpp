@@ -139,9 +139,16 @@ Validation validateMessage(const msg::TargetEstimate& m) {
 
 Validation validateMessage(const msg::UavError& m) {
   if (auto v = checkStamp(m.stamp_ns); !v.ok) return v;
-  if (!allFinite(m.e_v) || !allFinite(m.e_omega) || !allFinite(m.R_prime) || !allFinite(m.depth_ratios)) {
+  if (!allFinite(m.e_v) || !allFinite(m.e_omega) || !allFinite(m.R_prime) || !allFinite(m.R_rd) ||
+      !allFinite(m.m_e) || !std::isfinite(m.reference_depth_m) || !allFinite(m.depth_ratios)) {
     return Validation::fail(DropReason::kNonFinite);
   }
+  return validateCovariance(m.covariance);
+}
+
+Validation validateMessage(const msg::VelocityCommand& m) {
+  if (auto v = checkStamp(m.stamp_ns); !v.ok) return v;
+  if (!allFinite(m.linear_mps) || !allFinite(m.angular_radps)) return Validation::fail(DropReason::kNonFinite);
   return Validation::pass();
 }
 

@@ -11,6 +11,7 @@ std::string messageTypeOfTopic(const std::string& topic) {
       {"daisy/camera/info", "CameraInfo"},   {"daisy/features", "FrameFeatures"},
       {"daisy/homography", "HomographyEstimate"}, {"daisy/vehicle/pose", "VehiclePose"},
       {"daisy/map/targets", "TargetEstimate"}, {"daisy/uav/error", "UavError"},
+      {"daisy/uav/command", "VelocityCommand"},
       {"daisy/sim/truth", "SimTruth"},       {"daisy/heartbeat", "Heartbeat"}};
   for (const auto& [name, type] : kTopics)
     if (topic == name) return type;
@@ -104,7 +105,7 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
       outcome.exit_code = 2;
       outcome.stderr_text = "daisy: echo: unknown topic " + inspect.topic +
                             " (daisy/camera/info, daisy/features, daisy/homography, daisy/vehicle/pose, "
-                            "daisy/map/targets, daisy/uav/error, daisy/sim/truth, daisy/heartbeat, "
+                            "daisy/map/targets, daisy/uav/error, daisy/uav/command, daisy/sim/truth, daisy/heartbeat, "
                             "daisy/camera/<camera>/image)\n";
       return outcome;
     }

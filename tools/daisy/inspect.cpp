@@ -99,6 +99,7 @@ int runTopics(const InspectOptions& options, runtime::StopSignal& stop) {
   topics.push_back(countTopic<msg::VehiclePose>(participant, transport::topics::kVehiclePose, "VehiclePose"));
   topics.push_back(countTopic<msg::TargetEstimate>(participant, transport::topics::kMapTargets, "TargetEstimate"));
   topics.push_back(countTopic<msg::UavError>(participant, transport::topics::kUavError, "UavError"));
+  topics.push_back(countTopic<msg::VelocityCommand>(participant, transport::topics::kUavCommand, "VelocityCommand"));
   topics.push_back(countTopic<msg::SimTruth>(participant, transport::topics::kSimTruth, "SimTruth"));
   topics.push_back(countTopic<msg::Heartbeat>(participant, transport::topics::kHeartbeat, "Heartbeat"));
   std::set<std::string> subscribed_cameras;
@@ -136,6 +137,7 @@ int runEcho(const InspectOptions& options, runtime::StopSignal& stop) {
   if (type == "VehiclePose") return echoTopic<msg::VehiclePose>(options, stop);
   if (type == "TargetEstimate") return echoTopic<msg::TargetEstimate>(options, stop);
   if (type == "UavError") return echoTopic<msg::UavError>(options, stop);
+  if (type == "VelocityCommand") return echoTopic<msg::VelocityCommand>(options, stop);
   if (type == "SimTruth") return echoTopic<msg::SimTruth>(options, stop);
   if (type == "Heartbeat") return echoTopic<msg::Heartbeat>(options, stop);
   std::fprintf(stderr, "daisy: echo: unknown topic %s\n", options.topic.c_str());

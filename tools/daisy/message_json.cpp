@@ -80,8 +80,18 @@ json toJson(const msg::TargetEstimate& m) {
 }
 
 json toJson(const msg::UavError& m) {
-  return {{"uav_id", m.uav_id}, {"source_id", m.source_id}, {"stamp_ns", m.stamp_ns}, {"e_v", m.e_v},
-          {"e_omega", m.e_omega}, {"R_prime", m.R_prime}, {"depth_ratios", m.depth_ratios}};
+  static const char* const kStatus[] = {"tracked", "lost", "ambiguous"};
+  const auto status = static_cast<std::size_t>(m.status);
+  return {{"uav_id", m.uav_id}, {"source_id", m.source_id}, {"stamp_ns", m.stamp_ns},
+          {"status", status < 3 ? kStatus[status] : "?"}, {"e_v", m.e_v}, {"e_omega", m.e_omega},
+          {"covariance", m.covariance}, {"R_prime", m.R_prime}, {"R_rd", m.R_rd}, {"m_e", m.m_e},
+          {"reference_depth_m", m.reference_depth_m}, {"depth_ratios", m.depth_ratios}, {"detail", m.detail}};
+}
+
+json toJson(const msg::VelocityCommand& m) {
+  return {{"uav_id", m.uav_id}, {"source_id", m.source_id}, {"stamp_ns", m.stamp_ns},
+          {"mode", m.mode == msg::CommandMode::kSteer ? "steer" : "hold"}, {"linear_mps", m.linear_mps},
+          {"angular_radps", m.angular_radps}, {"saturated", m.saturated}, {"reason", m.reason}};
 }
 
 json toJson(const msg::SimTruth& m) {

@@ -17,6 +17,7 @@ nlohmann::json toJson(const msg::HomographyEstimate& m);
 nlohmann::json toJson(const msg::VehiclePose& m);
 nlohmann::json toJson(const msg::TargetEstimate& m);
 nlohmann::json toJson(const msg::UavError& m);
+nlohmann::json toJson(const msg::VelocityCommand& m);
 nlohmann::json toJson(const msg::SimTruth& m);
 nlohmann::json toJson(const msg::Heartbeat& m);
 

@@ -259,20 +259,54 @@ void toCyclone(const msg::UavError& in, daisy_UavError& out, CycloneScratch&) {
   out.uav_id = in.uav_id;
   out.source_id = in.source_id;
   out.stamp_ns = in.stamp_ns;
+  out.status = static_cast<daisy_UavStatus>(in.status);
   toC(in.e_v, out.e_v);
   toC(in.e_omega, out.e_omega);
+  toC(in.covariance, out.covariance);
   toC(in.R_prime, out.R_prime);
+  toC(in.R_rd, out.R_rd);
+  toC(in.m_e, out.m_e);
+  out.reference_depth_m = in.reference_depth_m;
   viewSequence(in.depth_ratios, out.depth_ratios);
+  out.detail = view(in.detail);
+}
+
+void toCyclone(const msg::VelocityCommand& in, daisy_VelocityCommand& out, CycloneScratch&) {
+  out.uav_id = in.uav_id;
+  out.source_id = in.source_id;
+  out.stamp_ns = in.stamp_ns;
+  out.mode = static_cast<daisy_CommandMode>(in.mode);
+  toC(in.linear_mps, out.linear_mps);
+  toC(in.angular_radps, out.angular_radps);
+  out.saturated = in.saturated;
+  out.reason = view(in.reason);
+}
+
+void fromCyclone(const daisy_VelocityCommand& in, msg::VelocityCommand& out) {
+  out.uav_id = in.uav_id;
+  out.source_id = in.source_id;
+  out.stamp_ns = in.stamp_ns;
+  out.mode = static_cast<msg::CommandMode>(in.mode);
+  toArray(in.linear_mps, out.linear_mps);
+  toArray(in.angular_radps, out.angular_radps);
+  out.saturated = in.saturated;
+  out.reason = copyString(in.reason);
 }
 
 void fromCyclone(const daisy_UavError& in, msg::UavError& out) {
   out.uav_id = in.uav_id;
   out.source_id = in.source_id;
   out.stamp_ns = in.stamp_ns;
+  out.status = static_cast<msg::UavStatus>(in.status);
   toArray(in.e_v, out.e_v);
   toArray(in.e_omega, out.e_omega);
+  toArray(in.covariance, out.covariance);
   toArray(in.R_prime, out.R_prime);
+  toArray(in.R_rd, out.R_rd);
+  toArray(in.m_e, out.m_e);
+  out.reference_depth_m = in.reference_depth_m;
   copySequence(in.depth_ratios, out.depth_ratios);
+  out.detail = copyString(in.detail);
 }
 
 void toCyclone(const msg::SimTruth& in, daisy_SimTruth& out, CycloneScratch&) {

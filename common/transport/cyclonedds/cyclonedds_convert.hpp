@@ -30,6 +30,7 @@ DAISY_CYCLONE_TYPES(HomographyEstimate)
 DAISY_CYCLONE_TYPES(VehiclePose)
 DAISY_CYCLONE_TYPES(TargetEstimate)
 DAISY_CYCLONE_TYPES(UavError)
+DAISY_CYCLONE_TYPES(VelocityCommand)
 DAISY_CYCLONE_TYPES(SimTruth)
 DAISY_CYCLONE_TYPES(Heartbeat)
 #undef DAISY_CYCLONE_TYPES
@@ -49,6 +50,7 @@ void toCyclone(const msg::HomographyEstimate& in, daisy_HomographyEstimate& out,
 void toCyclone(const msg::VehiclePose& in, daisy_VehiclePose& out, CycloneScratch& scratch);
 void toCyclone(const msg::TargetEstimate& in, daisy_TargetEstimate& out, CycloneScratch& scratch);
 void toCyclone(const msg::UavError& in, daisy_UavError& out, CycloneScratch& scratch);
+void toCyclone(const msg::VelocityCommand& in, daisy_VelocityCommand& out, CycloneScratch& scratch);
 void toCyclone(const msg::SimTruth& in, daisy_SimTruth& out, CycloneScratch& scratch);
 void toCyclone(const msg::Heartbeat& in, daisy_Heartbeat& out, CycloneScratch& scratch);
 
@@ -59,6 +61,7 @@ void fromCyclone(const daisy_HomographyEstimate& in, msg::HomographyEstimate& ou
 void fromCyclone(const daisy_VehiclePose& in, msg::VehiclePose& out);
 void fromCyclone(const daisy_TargetEstimate& in, msg::TargetEstimate& out);
 void fromCyclone(const daisy_UavError& in, msg::UavError& out);
+void fromCyclone(const daisy_VelocityCommand& in, msg::VelocityCommand& out);
 void fromCyclone(const daisy_SimTruth& in, msg::SimTruth& out);
 void fromCyclone(const daisy_Heartbeat& in, msg::Heartbeat& out);
 

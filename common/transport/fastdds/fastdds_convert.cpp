@@ -231,20 +231,54 @@ void toFast(const msg::UavError& in, ::daisy::UavError& out) {
   out.uav_id(in.uav_id);
   out.source_id(in.source_id);
   out.stamp_ns(in.stamp_ns);
+  out.status(static_cast<::daisy::UavStatus>(in.status));
   out.e_v(in.e_v);
   out.e_omega(in.e_omega);
+  out.covariance(in.covariance);
   out.R_prime(in.R_prime);
+  out.R_rd(in.R_rd);
+  out.m_e(in.m_e);
+  out.reference_depth_m(in.reference_depth_m);
   out.depth_ratios(in.depth_ratios);
+  out.detail(in.detail);
+}
+
+void toFast(const msg::VelocityCommand& in, ::daisy::VelocityCommand& out) {
+  out.uav_id(in.uav_id);
+  out.source_id(in.source_id);
+  out.stamp_ns(in.stamp_ns);
+  out.mode(static_cast<::daisy::CommandMode>(in.mode));
+  out.linear_mps(in.linear_mps);
+  out.angular_radps(in.angular_radps);
+  out.saturated(in.saturated);
+  out.reason(in.reason);
+}
+
+void fromFast(::daisy::VelocityCommand& in, msg::VelocityCommand& out) {
+  out.uav_id = in.uav_id();
+  out.source_id = in.source_id();
+  out.stamp_ns = in.stamp_ns();
+  out.mode = static_cast<msg::CommandMode>(in.mode());
+  out.linear_mps = in.linear_mps();
+  out.angular_radps = in.angular_radps();
+  out.saturated = in.saturated();
+  out.reason = std::move(in.reason());
 }
 
 void fromFast(::daisy::UavError& in, msg::UavError& out) {
   out.uav_id = in.uav_id();
   out.source_id = in.source_id();
   out.stamp_ns = in.stamp_ns();
+  out.status = static_cast<msg::UavStatus>(in.status());
   out.e_v = in.e_v();
   out.e_omega = in.e_omega();
+  out.covariance = in.covariance();
   out.R_prime = in.R_prime();
+  out.R_rd = in.R_rd();
+  out.m_e = in.m_e();
+  out.reference_depth_m = in.reference_depth_m();
   out.depth_ratios = std::move(in.depth_ratios());
+  out.detail = std::move(in.detail());
 }
 
 void toFast(const msg::SimTruth& in, ::daisy::SimTruth& out) {

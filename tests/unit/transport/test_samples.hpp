@@ -178,8 +178,32 @@ inline msg::UavError makeSample<msg::UavError>(std::uint64_t key, std::uint64_t 
     m.e_v[i] = value(key, revision, i);
     m.e_omega[i] = -value(key, revision, 3 + i);
   }
-  for (int i = 0; i < 9; ++i) m.R_prime[i] = value(key, revision, 10 + i);
+  m.status = static_cast<msg::UavStatus>(key % 3);
+  for (int i = 0; i < 9; ++i) {
+    m.R_prime[i] = value(key, revision, 10 + i);
+    m.R_rd[i] = value(key, revision, 40 + i);
+  }
+  for (int i = 0; i < 6; ++i) m.covariance[i * 7] = 1e-6 * (1 + i);  // diagonal: PSD
+  for (int i = 0; i < 3; ++i) m.m_e[i] = value(key, revision, 50 + i);
+  m.reference_depth_m = 6.0 + value(key, revision, 55);
   m.depth_ratios = {value(key, revision, 30), value(key, revision, 31)};
+  m.detail = "detail " + std::to_string(key);
+  return m;
+}
+
+template <>
+inline msg::VelocityCommand makeSample<msg::VelocityCommand>(std::uint64_t key, std::uint64_t revision) {
+  msg::VelocityCommand m;
+  m.uav_id = key;
+  m.source_id = 0xC0000000000000F1ULL + key;
+  m.stamp_ns = stampFor(key, revision);
+  m.mode = key % 2 ? msg::CommandMode::kSteer : msg::CommandMode::kHold;
+  for (int i = 0; i < 3; ++i) {
+    m.linear_mps[i] = value(key, revision, i);
+    m.angular_radps[i] = -value(key, revision, 3 + i);
+  }
+  m.saturated = revision % 2 == 1;
+  m.reason = "reason " + std::to_string(revision);
   return m;
 }
 

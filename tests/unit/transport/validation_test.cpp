@@ -21,7 +21,7 @@ void expectDropped(const Validation& v, DropReason reason) {
 template <class T>
 class ValidationAll : public ::testing::Test {};
 using AllMessages = ::testing::Types<msg::Image, msg::CameraInfo, msg::FrameFeatures, msg::HomographyEstimate,
-                                     msg::VehiclePose, msg::TargetEstimate, msg::UavError, msg::SimTruth,
+                                     msg::VehiclePose, msg::TargetEstimate, msg::UavError, msg::VelocityCommand, msg::SimTruth,
                                      msg::Heartbeat>;
 TYPED_TEST_SUITE(ValidationAll, AllMessages);
 
@@ -132,6 +132,9 @@ TEST(Validation, RejectsNaNInHomographyAndFeatures) {
   auto u = makeSample<msg::UavError>(1, 1);
   u.e_omega[0] = kNaN;
   expectDropped(validateMessage(u), DropReason::kNonFinite);
+  auto c = makeSample<msg::VelocityCommand>(1, 1);
+  c.angular_radps[2] = kNaN;
+  expectDropped(validateMessage(c), DropReason::kNonFinite);
 }
 
 TEST(Validation, EveryReasonHasADistinctName) {
