@@ -11,8 +11,14 @@ Eigen::Vector3d rotationError(const Eigen::Matrix3d& R_prime, const Eigen::Matri
   return unitQuaternion(R_prime).vec() - unitQuaternion(R_rd).vec();  // eq. (38)
 }
 
+Eigen::Matrix3d nearestRotationAbout(const Eigen::Matrix3d& R, const Eigen::Vector3d& n) {
+  const Eigen::Vector3d w(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  const double angle = std::atan2(n.dot(w), R.trace() - n.dot(R * n));
+  return Eigen::AngleAxisd(angle, n.normalized()).toRotationMatrix();
+}
+
 RegulationError regulationErrorFromImages(const UavImagePoints& points, const Eigen::Matrix3d& A,
-                                          const Eigen::Matrix3d& R_star_r) {
+                                          const Eigen::Matrix3d& R_star_r, bool level) {
   RegulationError e;
   const Points2 m = normalizedPoints(points.uav_px, A);
   const Points2 m_star = normalizedPoints(points.reference_px, A);
@@ -75,8 +81,8 @@ RegulationError regulationErrorFromImages(const UavImagePoints& points, const Ei
 
   // Eq. (11) with Remark 1: R_r = R*_r R*ᵀ gives R*; R̄ = R R*ᵀ gives R; R̄_rd = R_rd R*_rᵀ gives R_rd.
   e.R_r = r.R;
-  e.R_bar = e.H.best().R;
-  e.R_bar_rd = e.H_rd.best().R;
+  e.R_bar = level ? nearestRotationAbout(e.H.best().R, n_star) : e.H.best().R;
+  e.R_bar_rd = level ? nearestRotationAbout(e.H_rd.best().R, n_star_r) : e.H_rd.best().R;
   e.R_star = e.R_r.transpose() * R_star_r;
   e.R = e.R_bar * e.R_star;
   e.R_rd = e.R_bar_rd * R_star_r;

@@ -51,9 +51,16 @@ struct RegulationError {
 };
 
 /// e_v, e_ω from the four images' points, intrinsics A and the known R*_r (F* → I_R). R*_r also gives
-/// π*'s normal in I_R, which picks the physical solution of every decomposition.
+/// π*'s normal in I_R, which picks the physical solution of every decomposition. With `level`, the
+/// paper's assumption that π and π* are parallel (n* shared) is imposed on the rotations as well: R̄ and
+/// R̄_rd are taken as the nearest rotations about n* and n*_r, so a drone's measured tilt is exactly the
+/// reference object's and image noise cannot tilt R' (e_v does not depend on R̄).
 RegulationError regulationErrorFromImages(const UavImagePoints& points, const Eigen::Matrix3d& A,
-                                          const Eigen::Matrix3d& R_star_r);
+                                          const Eigen::Matrix3d& R_star_r, bool level = false);
+
+/// The rotation about unit axis n nearest to R (Frobenius norm): angle atan2(nᵀ w, tr R - nᵀ R n) with
+/// w = vee(R - Rᵀ).
+Eigen::Matrix3d nearestRotationAbout(const Eigen::Matrix3d& R, const Eigen::Vector3d& n);
 
 /// e_v, e_ω from the true geometry: the drone T_IR_F, its desired pose T_IR_Fd and the reference
 /// object T_IR_Fstar in I_R, and point 1 of the drone's (s_11) and the reference object's (s_21) corners.

@@ -1,13 +1,10 @@
 #include "mapping/map_file.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "runtime/atomic_file.hpp"
 
 namespace daisy::mapping {
 namespace {
@@ -41,10 +38,6 @@ T required(const json& o, const char* key, const std::string& path) {
   } catch (const json::exception&) {
     throw std::runtime_error(path + "." + key + ": wrong type");
   }
-}
-
-std::string errnoText(const std::string& what, const std::string& path) {
-  return path + ": " + what + ": " + std::strerror(errno);
 }
 
 }  // namespace
@@ -138,42 +131,7 @@ MapLoadResult loadMapFile(const std::string& path, const PromotionRule& rule) {
 }
 
 std::string saveMapFile(const TargetMap& map, const std::string& path) {
-  const std::string text = mapToJson(map);
-  const std::string temp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return errnoText("cannot create", temp);
-  size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string error = errnoText("write failed", temp);
-      ::close(fd);
-      ::unlink(temp.c_str());
-      return error;
-    }
-    written += static_cast<size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
-    const std::string error = errnoText("fsync failed", temp);
-    ::close(fd);
-    ::unlink(temp.c_str());
-    return error;
-  }
-  ::close(fd);
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    const std::string error = errnoText("rename failed", path);
-    ::unlink(temp.c_str());
-    return error;
-  }
-  const auto slash = path.find_last_of('/');
-  const std::string folder = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-  const int dir_fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir_fd >= 0) {
-    ::fsync(dir_fd);
-    ::close(dir_fd);
-  }
-  return {};
+  return runtime::writeFileAtomically(path, mapToJson(map));
 }
 
 }  // namespace daisy::mapping

@@ -3,6 +3,7 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 
 add_library(daisy_runtime
+  atomic_file.cpp
   health.cpp
   ids.cpp
   service.cpp

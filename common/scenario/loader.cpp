@@ -3,6 +3,7 @@
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/util/json_util.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "scenario.pb.h"
+#include "scenario/truth.hpp"
 
 namespace daisy::scenario {
 namespace {
@@ -169,6 +171,11 @@ Target toTarget(const proto::Target& in, const std::string& path) {
   if (!in.has_pose()) fail(join(path, "pose"), "missing");
   out.T_G_T = toPose(in.pose(), join(path, "pose"));
   out.surveyed = in.surveyed();
+  out.mounted_on = in.mounted_on();
+  if (out.mounted()) {
+    if (out.surveyed) fail(join(path, "surveyed"), "a target mounted on a vehicle cannot be surveyed");
+    out.T_V_T = out.T_G_T;  // placed in G once the vehicles are read
+  }
   return out;
 }
 
@@ -277,6 +284,19 @@ Vehicle toVehicle(const proto::Vehicle& in, const std::string& path, std::set<st
     if (out.kind != VehicleKind::kAir) fail(join(path, "desired_pose"), "only allowed for an air vehicle");
     out.desired_pose = toPose(in.desired_pose(), join(path, "desired_pose"));
   }
+  if (in.commanded()) {
+    if (out.kind != VehicleKind::kAir) fail(join(path, "commanded"), "only allowed for an air vehicle");
+    if (!out.desired_pose) fail(join(path, "desired_pose"), "missing (required for a commanded vehicle)");
+    if (out.trajectory.size() != 1)
+      fail(trajectory, "a commanded vehicle has exactly one waypoint (where it starts)");
+    out.commanded = true;
+  }
+  if (in.has_tilt_noise_deg()) {
+    if (!out.commanded) fail(join(path, "tilt_noise_deg"), "only allowed for a commanded vehicle");
+    requireFinite(in.tilt_noise_deg(), join(path, "tilt_noise_deg"));
+    if (in.tilt_noise_deg() < 0) fail(join(path, "tilt_noise_deg"), "must be >= 0");
+    out.tilt_noise_rad = in.tilt_noise_deg() * M_PI / 180.0;
+  }
   return out;
 }
 
@@ -314,6 +334,15 @@ Scenario toScenario(const proto::Scenario& in) {
     out.vehicles.push_back(toVehicle(in.vehicles(i), path, camera_ids));
     if (!vehicle_ids.insert(out.vehicles.back().id).second)
       fail(join(path, "id"), "duplicate vehicle id \"" + out.vehicles.back().id + "\"");
+  }
+  for (std::size_t i = 0; i < out.targets.size(); ++i) {
+    Target& target = out.targets[i];
+    if (!target.mounted()) continue;
+    const auto vehicle = std::find_if(out.vehicles.begin(), out.vehicles.end(),
+                                      [&](const Vehicle& v) { return v.id == target.mounted_on; });
+    if (vehicle == out.vehicles.end())
+      fail(join(indexed("targets", i), "mounted_on"), "no vehicle \"" + target.mounted_on + "\"");
+    target.T_G_T = vehiclePoseAt(*vehicle, vehicle->trajectory.front().t_s) * target.T_V_T;
   }
   if (in.has_noise()) out.noise = toNoise(in.noise(), "noise");
   if (in.has_reference_camera_pose())

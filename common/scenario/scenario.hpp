@@ -46,6 +46,11 @@ struct Target {
   Pose T_G_T = Pose::Identity();
   /// True when the pose is known to the services (surveyed); otherwise truth for the simulator only.
   bool surveyed = false;
+  /// A target carried by a vehicle (a drone's target, the UAV paper's F): the vehicle's id and the
+  /// target's pose in the vehicle frame. T_G_T is then where it is at t = 0.
+  std::string mounted_on;
+  Pose T_V_T = Pose::Identity();
+  bool mounted() const { return !mounted_on.empty(); }
 };
 
 struct Camera {
@@ -77,6 +82,12 @@ struct Vehicle {
   std::vector<Waypoint> trajectory;
   /// Air vehicles: the desired T_G_V the regulation drives toward (UAV paper).
   std::optional<Pose> desired_pose;
+  /// Air vehicles: moved by velocity commands (daisy/uav/command) from the first waypoint, which is then
+  /// the only one, instead of following the trajectory.
+  bool commanded = false;
+  /// Commanded vehicles: roll and pitch drawn each tick with this sigma (radians): a drone that is not
+  /// quite level, against the UAV paper's assumption.
+  double tilt_noise_rad = 0;
 };
 
 /// What the renderer adds to every image (DESIGN.md): never injected into corner truth.

@@ -93,10 +93,21 @@ TargetInImage projectTarget(const geometry::CameraModel& camera, const Pose& T_G
   return out;
 }
 
+std::vector<Target> targetsAt(const Scenario& scenario, double t_s) {
+  std::vector<Target> targets = scenario.targets;
+  for (Target& target : targets) {
+    if (!target.mounted()) continue;
+    for (const Vehicle& vehicle : scenario.vehicles)
+      if (vehicle.id == target.mounted_on) target.T_G_T = vehiclePoseAt(vehicle, t_s) * target.T_V_T;
+  }
+  return targets;
+}
+
 Truth truthAt(const Scenario& scenario, double t_s) {
   Truth truth;
   truth.t_s = t_s;
-  for (const Target& target : scenario.targets)
+  const std::vector<Target> targets = targetsAt(scenario, t_s);
+  for (const Target& target : targets)
     truth.targets.push_back({target.id, target.T_G_T, targetCornersInG(target)});
   for (const Vehicle& vehicle : scenario.vehicles) {
     VehicleTruth vehicle_truth;
@@ -106,8 +117,8 @@ Truth truthAt(const Scenario& scenario, double t_s) {
       CameraTruth camera_truth;
       camera_truth.camera_id = camera.id;
       camera_truth.T_G_C = vehicle_truth.T_G_V * camera.T_V_C;
-      for (std::size_t i = 0; i < scenario.targets.size(); ++i) {
-        TargetInImage seen = projectTarget(camera.intrinsics, camera_truth.T_G_C, scenario.targets[i], i);
+      for (std::size_t i = 0; i < targets.size(); ++i) {
+        TargetInImage seen = projectTarget(camera.intrinsics, camera_truth.T_G_C, targets[i], i);
         if (!seen.in_front || !seen.facing) continue;
         double min_x = seen.corners_px[0].x(), max_x = min_x, min_y = seen.corners_px[0].y(), max_y = min_y;
         for (const auto& c : seen.corners_px) {

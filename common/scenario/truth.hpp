@@ -76,6 +76,10 @@ struct Truth {
   std::vector<TargetTruth> targets;
 };
 
+/// The scenario's targets with those mounted on vehicles placed where their vehicle's trajectory has them
+/// at t_s (a commanded vehicle stays at its first waypoint here: the simulator moves it).
+std::vector<Target> targetsAt(const Scenario& scenario, double t_s);
+
 Truth truthAt(const Scenario& scenario, double t_s);
 
 }  // namespace daisy::scenario

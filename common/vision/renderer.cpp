@@ -523,6 +523,10 @@ void Renderer::setTargets(std::vector<scenario::Target> targets) {
   impl_->prepare();
 }
 
+void Renderer::setTargetPose(std::size_t index, const geometry::Pose& T_G_T) {
+  impl_->targets.at(index).T_G_T = T_G_T;
+}
+
 const std::vector<scenario::Target>& Renderer::targets() const { return impl_->targets; }
 
 }  // namespace daisy::vision

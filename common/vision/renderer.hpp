@@ -123,8 +123,10 @@ class Renderer {
   const RenderOptions& options() const;
   /// Changes options between frames (e.g. exposure); same checks as the constructor.
   void setOptions(const RenderOptions& options);
-  /// Replaces the targets (e.g. targets carried by moving vehicles); same checks as the constructor.
+  /// Replaces the targets; same checks as the constructor.
   void setTargets(std::vector<scenario::Target> targets);
+  /// Moves target `index` (one carried by a moving vehicle) to T_G_T; nothing is re-prepared.
+  void setTargetPose(std::size_t index, const geometry::Pose& T_G_T);
   const std::vector<scenario::Target>& targets() const;
 
  private:

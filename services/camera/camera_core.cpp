@@ -251,10 +251,29 @@ SyntheticCamera::SyntheticCamera(const scenario::Scenario& scenario, CameraSetup
         vision::RenderOptions options = vision::renderOptionsFrom(scenario.noise);
         options.format = encoding == Encoding::kMono8 ? vision::PixelFormat::kGrey8 : vision::PixelFormat::kBgr8;
         return options;
-      }()) {}
+      }()) {
+  for (std::size_t i = 0; i < scenario.targets.size(); ++i)
+    if (scenario.targets[i].mounted()) mounted_.emplace_back(runtime::stableId(scenario.targets[i].id), i);
+}
 
 bool SyntheticCamera::isOwnTruth(const msg::SimTruth& truth) const {
   return truth.kind == msg::EntityKind::kCamera && truth.entity_id == camera_.camera_id;
+}
+
+std::optional<std::size_t> SyntheticCamera::mountedTargetOf(const msg::SimTruth& truth) const {
+  if (truth.kind != msg::EntityKind::kTarget) return std::nullopt;
+  for (const auto& [id, index] : mounted_)
+    if (id == truth.entity_id) return index;
+  return std::nullopt;
+}
+
+void SyntheticCamera::moveTarget(std::size_t index, const msg::Pose& T_G_T) {
+  const auto& p = T_G_T.position_m;
+  const auto& q = T_G_T.quaternion_wxyz;
+  geometry::Pose T = geometry::Pose::Identity();
+  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  renderer_.setTargetPose(index, T);
 }
 
 vision::RenderedFrame SyntheticCamera::render(const msg::SimTruth& truth) {

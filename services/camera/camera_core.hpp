@@ -84,6 +84,11 @@ class SyntheticCamera {
 
   /// True when `truth` is this camera's entity (kind camera, entity_id = camera id).
   bool isOwnTruth(const msg::SimTruth& truth) const;
+  /// The scenario index of the target `truth` is about when that target rides on a vehicle (its pose
+  /// then comes from the simulator), else nullopt.
+  std::optional<std::size_t> mountedTargetOf(const msg::SimTruth& truth) const;
+  /// Draws mounted target `index` at T_G_T from now on.
+  void moveTarget(std::size_t index, const msg::Pose& T_G_T);
   /// Renders the frame the truth describes (T_G_C = truth.T_G_E, noise seed from id and stamp).
   vision::RenderedFrame render(const msg::SimTruth& truth);
 
@@ -94,6 +99,7 @@ class SyntheticCamera {
   CameraSetup camera_;
   Encoding encoding_;
   vision::Renderer renderer_;
+  std::vector<std::pair<std::uint64_t, std::size_t>> mounted_;  ///< entity id, target index
 };
 
 /// Frames from a folder, a video file or a device, through OpenCV.

@@ -1,6 +1,8 @@
 #include "camera/camera_node.hpp"
 
 #include <chrono>
+#include <map>
+#include <mutex>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
@@ -29,9 +31,19 @@ int runSynthetic(runtime::Service& service, const CameraOptions& options, Synthe
   auto& health = service.health();
   auto& log = service.log();
   runtime::LatestSlot<msg::SimTruth> mailbox;
+  // Targets riding on vehicles (drones): their latest truth, drawn with the next frame. The simulator
+  // writes a tick's targets before its cameras, so a frame shows them where they were at its stamp.
+  std::mutex moved_mutex;
+  std::map<std::size_t, msg::Pose> moved;
   auto truth_reader = participant.createReader<msg::SimTruth>(
       transport::topics::kSimTruth, [&](transport::Sample<msg::SimTruth>&& sample) {
-        if (!sample.info.valid_data || !synthetic.isOwnTruth(sample.data)) return;
+        if (!sample.info.valid_data) return;
+        if (const auto index = synthetic.mountedTargetOf(sample.data)) {
+          std::lock_guard<std::mutex> lock(moved_mutex);
+          moved[*index] = sample.data.T_G_E;
+          return;
+        }
+        if (!synthetic.isOwnTruth(sample.data)) return;
         health.count("received.truth");
         if (mailbox.put(std::move(sample.data))) health.drop("behind");
       });
@@ -58,6 +70,11 @@ int runSynthetic(runtime::Service& service, const CameraOptions& options, Synthe
                static_cast<double>(last_stamp_ns - truth->stamp_ns) * 1e-9);
     }
     last_stamp_ns = truth->stamp_ns;
+    {
+      std::lock_guard<std::mutex> lock(moved_mutex);
+      for (const auto& [index, pose] : moved) synthetic.moveTarget(index, pose);
+      moved.clear();
+    }
     const auto start = std::chrono::steady_clock::now();
     vision::RenderedFrame frame = synthetic.render(*truth);
     const double render_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();

@@ -158,27 +158,30 @@ FrameOutcome FeatureCore::process(const msg::Image& image) {
   out.features.stamp_ns = image.stamp_ns;
   out.features.sequence_number = image.sequence_number;
   out.features.targets.reserve(result.detections.size());
-  for (const vision::TargetDetection& d : result.detections) {
-    if (d.id < 0) continue;
-    msg::TargetObservation obs;
-    const bool tag = d.family == vision::TargetFamily::kAprilTag36h11;
-    obs.family = std::string(tag ? runtime::kAprilTagFamily : runtime::kColourFamily);
-    obs.code = static_cast<std::uint32_t>(d.id);
-    obs.target_id = runtime::targetKey(obs.family, obs.code);
-    for (int i = 0; i < 4; ++i) {
-      obs.corners_px[2 * i] = d.undistorted_corners_px[i].x();
-      obs.corners_px[2 * i + 1] = d.undistorted_corners_px[i].y();
-      const Eigen::Matrix2d& C = d.undistorted_covariances_px2[i];
-      obs.corner_covariance_px2[4 * i + 0] = C(0, 0);
-      // Symmetric to the last bit (the propagation J C J^T leaves rounding asymmetry).
-      const double xy = 0.5 * (C(0, 1) + C(1, 0));
-      obs.corner_covariance_px2[4 * i + 1] = xy;
-      obs.corner_covariance_px2[4 * i + 2] = xy;
-      obs.corner_covariance_px2[4 * i + 3] = C(1, 1);
-    }
-    out.features.targets.push_back(std::move(obs));
-  }
+  for (const vision::TargetDetection& d : result.detections)
+    if (auto obs = observationOf(d)) out.features.targets.push_back(std::move(*obs));
   return out;
+}
+
+std::optional<msg::TargetObservation> observationOf(const vision::TargetDetection& d) {
+  if (d.id < 0) return std::nullopt;
+  msg::TargetObservation obs;
+  const bool tag = d.family == vision::TargetFamily::kAprilTag36h11;
+  obs.family = std::string(tag ? runtime::kAprilTagFamily : runtime::kColourFamily);
+  obs.code = static_cast<std::uint32_t>(d.id);
+  obs.target_id = runtime::targetKey(obs.family, obs.code);
+  for (int i = 0; i < 4; ++i) {
+    obs.corners_px[2 * i] = d.undistorted_corners_px[i].x();
+    obs.corners_px[2 * i + 1] = d.undistorted_corners_px[i].y();
+    const Eigen::Matrix2d& C = d.undistorted_covariances_px2[i];
+    obs.corner_covariance_px2[4 * i + 0] = C(0, 0);
+    // Symmetric to the last bit (the propagation J C J^T leaves rounding asymmetry).
+    const double xy = 0.5 * (C(0, 1) + C(1, 0));
+    obs.corner_covariance_px2[4 * i + 1] = xy;
+    obs.corner_covariance_px2[4 * i + 2] = xy;
+    obs.corner_covariance_px2[4 * i + 3] = C(1, 1);
+  }
+  return obs;
 }
 
 }  // namespace daisy::feature

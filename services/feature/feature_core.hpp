@@ -55,6 +55,10 @@ struct FrameOutcome {
   double detect_us = 0.0;          ///< time spent in the detector
 };
 
+/// The observation of one detection (undistorted corners and their covariance, id from family and code),
+/// or nullopt for a detection without an id.
+std::optional<msg::TargetObservation> observationOf(const vision::TargetDetection& detection);
+
 /// Detects targets in one camera's images.
 class FeatureCore {
  public:

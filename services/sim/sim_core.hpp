@@ -56,15 +56,21 @@ class TickSchedule {
 /// The scenario's last waypoint time over all vehicles (s): the default duration.
 double lastWaypointTime(const scenario::Scenario& scenario);
 
-/// State of one simulated vehicle: where it is and how fast it moves. Today it follows its trajectory
-/// (scenario::vehiclePoseAt); the state lives here so that another motion model (air vehicles moved by
-/// velocity commands) can replace advanceTo without touching the schedule or the publishing.
+/// State of one simulated vehicle: where it is and how fast it moves. A scripted vehicle follows its
+/// trajectory (scenario::vehiclePoseAt). A commanded one (a drone) starts at its one waypoint and flies
+/// the last velocity command as a multirotor does: level, with the command's linear velocity and its yaw
+/// rate; roll and pitch rates are not flown. A command older than kCommandTimeout_s counts as zero.
 class SimVehicle {
  public:
-  explicit SimVehicle(const scenario::Vehicle& vehicle);
+  static constexpr double kCommandTimeout_s = 0.5;
+  /// `seed` draws the tilt noise of a commanded vehicle.
+  explicit SimVehicle(const scenario::Vehicle& vehicle, std::uint64_t seed = 0);
 
   /// Moves the vehicle to scenario time t_s (non-decreasing between calls).
   void advanceTo(double t_s);
+  /// Commanded vehicles: fly the twist of V (linear velocity of V's origin and angular velocity, both in
+  /// V) from scenario time t_s on. Ignored for a scripted vehicle.
+  void command(const Eigen::Vector3d& v_V, const Eigen::Vector3d& w_V, double t_s);
 
   const scenario::Vehicle& vehicle() const { return *vehicle_; }
   /// T_G_V at the last advanceTo.
@@ -76,6 +82,14 @@ class SimVehicle {
  private:
   const scenario::Vehicle* vehicle_;
   geometry::Pose T_G_V_ = geometry::Pose::Identity();
+  // Commanded vehicles: the level pose (position, yaw), the time it was integrated to, the command.
+  Eigen::Vector3d position_G_ = Eigen::Vector3d::Zero();
+  double yaw_ = 0;
+  double t_s_ = 0;
+  Eigen::Vector3d command_v_V_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d command_w_V_ = Eigen::Vector3d::Zero();
+  double command_t_s_ = -1e300;
+  std::uint64_t noise_state_ = 0;
   Eigen::Vector3d v_G_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_G_ = Eigen::Vector3d::Zero();
 };
@@ -87,9 +101,12 @@ class SimCore {
   SimCore(const scenario::Scenario& scenario, std::int64_t epoch_ns, std::string source_name = "sim");
 
   /// Advances every vehicle to the tick and returns, in order, one SimTruth per target
-  /// (kind kTarget), per vehicle (kVehicle) and per due camera (kCamera, T_G_E = T_G_V * T_V_C),
-  /// stamped epoch_ns + tick.t_ns.
+  /// (kind kTarget; a mounted target where its vehicle is), per vehicle (kVehicle, kUav for a commanded
+  /// one) and per due camera (kCamera, T_G_E = T_G_V * T_V_C), stamped epoch_ns + tick.t_ns.
   std::vector<msg::SimTruth> truthAt(const Tick& tick);
+  /// A velocity command for the commanded vehicle whose target is F (the twist of F in F), applied from
+  /// scenario time t_s. False (and nothing applied) when uav_id names no commanded vehicle.
+  bool command(const msg::VelocityCommand& command, double t_s);
 
   std::int64_t epochNs() const { return epoch_ns_; }
   const std::vector<SimVehicle>& vehicles() const { return vehicles_; }
@@ -97,6 +114,7 @@ class SimCore {
  private:
   const scenario::Scenario* scenario_;
   std::int64_t epoch_ns_;
+  double t_s_ = 0;
   std::uint64_t source_id_;
   std::vector<SimVehicle> vehicles_;
 };

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <mutex>
+#include <optional>
 
 #include "sim/sim_core.hpp"
 
@@ -19,6 +21,26 @@ int runSim(runtime::Service& service, const SimOptions& options) {
 
   SimCore core(scenario, epoch_ns);
   TickSchedule schedule(scenario, duration_s);
+  // Velocity commands for the drones arrive from the servo on a DDS thread; the core is the tick loop's.
+  std::mutex core_mutex;
+  std::optional<transport::Reader<msg::VelocityCommand>> command_reader;
+  const bool any_commanded = std::any_of(scenario.vehicles.begin(), scenario.vehicles.end(),
+                                         [](const scenario::Vehicle& v) { return v.commanded; });
+  if (any_commanded) {
+    command_reader.emplace(participant.createReader<msg::VelocityCommand>(
+        transport::topics::kUavCommand, [&](transport::Sample<msg::VelocityCommand>&& s) {
+          if (!s.info.valid_data) return;
+          // Flown from now on the simulated clock (the command answers an image of the past).
+          const double t_s = static_cast<double>(runtime::nowNs() - epoch_ns) * 1e-9 * options.rate;
+          std::lock_guard<std::mutex> lock(core_mutex);
+          if (core.command(s.data, t_s)) {
+            service.health().count("received.commands");
+          } else {
+            service.health().drop("unknown_uav");
+          }
+        }));
+    service.watchReader("commands", *command_reader);
+  }
   auto& log = service.log();
   log.info("playing scenario '{}' for {:.3f} s at rate {} (epoch {} ns)", scenario.name, duration_s,
            options.rate, epoch_ns);
@@ -37,7 +59,11 @@ int runSim(runtime::Service& service, const SimOptions& options) {
     if (service.stopRequested()) return 0;
     const std::int64_t late_ns = runtime::nowNs() - wall_target_ns;
     if (late_ns > 20'000'000) service.health().count("late.ticks");
-    const std::vector<msg::SimTruth> truths = core.truthAt(*tick);
+    std::vector<msg::SimTruth> truths;
+    {
+      std::lock_guard<std::mutex> lock(core_mutex);
+      truths = core.truthAt(*tick);
+    }
     for (const msg::SimTruth& truth : truths) {
       if (writer.write(truth)) {
         service.health().count("published.truth");

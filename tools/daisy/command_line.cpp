@@ -52,6 +52,9 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
   demo_cmd->add_option("--rate", demo.rate, "Simulated seconds per wall second")->check(CLI::PositiveNumber)->capture_default_str();
   demo_cmd->add_option("--bin-dir", demo.bin_dir, "Directory of the daisy-<service> executables (default: daisy's own)")
       ->check(CLI::ExistingDirectory);
+  demo_cmd->add_option("--goal", demo.goal_path,
+                       "mothership: the goal file (from daisy-fusion --write-goal) instead of rendering it")
+      ->check(CLI::ExistingFile);
   demo_cmd->add_option("--run-dir", demo.run_dir, "Keep logs and maps here (default: a temporary directory, removed)");
   demo_cmd->add_option("--log-level", demo.log_level, "The services' log level")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))

@@ -24,6 +24,7 @@ struct DemoOptions {
   std::string run_dir;         ///< logs and maps; default: a temporary directory removed at the end
   std::string log_level = "info";  ///< the services' --log-level
   double startup_timeout_s = 20.0; ///< how long to wait for every service's heartbeat before the sim starts
+  std::string goal_path;       ///< mothership: the goal file (daisy-uav-goal/1) instead of one rendered from the scenario
 };
 
 /// Options of `daisy topics` and `daisy echo`.

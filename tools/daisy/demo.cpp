@@ -56,6 +56,7 @@ struct Monitor {
   std::optional<transport::Reader<msg::TargetEstimate>> targets;
   std::optional<transport::Reader<msg::FrameFeatures>> features;
   std::optional<transport::Reader<msg::UavError>> uav;
+  std::optional<transport::Reader<msg::VelocityCommand>> commands;
   std::optional<transport::Reader<msg::SimTruth>> truth;
   std::atomic<std::uint64_t> heartbeat_count{0};
   std::atomic<std::uint64_t> truth_count{0};
@@ -98,9 +99,16 @@ void subscribeRun(Monitor& m, RunRecorder& recorder) {
                                               [&recorder](transport::Sample<msg::UavError>&& s) {
                                                 if (s.info.valid_data) recorder.addUavError(s.data, runtime::nowNs());
                                               }));
+  m.commands.emplace(p.createReader<msg::VelocityCommand>(
+      transport::topics::kUavCommand, [&recorder](transport::Sample<msg::VelocityCommand>&& s) {
+        if (s.info.valid_data) recorder.addCommand(s.data, runtime::nowNs());
+      }));
   Monitor* mp = &m;
   m.truth.emplace(p.createReader<msg::SimTruth>(transport::topics::kSimTruth,
-                                                [mp](transport::Sample<msg::SimTruth>&&) { mp->truth_count.fetch_add(1); }));
+                                                [mp, &recorder](transport::Sample<msg::SimTruth>&& s) {
+                                                  mp->truth_count.fetch_add(1);
+                                                  if (s.info.valid_data) recorder.addTruth(s.data);
+                                                }));
 }
 
 std::string absolutePath(const std::string& path) {
@@ -130,9 +138,8 @@ double scenarioEnd(const scenario::Scenario& scenario) {
 
 int runDemo(const DemoOptions& options, runtime::StopSignal& stop) {
   if (!fs::exists(options.scenario_path)) {
-    std::fprintf(stderr, "daisy: demo %s: no scenario %s%s; give --scenario FILE\n", options.kind.c_str(),
-                 options.scenario_path.c_str(),
-                 options.kind == "mothership" ? " (the mothership scenario arrives with its own issue)" : "");
+    std::fprintf(stderr, "daisy: demo %s: no scenario %s; give --scenario FILE\n", options.kind.c_str(),
+                 options.scenario_path.c_str());
     return 2;
   }
   const scenario::ScenarioLoadResult loaded = scenario::loadScenario(options.scenario_path);
@@ -165,7 +172,9 @@ int runDemo(const DemoOptions& options, runtime::StopSignal& stop) {
     if (temporary_run_dir && !keep) fs::remove_all(run_dir, ec);
   };
 
-  LaunchPlan plan = buildLaunchPlan(scenario, scenario_path, options, 0, run_dir);
+  DemoOptions plan_options = options;
+  if (!plan_options.goal_path.empty()) plan_options.goal_path = absolutePath(plan_options.goal_path);
+  LaunchPlan plan = buildLaunchPlan(scenario, scenario_path, plan_options, 0, run_dir);
   if (const auto missing = missingExecutables(plan); !missing.empty()) {
     std::string list;
     for (const std::string& m : missing) list += " " + m;
@@ -218,7 +227,7 @@ int runDemo(const DemoOptions& options, runtime::StopSignal& stop) {
   info.domain = domain;
   RunRecorder& recorder = *recorder_ptr;
   recorder_ptr->setInfo(info);
-  plan = buildLaunchPlan(scenario, scenario_path, options, domain, run_dir);
+  plan = buildLaunchPlan(scenario, scenario_path, plan_options, domain, run_dir);
   subscribeRun(*monitor, recorder);
 
   std::fprintf(stderr, "daisy demo %s: scenario %s, %zu services + sim on %s, DDS domain %u, logs in %s/logs\n",
@@ -331,7 +340,12 @@ int runDemo(const DemoOptions& options, runtime::StopSignal& stop) {
   // Stop receiving before building the report.
   monitor.reset();
 
-  const nlohmann::json report = recorder.buildReport(scenarioTruth(scenario));
+  // The simulator's own truth first (a commanded drone has no other), the scenario's trajectories else.
+  const VehicleTruthFn from_scenario = scenarioTruth(scenario);
+  const nlohmann::json report = recorder.buildReport([&](const std::string& vehicle, double t_s) {
+    if (auto recorded = recorder.recordedTruth(vehicle, t_s)) return recorded;
+    return from_scenario(vehicle, t_s);
+  });
   std::cout << summaryText(report) << std::flush;
   if (!options.report_path.empty()) {
     std::ofstream out(options.report_path);

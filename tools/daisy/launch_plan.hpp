@@ -1,7 +1,8 @@
 #pragma once
 /// Which processes `daisy demo` starts, with which arguments (DESIGN.md, "Processes"): one daisy-camera
-/// (--source synthetic) and one daisy-feature per camera, one daisy-homography and one daisy-fusion per
-/// vehicle, and daisy-sim last. Pure: no processes are started here.
+/// (--source synthetic) and one daisy-feature per camera, one daisy-homography (not for a mothership) and
+/// one daisy-fusion per vehicle with cameras, one daisy-servo when drones are commanded, and daisy-sim
+/// last. Pure: no processes are started here.
 
 #include <cstdint>
 #include <string>

@@ -130,6 +130,31 @@ void RunRecorder::addUavError(const msg::UavError& error, std::int64_t receive_n
   uav_.push_back({error, receive_ns});
 }
 
+void RunRecorder::addCommand(const msg::VelocityCommand& command, std::int64_t receive_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  commands_.push_back({command, receive_ns});
+}
+
+void RunRecorder::addTruth(const msg::SimTruth& truth) {
+  if (truth.kind != msg::EntityKind::kVehicle && truth.kind != msg::EntityKind::kUav) return;
+  geometry::Pose T = geometry::Pose::Identity();
+  const auto& q = truth.T_G_E.quaternion_wxyz;
+  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(truth.T_G_E.position_m.data());
+  std::lock_guard<std::mutex> lock(truth_mutex_);
+  truth_[truth.name][truth.stamp_ns] = T;
+}
+
+std::optional<geometry::Pose> RunRecorder::recordedTruth(const std::string& vehicle, double t_s) const {
+  const auto stamp = info_.epoch_ns + static_cast<std::int64_t>(std::llround(t_s * 1e9));
+  std::lock_guard<std::mutex> lock(truth_mutex_);
+  const auto it = truth_.find(vehicle);
+  if (it == truth_.end() || it->second.empty()) return std::nullopt;
+  auto at = it->second.lower_bound(stamp - 1'000'000);
+  if (at == it->second.end() || at->first > stamp + 1'000'000) return std::nullopt;
+  return at->second;
+}
+
 void RunRecorder::setServices(std::vector<ServiceRecord> services) {
   std::lock_guard<std::mutex> lock(mutex_);
   services_ = std::move(services);
@@ -172,7 +197,7 @@ std::vector<VehicleFigures> RunRecorder::vehicleFigures(const VehicleTruthFn& tr
       std::vector<double> position_errors, yaw_errors, rotation_errors, latencies;
       for (const PoseRecord& record : poses_) {
         const auto source = sourceOf(record.pose.source_id);
-        if (!source || source->vehicle != vehicle.id || source->method != method) continue;
+        if (!source || vehicleName(record.pose.vehicle_id) != vehicle.id || source->method != method) continue;
         // The primary's figures come from the primary source; a copy under fusion/<v>/<primary> is ignored.
         if (method == info_.estimator && !source->primary) continue;
         latencies.push_back(static_cast<double>(record.receive_ns - frameWallNs(record.pose.stamp_ns)) * 1e-6);
@@ -229,6 +254,73 @@ std::vector<VehicleFigures> RunRecorder::vehicleFigures(const VehicleTruthFn& tr
   return out;
 }
 
+nlohmann::json RunRecorder::uavSummary(const VehicleTruthFn& truth) const {
+  constexpr double kConverged = 1e-2;  // issue 6: ||e_v|| and ||e_w|| below 1e-2
+  json drones = json::array();
+  for (const scenario::Vehicle& vehicle : scenario_.vehicles) {
+    if (!vehicle.desired_pose) continue;
+    const std::uint64_t id = runtime::stableId(vehicle.id);
+    std::vector<const msg::UavError*> errors;
+    std::size_t lost = 0, ambiguous = 0;
+    for (const UavRecord& r : uav_) {
+      if (r.error.uav_id != id) continue;
+      if (r.error.status == msg::UavStatus::kLost) ++lost;
+      if (r.error.status == msg::UavStatus::kAmbiguous) ++ambiguous;
+      if (r.error.status == msg::UavStatus::kTracked) errors.push_back(&r.error);
+    }
+    std::sort(errors.begin(), errors.end(), [](auto a, auto b) { return a->stamp_ns < b->stamp_ns; });
+    json d = {{"uav", vehicle.id}, {"tracked", errors.size()}, {"lost", lost}, {"ambiguous", ambiguous}};
+    const auto norm = [](const std::array<double, 3>& v) { return Eigen::Vector3d(v.data()).norm(); };
+    std::optional<double> converged_t;
+    for (auto it = errors.rbegin(); it != errors.rend(); ++it) {
+      if (norm((*it)->e_v) >= kConverged || norm((*it)->e_omega) >= kConverged) break;
+      converged_t = scenarioTime((*it)->stamp_ns);
+    }
+    d["converged_t"] = optionalNumber(converged_t);
+    if (!errors.empty()) {
+      const msg::UavError& first = *errors.front();
+      const msg::UavError& last = *errors.back();
+      d["first_e_v_norm"] = norm(first.e_v);
+      d["first_e_w_norm"] = norm(first.e_omega);
+      d["final_t"] = scenarioTime(last.stamp_ns);
+      d["final_e_v_norm"] = norm(last.e_v);
+      d["final_e_w_norm"] = norm(last.e_omega);
+      for (const auto& [key, e] : {std::pair{"start", &first}, std::pair{"final", &last}}) {
+        if (const auto T = truth(vehicle.id, scenarioTime(e->stamp_ns))) {
+          d[std::string(key) + "_position_error_m"] = (T->translation() - vehicle.desired_pose->translation()).norm();
+          d[std::string(key) + "_attitude_error_deg"] =
+              rotationAngleBetween(Eigen::Quaterniond(T->linear()), Eigen::Quaterniond(vehicle.desired_pose->linear())) *
+              kRadToDeg;
+        }
+      }
+    }
+    std::vector<double> position_errors;
+    for (const PoseRecord& r : poses_) {
+      if (r.pose.vehicle_id != id) continue;
+      if (const auto T = truth(vehicle.id, scenarioTime(r.pose.stamp_ns)))
+        position_errors.push_back((positionOf(r.pose.T_G_V) - T->translation()).norm());
+    }
+    d["pose_estimates"] = position_errors.size();
+    d["position_rmse_m"] = optionalNumber(rms(position_errors));
+    drones.push_back(std::move(d));
+  }
+  std::vector<double> latencies;
+  std::size_t holds = 0;
+  for (const CommandRecord& r : commands_) {
+    if (r.command.mode == msg::CommandMode::kHold) {
+      ++holds;
+      continue;
+    }
+    latencies.push_back(static_cast<double>(r.receive_ns - frameWallNs(r.command.stamp_ns)) * 1e-6);
+  }
+  return {{"drones", drones},
+          {"commands", commands_.size()},
+          {"holds", holds},
+          {"command_latency_ms",
+           {{"p50", optionalNumber(percentile(latencies, 50))}, {"p99", optionalNumber(percentile(latencies, 99))},
+            {"count", latencies.size()}}}};
+}
+
 nlohmann::json RunRecorder::buildReport(const VehicleTruthFn& truth) const {
   const std::vector<VehicleFigures> figures = vehicleFigures(truth);
   std::lock_guard<std::mutex> lock(mutex_);
@@ -246,16 +338,18 @@ nlohmann::json RunRecorder::buildReport(const VehicleTruthFn& truth) const {
     last_t = std::max(last_t, t);
     const double latency_ms = static_cast<double>(record.receive_ns - frameWallNs(record.pose.stamp_ns)) * 1e-6;
     latencies.push_back(latency_ms);
+    // A mothership publishes the poses of the drones it sees under its own source.
+    const std::string vehicle = vehicleName(record.pose.vehicle_id);
     json entry = {{"t", t},
-                  {"vehicle", source->vehicle},
+                  {"vehicle", vehicle},
                   {"position", vec3(positionOf(record.pose.T_G_V))},
                   {"quaternion_wxyz", quatWxyz(rotationOf(record.pose.T_G_V))},
-                  {"method", source->method},
+                  {"method", vehicle == source->vehicle ? source->method : "uav"},
                   {"latency_ms", latency_ms}};
     std::set<int> cases;
     for (const msg::PoseSource& s : record.pose.sources) cases.insert(s.paper_case);
     entry["cases"] = cases;
-    if (const auto T_true = truth(source->vehicle, t)) {
+    if (const auto T_true = truth(vehicle, t)) {
       entry["true_position"] = vec3(T_true->translation());
       entry["true_quaternion_wxyz"] = quatWxyz(Eigen::Quaterniond(T_true->linear()));
       entry["error_m"] = (positionOf(record.pose.T_G_V) - T_true->translation()).norm();
@@ -311,6 +405,7 @@ nlohmann::json RunRecorder::buildReport(const VehicleTruthFn& truth) const {
     uav.push_back(std::move(entry));
   }
   report["uav"] = std::move(uav);
+  if (!uav_.empty()) report["uav_summary"] = uavSummary(truth);
   report["latency_ms"] = {{"p50", optionalNumber(percentile(latencies, 50))},
                           {"p99", optionalNumber(percentile(latencies, 99))},
                           {"max", optionalNumber(maxOf(latencies))},
@@ -439,6 +534,27 @@ std::string summaryText(const json& report) {
       for (const json& name : t.at("missing")) out << " " << name.get<std::string>();
       out << "\n";
     }
+  }
+  if (report.contains("uav_summary")) {
+    const json& u = report.at("uav_summary");
+    char line[320];
+    std::snprintf(line, sizeof(line), "  %-8s %8s %6s %6s %12s %12s %12s %14s %12s %12s\n", "drone", "tracked", "lost",
+                  "ambig", "converged", "final |e_v|", "final |e_w|", "to desired", "attitude", "pose RMSE");
+    out << "drones (errors against their desired poses):\n" << line;
+    for (const json& d : u.at("drones")) {
+      std::snprintf(line, sizeof(line), "  %-8s %8zu %6zu %6zu %12s %12.2e %12.2e %14s %12s %12s\n",
+                    d.value("uav", "?").c_str(), d.value("tracked", std::size_t{0}), d.value("lost", std::size_t{0}),
+                    d.value("ambiguous", std::size_t{0}), fixed(d["converged_t"], 1, 1, "s").c_str(),
+                    d.value("final_e_v_norm", 0.0), d.value("final_e_w_norm", 0.0),
+                    fixed(d["final_position_error_m"], 100, 2, "cm").c_str(),
+                    fixed(d["final_attitude_error_deg"], 1, 2, "deg").c_str(),
+                    fixed(d["position_rmse_m"], 100, 2, "cm").c_str());
+      out << line;
+    }
+    const json& l = u.at("command_latency_ms");
+    out << "latency image stamp -> velocity command received: p50 " << fixed(l["p50"], 1, 1, "ms") << ", p99 "
+        << fixed(l["p99"], 1, 1, "ms") << " (" << l.value("count", 0) << " steering commands, "
+        << u.value("holds", 0) << " holds)\n";
   }
   const json& latency = report.at("latency_ms");
   out << "latency image stamp -> pose received: p50 " << fixed(latency["p50"], 1, 1, "ms") << ", p99 "

@@ -86,6 +86,13 @@ class RunRecorder {
   void addHeartbeat(const msg::Heartbeat& heartbeat);
   /// A regulation error from daisy/uav/error.
   void addUavError(const msg::UavError& error, std::int64_t receive_ns);
+  /// A velocity command from daisy/uav/command (its latency from the image stamp is reported).
+  void addCommand(const msg::VelocityCommand& command, std::int64_t receive_ns);
+  /// The simulator's truth of vehicles and drones, kept per stamp: a commanded drone's truth exists only
+  /// there.
+  void addTruth(const msg::SimTruth& truth);
+  /// T_G_V of `vehicle` at scenario time t_s as the simulator published it (within 1 ms), else nullopt.
+  std::optional<geometry::Pose> recordedTruth(const std::string& vehicle, double t_s) const;
   void setServices(std::vector<ServiceRecord> services);
   /// Replaces the run info (the domain and the epoch are known only after the recorder exists); the
   /// primary estimator must not change.
@@ -116,6 +123,10 @@ class RunRecorder {
     msg::UavError error;
     std::int64_t receive_ns = 0;
   };
+  struct CommandRecord {
+    msg::VelocityCommand command;
+    std::int64_t receive_ns = 0;
+  };
   /// Which vehicle and estimator a source_id stands for.
   struct Source {
     std::string vehicle;
@@ -123,6 +134,9 @@ class RunRecorder {
     bool primary = false;
   };
   std::optional<Source> sourceOf(std::uint64_t source_id) const;
+  /// Per drone: convergence time, final errors, final true pose against the desired one, estimate
+  /// RMSE; and the latency image stamp -> velocity command. Called with mutex_ held.
+  nlohmann::json uavSummary(const VehicleTruthFn& truth) const;
   std::string vehicleName(std::uint64_t vehicle_id) const;
   const scenario::Target* targetOf(std::uint64_t target_id, const std::string& name) const;
 
@@ -138,6 +152,9 @@ class RunRecorder {
   std::map<std::pair<std::uint64_t, std::uint64_t>, std::uint64_t> sightings_;  ///< (vehicle, target)
   std::map<std::pair<std::uint64_t, std::uint64_t>, msg::Heartbeat> heartbeats_;
   std::vector<UavRecord> uav_;
+  std::vector<CommandRecord> commands_;
+  mutable std::mutex truth_mutex_;  ///< truth_ only: buildReport's truth function reads it under mutex_
+  std::map<std::string, std::map<std::int64_t, geometry::Pose>> truth_;  ///< vehicle -> stamp -> T_G_V
   std::vector<ServiceRecord> services_;
 };
 

@@ -9,3 +9,5 @@ target_include_directories(services_fusion_node_test PRIVATE ${PROJECT_SOURCE_DI
 target_compile_definitions(services_fusion_node_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DAISY_FUSION="$<TARGET_FILE:daisy-fusion>")
 add_dependencies(services_fusion_node_test daisy-fusion)
+daisy_test(services_uav_core_test SOURCES uav_core_test.cpp LIBS daisy_uav_core LABELS unit)
+target_compile_definitions(services_uav_core_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
