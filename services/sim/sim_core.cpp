@@ -156,9 +156,10 @@ bool SimCore::command(const msg::VelocityCommand& command, double t_s) {
         T_V_F = target.T_V_T;
         break;
       }
+    // Only the yaw rate is flown (SimVehicle), so only it moves V's origin relative to F's.
     const Eigen::Vector3d w_V = T_V_F.linear() * Eigen::Vector3d(command.angular_radps.data());
-    const Eigen::Vector3d v_V =
-        T_V_F.linear() * Eigen::Vector3d(command.linear_mps.data()) + w_V.cross(-T_V_F.translation());
+    const Eigen::Vector3d v_V = T_V_F.linear() * Eigen::Vector3d(command.linear_mps.data()) +
+                                Eigen::Vector3d(0, 0, w_V.z()).cross(-T_V_F.translation());
     vehicle.command(v_V, w_V, std::max(t_s, t_s_));
     return true;
   }

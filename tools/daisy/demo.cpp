@@ -344,6 +344,8 @@ int runDemo(const DemoOptions& options, runtime::StopSignal& stop) {
   const VehicleTruthFn from_scenario = scenarioTruth(scenario);
   const nlohmann::json report = recorder.buildReport([&](const std::string& vehicle, double t_s) {
     if (auto recorded = recorder.recordedTruth(vehicle, t_s)) return recorded;
+    for (const scenario::Vehicle& v : scenario.vehicles)
+      if (v.id == vehicle && v.commanded) return std::optional<geometry::Pose>{};  // only the simulator knows
     return from_scenario(vehicle, t_s);
   });
   std::cout << summaryText(report) << std::flush;

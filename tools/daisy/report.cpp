@@ -8,6 +8,7 @@
 
 #include "metrics.hpp"
 #include "runtime/ids.hpp"
+#include "geometry/uav_regulation.hpp"
 #include "scenario/truth.hpp"
 
 namespace daisy::tools {
@@ -277,6 +278,8 @@ nlohmann::json RunRecorder::uavSummary(const VehicleTruthFn& truth) const {
       converged_t = scenarioTime((*it)->stamp_ns);
     }
     d["converged_t"] = optionalNumber(converged_t);
+    // The last error whose truth is known (the simulator's last truths may not have arrived).
+    while (!errors.empty() && !truth(vehicle.id, scenarioTime(errors.back()->stamp_ns))) errors.pop_back();
     if (!errors.empty()) {
       const msg::UavError& first = *errors.front();
       const msg::UavError& last = *errors.back();
@@ -384,14 +387,45 @@ nlohmann::json RunRecorder::buildReport(const VehicleTruthFn& truth) const {
   }
   report["targets"] = std::move(targets);
 
+  // The true errors of the UAV paper's definitions, from the simulator's truth (frames as the fusion
+  // service takes them: the paper's, z into the target).
+  const scenario::Target* reference = nullptr;
+  for (const scenario::Target& target : scenario_.targets)
+    if (target.surveyed && !target.mounted() && reference == nullptr) reference = &target;
+  geometry::Pose flip = geometry::Pose::Identity();
+  flip.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  auto trueErrors = [&](const std::string& uav, double t) -> std::optional<geometry::uav::TrueRegulationError> {
+    if (!scenario_.reference_camera_pose || reference == nullptr) return std::nullopt;
+    const scenario::Vehicle* vehicle = nullptr;
+    for (const scenario::Vehicle& v : scenario_.vehicles)
+      if (v.id == uav) vehicle = &v;
+    const scenario::Target* carried = nullptr;
+    for (const scenario::Target& target : scenario_.targets)
+      if (target.mounted_on == uav) carried = &target;
+    const auto T_G_V = truth(uav, t);
+    if (vehicle == nullptr || carried == nullptr || !vehicle->desired_pose || !T_G_V) return std::nullopt;
+    const geometry::Pose T_IR_G = scenario_.reference_camera_pose->inverse();
+    const Eigen::Vector3d c = scenario::targetCornersInTarget(*carried)[0];
+    const Eigen::Vector3d c_ref = scenario::targetCornersInTarget(*reference)[0];
+    return geometry::uav::regulationErrorFromGeometry(
+        T_IR_G * *T_G_V * carried->T_V_T * flip, T_IR_G * *vehicle->desired_pose * carried->T_V_T * flip,
+        T_IR_G * reference->T_G_T * flip, Eigen::Vector3d(c.x(), -c.y(), -c.z()), Eigen::Vector3d(c_ref.x(), -c_ref.y(), -c_ref.z()));
+  };
   json uav = json::array();
   for (const UavRecord& record : uav_) {
     const std::string name = vehicleName(record.error.uav_id);
     const double t = scenarioTime(record.error.stamp_ns);
+    static const char* const kStatus[] = {"tracked", "lost", "ambiguous"};
     json entry = {{"t", t},
                   {"uav", name},
+                  {"status", kStatus[static_cast<std::size_t>(record.error.status) % 3]},
                   {"e_v", record.error.e_v},
-                  {"e_w", record.error.e_omega}};
+                  {"e_w", record.error.e_omega},
+                  {"covariance", record.error.covariance}};
+    if (const auto true_errors = trueErrors(name, t)) {
+      entry["true_e_v"] = vec3(true_errors->e_v);
+      entry["true_e_w"] = vec3(true_errors->e_w);
+    }
     for (auto it = poses_.rbegin(); it != poses_.rend(); ++it) {
       const auto source = sourceOf(it->pose.source_id);
       if (it->pose.vehicle_id == record.error.uav_id && it->pose.stamp_ns == record.error.stamp_ns && source &&

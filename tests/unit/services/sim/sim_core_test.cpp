@@ -178,3 +178,73 @@ TEST(SimCore, HoldsTheLastPoseAfterTheTrajectory) {
 
 }  // namespace
 }  // namespace daisy::sim
+
+namespace daisy::sim {
+namespace {
+
+scenario::Scenario loadMothership() {
+  auto loaded = scenario::loadScenario(std::string(DAISY_SCENARIO_DIR) + "/mothership.json");
+  EXPECT_TRUE(loaded.ok()) << loaded.message();
+  return *loaded.scenario;
+}
+
+const msg::SimTruth* truthOf(const std::vector<msg::SimTruth>& truths, const std::string& name) {
+  for (const auto& t : truths)
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+Eigen::Vector3d positionOf(const msg::SimTruth& t) { return Eigen::Vector3d(t.T_G_E.position_m.data()); }
+
+Tick tickAt(double t_s) { return Tick{static_cast<std::int64_t>(std::llround(t_s * 1e9)), {}}; }
+
+TEST(SimCore, ACommandedDroneHoldsStillWithoutCommandsAndFliesTheLastOne) {
+  const scenario::Scenario s = loadMothership();
+  SimCore core(s, 0);
+  const auto start = core.truthAt(tickAt(0));
+  const Eigen::Vector3d p0 = positionOf(*truthOf(start, "uav1"));
+  EXPECT_EQ(truthOf(start, "uav1")->kind, msg::EntityKind::kUav);
+  EXPECT_LT((positionOf(*truthOf(core.truthAt(tickAt(1.0)), "uav1")) - p0).norm(), 1e-12);
+
+  // 0.2 m/s along the target's x and a yaw rate of 0.1 rad/s, from t = 1 s: a level arc.
+  msg::VelocityCommand c;
+  c.uav_id = runtime::stableId("uav1");
+  c.mode = msg::CommandMode::kSteer;
+  c.linear_mps = {0.2, 0, 0.05};
+  c.angular_radps = {0.3, -0.2, 0.1};  // roll and pitch rates are not flown
+  ASSERT_TRUE(core.command(c, 1.0));
+  const auto later = core.truthAt(tickAt(1.4));
+  const msg::SimTruth& d = *truthOf(later, "uav1");
+  const Eigen::Quaterniond q(d.T_G_E.quaternion_wxyz[0], d.T_G_E.quaternion_wxyz[1], d.T_G_E.quaternion_wxyz[2],
+                             d.T_G_E.quaternion_wxyz[3]);
+  const Eigen::Vector3d z = q * Eigen::Vector3d::UnitZ();
+  EXPECT_NEAR(z.z(), 1.0, 1e-12) << "the drone stays level";
+  const double yaw0 = 35.0 * M_PI / 180;  // uav1 starts at 35 degrees
+  const double yaw = std::atan2((q * Eigen::Vector3d::UnitX()).y(), (q * Eigen::Vector3d::UnitX()).x());
+  EXPECT_NEAR(yaw, yaw0 + 0.1 * 0.4, 1e-9);
+  // Exact arc of a constant body-frame velocity while turning.
+  const double w = 0.1, dt = 0.4, v = 0.2;
+  const Eigen::Vector3d expected =
+      p0 + Eigen::Vector3d(v / w * (std::sin(yaw0 + w * dt) - std::sin(yaw0)), -v / w * (std::cos(yaw0 + w * dt) - std::cos(yaw0)),
+                           0.05 * dt);
+  EXPECT_LT((positionOf(d) - expected).norm(), 1e-9);
+  // The carried target rides along: 5 cm above the drone.
+  EXPECT_LT((positionOf(*truthOf(later, "uav1-tag")) - positionOf(d) - Eigen::Vector3d(0, 0, 0.05)).norm(), 1e-9);
+
+  // A command older than the timeout is not flown any more.
+  const Eigen::Vector3d p_timeout = positionOf(*truthOf(core.truthAt(tickAt(1.0 + SimVehicle::kCommandTimeout_s)), "uav1"));
+  EXPECT_LT((positionOf(*truthOf(core.truthAt(tickAt(3.0)), "uav1")) - p_timeout).norm(), 1e-12);
+}
+
+TEST(SimCore, CommandsForUnknownOrScriptedVehiclesAreRefused) {
+  const scenario::Scenario s = loadMothership();
+  SimCore core(s, 0);
+  msg::VelocityCommand c;
+  c.uav_id = runtime::stableId("mothership");
+  EXPECT_FALSE(core.command(c, 0.5));
+  c.uav_id = 12345;
+  EXPECT_FALSE(core.command(c, 0.5));
+}
+
+}  // namespace
+}  // namespace daisy::sim

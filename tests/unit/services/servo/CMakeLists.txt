@@ -1,0 +1,1 @@
+daisy_test(services_servo_core_test SOURCES servo_core_test.cpp LIBS daisy_servo_core daisy_geometry LABELS unit)
