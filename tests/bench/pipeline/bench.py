@@ -12,6 +12,8 @@ Rows of the JSON written to --out:
   sustained_fleet_rate_hz   the highest fleet rate tried (in increasing order, stopping at the first
                     failure) whose feature drop rate is <= 1%; ..._no_frame_loss: also frame loss <= 1%
   dds_overhead      latency p50 end to end / in-process stage sum p50
+  mothership/<dds>  the mothership scenario (three drones, one camera at 30 Hz, closed loop): latency image
+                    stamp -> velocity command received, p50/p99 (ms), from `daisy demo mothership`'s report
 Domains 200-219.
 """
 import argparse
@@ -147,6 +149,21 @@ def run_pipeline(build, scenario_path, dds, domain, duration_s, warmup_s, work):
     return row
 
 
+def run_mothership(build, dds, domain, duration_s, work):
+    """`daisy demo mothership` for duration_s simulated seconds: the command latency of its report."""
+    report_path = os.path.join(work, "mothership-%s.json" % dds)
+    scenario = os.path.join(root, "deploy", "scenarios", "mothership.json")
+    run = subprocess.run([os.path.join(build, "bin", "daisy"), "demo", "mothership", "--scenario", scenario, "--dds", dds,
+                          "--domain", str(domain), "--duration", str(duration_s), "--report", report_path],
+                         capture_output=True, text=True, timeout=duration_s + 120)
+    if run.returncode != 0:
+        return {"error": run.stderr[-500:]}
+    summary = json.load(open(report_path))["uav_summary"]
+    return {"dds": dds, "duration_s": duration_s, "command_latency_ms": summary["command_latency_ms"],
+            "commands": summary["commands"], "holds": summary["holds"],
+            "drones": [{k: d.get(k) for k in ("uav", "converged_t", "final_position_error_m")} for d in summary["drones"]]}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", required=True)
@@ -198,6 +215,13 @@ def main():
         else:
             break
     out["sustained_fleet_rate_hz"] = sustained
+
+    out["mothership"] = {}
+    for dds in [b for b in args.backends.split(",") if b != "mixed"]:
+        row = run_mothership(args.build, dds, domain, args.duration_s + args.warmup_s, work)
+        domain += 1
+        out["mothership"][dds] = row
+        print("mothership %s: %s" % (dds, json.dumps(row)), flush=True)
     loss_ok = [float(r) for r, row in out["fleet"].items() if row.get("frame_loss") is not None and row["frame_loss"] <= 0.01]
     out["sustained_fleet_rate_hz_no_frame_loss"] = max(loss_ok) if loss_ok else None
     base = out["baseline"].get("total_ms", {}).get("p50") if isinstance(out["baseline"], dict) else None

@@ -1,5 +1,5 @@
 # The mothership closed loop (issue 6): `daisy demo mothership` with every service its own process, on
-# each backend and with the goal given as a file. DDS domains 176-178. RUN_SERIAL: the run fills the two
+# each backend and with the goal given as a file. DDS domains 176-179. RUN_SERIAL: the run fills the two
 # cores, so the drones' convergence and the command latency would measure other tests.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/mothership.json)
@@ -16,3 +16,8 @@ add_test(NAME mothership_closed_loop_goal_file
          COMMAND ${Python3_EXECUTABLE} -B ${script} --daisy $<TARGET_FILE:daisy> --scenario ${scenario}
                  --dds fastdds --domain 178 --goal-file)
 set_tests_properties(mothership_closed_loop_goal_file PROPERTIES TIMEOUT 400 LABELS "integration;heavy" RUN_SERIAL TRUE)
+# Drones that are not level (1 degree of roll and pitch noise): what it does to the errors, reported.
+add_test(NAME mothership_closed_loop_tilt_noise
+         COMMAND ${Python3_EXECUTABLE} -B ${script} --daisy $<TARGET_FILE:daisy> --scenario ${scenario}
+                 --dds fastdds --domain 179 --tilt-noise-deg 1)
+set_tests_properties(mothership_closed_loop_tilt_noise PROPERTIES TIMEOUT 400 LABELS "integration;heavy" RUN_SERIAL TRUE)
