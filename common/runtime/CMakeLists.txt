@@ -2,8 +2,12 @@
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 
+# Atomic file writes on their own: the map (common/mapping) needs them without DDS.
+add_library(daisy_atomic_file atomic_file.cpp)
+target_include_directories(daisy_atomic_file PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_compile_options(daisy_atomic_file PRIVATE ${DAISY_WARNINGS})
+
 add_library(daisy_runtime
-  atomic_file.cpp
   health.cpp
   ids.cpp
   service.cpp
@@ -11,5 +15,5 @@ add_library(daisy_runtime
   stop_signal.cpp
 )
 target_include_directories(daisy_runtime PUBLIC ${PROJECT_SOURCE_DIR}/common)
-target_link_libraries(daisy_runtime PUBLIC daisy_transport daisy_scenario CLI11::CLI11 spdlog::spdlog Threads::Threads)
+target_link_libraries(daisy_runtime PUBLIC daisy_atomic_file daisy_transport daisy_scenario CLI11::CLI11 spdlog::spdlog Threads::Threads)
 target_compile_options(daisy_runtime PRIVATE ${DAISY_WARNINGS})
