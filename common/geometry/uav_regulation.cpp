@@ -17,12 +17,9 @@ Eigen::Matrix3d nearestRotationAbout(const Eigen::Matrix3d& R, const Eigen::Vect
   return Eigen::AngleAxisd(angle, n.normalized()).toRotationMatrix();
 }
 
-RegulationError regulationErrorFromImages(const UavImagePoints& points, const Eigen::Matrix3d& A,
-                                          const Eigen::Matrix3d& R_star_r, bool level) {
-  RegulationError e;
-  const Points2 m = normalizedPoints(points.uav_px, A);
+UavHomographies uavHomographies(const UavImagePoints& points, const Eigen::Matrix3d& A, const Eigen::Matrix3d& R_star_r) {
+  UavHomographies h;
   const Points2 m_star = normalizedPoints(points.reference_px, A);
-  const Points2 m_rd = normalizedPoints(points.desired_px, A);
   const Points2 m_star_r = normalizedPoints(points.reference_apriori_px, A);
 
   // Eqs. (32)-(33): p_i ~ G p*_i, p_rd,i ~ G_rd p*_r,i, p*_r,i ~ G_r p*_i.
@@ -31,14 +28,14 @@ RegulationError regulationErrorFromImages(const UavImagePoints& points, const Ei
   const HomographyResult G_r = estimateHomography(points.reference_px, points.reference_apriori_px);
   for (const auto& [name, result] : {std::pair{"G", &G}, std::pair{"G_rd", &G_rd}, std::pair{"G_r", &G_r}}) {
     if (!result->ok()) {
-      e.status = RegulationStatus::kBadHomography;
-      e.detail = std::string(name) + ": " + toString(result->status);
-      return e;
+      h.status = RegulationStatus::kBadHomography;
+      h.detail = std::string(name) + ": " + toString(result->status);
+      return h;
     }
   }
-  e.G = G.G;
-  e.G_rd = G_rd.G;
-  e.G_r = G_r.G;
+  h.G = G.G;
+  h.G_rd = G_rd.G;
+  h.G_r = G_r.G;
 
   // Eq. (24): H_r = R_r + x_hr n*ᵀ, from I to I_R. R*_r (Remark 1) gives π*'s normal in I_R, n*_r; the
   // inverse H_r⁻¹ = R_rᵀ + t' n*_rᵀ is then decomposed with that known normal, which stays well posed when
@@ -54,13 +51,12 @@ RegulationError regulationErrorFromImages(const UavImagePoints& points, const Ei
   r.n = r.R.transpose() * n_star_r;
   r.t = (H_r - r.R) * r.n;
   r.positive_depth = true;
-  e.H_r.H = H_r;
-  e.H_r.solutions = {r};
-  e.H_r.chosen = 0;
-  e.H_r.margin_rad = std::numeric_limits<double>::infinity();
-  e.H_r.depth_ratios = depthRatios(H_r, m_star);
-  e.H_r.status = DecompositionStatus::kOk;
-  const Eigen::Vector3d n_star = r.n;
+  h.H_r.H = H_r;
+  h.H_r.solutions = {r};
+  h.H_r.chosen = 0;
+  h.H_r.margin_rad = std::numeric_limits<double>::infinity();
+  h.H_r.depth_ratios = depthRatios(H_r, m_star);
+  h.H_r.status = DecompositionStatus::kOk;
 
   // Eq. (22): H = R̄ + x_h n*ᵀ within I (π* to π, which share n*), and eq. (23): H_rd = R̄_rd + x_hrd n*_rᵀ
   // within I_R. The normals are known (n* from H_r, n*_r from R*_r), and the shift between the parallel
@@ -76,20 +72,48 @@ RegulationError regulationErrorFromImages(const UavImagePoints& points, const Ei
     d.status = DecompositionStatus::kOk;
     return d;
   };
-  e.H = decomposeKnownNormal(euclideanHomography(G.G, A, A), n_star, m_star);
-  e.H_rd = decomposeKnownNormal(euclideanHomography(G_rd.G, A, A), n_star_r, m_star_r);
+  h.H = decomposeKnownNormal(euclideanHomography(G.G, A, A), r.n, m_star);
+  h.H_rd = decomposeKnownNormal(euclideanHomography(G_rd.G, A, A), n_star_r, m_star_r);
+  h.status = RegulationStatus::kOk;
+  return h;
+}
+
+RegulationError regulationErrorFromHomographies(const UavHomographies& h, const UavImagePoints& points,
+                                                const Eigen::Matrix3d& A, const Eigen::Matrix3d& R_star_r, bool level) {
+  RegulationError e;
+  e.status = h.status;
+  e.detail = h.detail;
+  if (!h.ok()) return e;
+  const auto single = [](const HomographyDecomposition& d) { return d.ok() && d.chosen >= 0 && !d.depth_ratios.empty(); };
+  if (!single(h.H) || !single(h.H_rd) || !single(h.H_r) || points.uav_px.empty() || points.reference_px.empty() ||
+      points.desired_px.empty()) {
+    e.status = RegulationStatus::kBadDecomposition;
+    e.detail = "a decomposition or point 1 is missing";
+    return e;
+  }
+  e.G = h.G;
+  e.G_rd = h.G_rd;
+  e.G_r = h.G_r;
+  e.H = h.H;
+  e.H_rd = h.H_rd;
+  e.H_r = h.H_r;
+  const HomographySolution& r = h.H_r.best();
+  const Eigen::Vector3d n_star = r.n;
+  const auto point1 = [&A](const Points2& px) { return normalizedPoints({px.front()}, A).front(); };
+  const Eigen::Vector3d m1 = point1(points.uav_px).homogeneous();
+  const Eigen::Vector3d m1_star = point1(points.reference_px).homogeneous();
+  const Eigen::Vector2d m_rd1 = point1(points.desired_px);
 
   // Eq. (11) with Remark 1: R_r = R*_r R*ᵀ gives R*; R̄ = R R*ᵀ gives R; R̄_rd = R_rd R*_rᵀ gives R_rd.
   e.R_r = r.R;
   e.R_bar = level ? nearestRotationAbout(e.H.best().R, n_star) : e.H.best().R;
-  e.R_bar_rd = level ? nearestRotationAbout(e.H_rd.best().R, n_star_r) : e.H_rd.best().R;
+  e.R_bar_rd = level ? nearestRotationAbout(e.H_rd.best().R, e.H_rd.best().n) : e.H_rd.best().R;
   e.R_star = e.R_r.transpose() * R_star_r;
   e.R = e.R_bar * e.R_star;
   e.R_rd = e.R_bar_rd * R_star_r;
   e.R_prime = R_star_r * e.R_star.transpose() * e.R;  // R' = R*_r R*ᵀ R: F to I_R
 
   // Depth ratios of point 1: α_1 = z*_1/z_1 (22), α_r1 = z*_1/z*_r1 (24), α_rd1 = z*_r1/z_rd1 (23).
-  const Eigen::Vector3d m1 = m.front().homogeneous(), m1_star = m_star.front().homogeneous();
   e.alpha_1 = e.H.depth_ratios.front();
   e.alpha_r1 = e.H_r.depth_ratios.front();
   e.alpha_rd1 = e.H_rd.depth_ratios.front();
@@ -103,11 +127,16 @@ RegulationError regulationErrorFromImages(const UavImagePoints& points, const Ei
   // Eqs. (39)-(41). The composite depth ratio of (40) is z*_r1 / z'_1 = (z_1/z'_1)(α_1/α_r1).
   const double alpha_prime_1 = e.alpha_1 / (e.depth_ratio_1 * e.alpha_r1);
   e.m_e << e.m_prime_1.x(), e.m_prime_1.y(), -std::log(alpha_prime_1);
-  e.m_erd << m_rd.front().x(), m_rd.front().y(), -std::log(e.alpha_rd1);
+  e.m_erd << m_rd1.x(), m_rd1.y(), -std::log(e.alpha_rd1);
   e.e_v = e.m_e - e.m_erd;
   e.e_w = rotationError(e.R_prime, e.R_rd);
   e.status = RegulationStatus::kOk;
   return e;
+}
+
+RegulationError regulationErrorFromImages(const UavImagePoints& points, const Eigen::Matrix3d& A,
+                                          const Eigen::Matrix3d& R_star_r, bool level) {
+  return regulationErrorFromHomographies(uavHomographies(points, A, R_star_r), points, A, R_star_r, level);
 }
 
 TrueRegulationError regulationErrorFromGeometry(const Pose& T_IR_F, const Pose& T_IR_Fd, const Pose& T_IR_Fstar,

@@ -50,7 +50,26 @@ struct RegulationError {
   bool ok() const { return status == RegulationStatus::kOk; }
 };
 
-/// e_v, e_ω from the four images' points, intrinsics A and the known R*_r (F* → I_R). R*_r also gives
+/// The first half of the relations: the projective homographies G, G_rd, G_r of eqs. (32)-(33) and their
+/// Euclidean homographies H, H_rd, H_r (eqs. (22)-(24)), each decomposed with its plane's known normal
+/// (n*_r from R*_r, n* from H_r), one solution each. What the homography service publishes per drone.
+struct UavHomographies {
+  RegulationStatus status = RegulationStatus::kBadHomography;
+  std::string detail;
+  Eigen::Matrix3d G, G_rd, G_r;
+  HomographyDecomposition H, H_rd, H_r;
+  bool ok() const { return status == RegulationStatus::kOk; }
+};
+UavHomographies uavHomographies(const UavImagePoints& points, const Eigen::Matrix3d& A, const Eigen::Matrix3d& R_star_r);
+
+/// The second half: R̄, R̄_rd, R_r, H̄_r, the depth ratio (27), e_ω and e_v from the homographies of
+/// `uavHomographies` and point 1 of the drone in I and I_R and of the reference object in I. With `level`
+/// as below. A status other than kOk in `homographies` is passed on.
+RegulationError regulationErrorFromHomographies(const UavHomographies& homographies, const UavImagePoints& points,
+                                                const Eigen::Matrix3d& A, const Eigen::Matrix3d& R_star_r,
+                                                bool level = false);
+
+/// Both halves: e_v, e_ω from the four images' points, intrinsics A and the known R*_r (F* → I_R). R*_r also gives
 /// π*'s normal in I_R, which picks the physical solution of every decomposition. With `level`, the
 /// paper's assumption that π and π* are parallel (n* shared) is imposed on the rotations as well: R̄ and
 /// R̄_rd are taken as the nearest rotations about n* and n*_r, so a drone's measured tilt is exactly the

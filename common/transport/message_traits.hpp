@@ -17,12 +17,13 @@ enum class MessageType : std::uint8_t {
   kHomographyEstimate,
   kVehiclePose,
   kTargetEstimate,
+  kUavHomography,
   kUavError,
   kVelocityCommand,
   kSimTruth,
   kHeartbeat,
 };
-inline constexpr std::size_t kMessageTypeCount = 10;
+inline constexpr std::size_t kMessageTypeCount = 11;
 
 /// Key fields of a sample in IDL order (unused slots are zero). Every keyed daisy type has two
 /// uint64 keys (see idl/daisy.idl for why).
@@ -56,6 +57,7 @@ DAISY_TRAITS_2(FrameFeatures, camera_id, vehicle_id)
 DAISY_TRAITS_2(HomographyEstimate, camera_id, target_id)
 DAISY_TRAITS_2(VehiclePose, vehicle_id, source_id)
 DAISY_TRAITS_2(TargetEstimate, target_id, source_id)
+DAISY_TRAITS_2(UavHomography, uav_id, camera_id)
 DAISY_TRAITS_2(UavError, uav_id, source_id)
 DAISY_TRAITS_2(VelocityCommand, uav_id, source_id)
 DAISY_TRAITS_2(SimTruth, entity_id, source_id)
@@ -84,6 +86,7 @@ decltype(auto) visitMessageType(MessageType type, F&& f, Unknown&& unknown) {
     case MessageType::kHomographyEstimate: return f(MessageTag<msg::HomographyEstimate>{});
     case MessageType::kVehiclePose: return f(MessageTag<msg::VehiclePose>{});
     case MessageType::kTargetEstimate: return f(MessageTag<msg::TargetEstimate>{});
+    case MessageType::kUavHomography: return f(MessageTag<msg::UavHomography>{});
     case MessageType::kUavError: return f(MessageTag<msg::UavError>{});
     case MessageType::kVelocityCommand: return f(MessageTag<msg::VelocityCommand>{});
     case MessageType::kSimTruth: return f(MessageTag<msg::SimTruth>{});

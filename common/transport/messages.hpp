@@ -153,6 +153,40 @@ struct TargetEstimate {
 
 enum class UavStatus : std::uint32_t { kTracked, kLost, kAmbiguous };
 
+/// One homography of the UAV paper (eqs. (32)-(33)), its Euclidean homography and its decompositions.
+struct UavPlaneHomography {
+  std::array<double, 9> G{};      ///< projective (pixels)
+  std::array<double, 9> H{};      ///< Euclidean A^-1 G A, middle singular value 1, positive depth
+  std::array<double, 4> alpha{};  ///< depth ratios of the four points
+  DecompositionCandidate known_normal;             ///< the solution with the plane's known normal
+  std::vector<DecompositionCandidate> candidates;  ///< the free decomposition, at most 8
+  std::int32_t chosen_index = -1;  ///< the candidate nearest the known normal
+  double margin = 0.0;             ///< runner-up's normal angle minus the chosen one's (rad)
+  auto tie() const { return std::tie(G, H, alpha, known_normal, candidates, chosen_index, margin); }
+};
+
+/// The three homographies of one drone in one image of a mothership's camera (topic daisy/uav/homography).
+struct UavHomography {
+  std::uint64_t uav_id = 0;     ///< key
+  std::uint64_t camera_id = 0;  ///< key: the mothership's camera
+  std::uint64_t vehicle_id = 0; ///< the mothership
+  std::int64_t stamp_ns = 0;
+  std::uint64_t sequence_number = 0;
+  UavStatus status = UavStatus::kTracked;
+  std::string detail;
+  TargetObservation drone;              ///< p_i in I
+  TargetObservation reference;          ///< p*_i in I
+  TargetObservation desired;            ///< p_rd,i in I_R
+  TargetObservation reference_apriori;  ///< p*_r,i in I_R
+  std::array<double, 9> R_star_r{};     ///< F* -> I_R, the paper's frames
+  double reference_depth_m = 0;         ///< z*_r1
+  UavPlaneHomography G, G_rd, G_r;
+  auto tie() const {
+    return std::tie(uav_id, camera_id, vehicle_id, stamp_ns, sequence_number, status, detail, drone, reference,
+                    desired, reference_apriori, R_star_r, reference_depth_m, G, G_rd, G_r);
+  }
+};
+
 /// Regulation errors of one drone (UAV paper eqs. (36)-(41)), in I_R (topic daisy/uav/error).
 struct UavError {
   std::uint64_t uav_id = 0;     ///< key
@@ -248,6 +282,8 @@ DAISY_MSG_EQUALITY(HomographyEstimate)
 DAISY_MSG_EQUALITY(PoseSource)
 DAISY_MSG_EQUALITY(VehiclePose)
 DAISY_MSG_EQUALITY(TargetEstimate)
+DAISY_MSG_EQUALITY(UavPlaneHomography)
+DAISY_MSG_EQUALITY(UavHomography)
 DAISY_MSG_EQUALITY(UavError)
 DAISY_MSG_EQUALITY(VelocityCommand)
 DAISY_MSG_EQUALITY(SimTruth)

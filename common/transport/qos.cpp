@@ -27,7 +27,8 @@ Qos defaultQos(MessageType type) {
     case MessageType::kCameraInfo:
     case MessageType::kTargetEstimate: return qosProfile(QosProfile::kMap);
     case MessageType::kFrameFeatures:
-    case MessageType::kHomographyEstimate: {
+    case MessageType::kHomographyEstimate:
+    case MessageType::kUavHomography: {
       Qos qos = qosProfile(QosProfile::kState);
       qos.depth = 16;
       return qos;

@@ -49,6 +49,7 @@ inline constexpr const char* kFeatures = "daisy/features";
 inline constexpr const char* kHomography = "daisy/homography";
 inline constexpr const char* kVehiclePose = "daisy/vehicle/pose";
 inline constexpr const char* kMapTargets = "daisy/map/targets";
+inline constexpr const char* kUavHomography = "daisy/uav/homography";
 inline constexpr const char* kUavError = "daisy/uav/error";
 inline constexpr const char* kUavCommand = "daisy/uav/command";
 inline constexpr const char* kSimTruth = "daisy/sim/truth";

@@ -137,6 +137,33 @@ Validation validateMessage(const msg::TargetEstimate& m) {
   return validateCovariance(m.covariance);
 }
 
+namespace {
+bool finiteObservation(const msg::TargetObservation& t) {
+  return allFinite(t.corners_px) && allFinite(t.corner_covariance_px2);
+}
+bool finitePlane(const msg::UavPlaneHomography& h) {
+  const auto finiteCandidate = [](const msg::DecompositionCandidate& c) {
+    return allFinite(c.R) && allFinite(c.x_h) && allFinite(c.n) && std::isfinite(c.reprojection_error_px);
+  };
+  if (!allFinite(h.G) || !allFinite(h.H) || !allFinite(h.alpha) || !std::isfinite(h.margin) ||
+      !finiteCandidate(h.known_normal))
+    return false;
+  for (const auto& c : h.candidates)
+    if (!finiteCandidate(c)) return false;
+  return true;
+}
+}  // namespace
+
+Validation validateMessage(const msg::UavHomography& m) {
+  if (auto v = checkStamp(m.stamp_ns); !v.ok) return v;
+  if (!finiteObservation(m.drone) || !finiteObservation(m.reference) || !finiteObservation(m.desired) ||
+      !finiteObservation(m.reference_apriori) || !allFinite(m.R_star_r) || !std::isfinite(m.reference_depth_m) ||
+      !finitePlane(m.G) || !finitePlane(m.G_rd) || !finitePlane(m.G_r)) {
+    return Validation::fail(DropReason::kNonFinite);
+  }
+  return Validation::pass();
+}
+
 Validation validateMessage(const msg::UavError& m) {
   if (auto v = checkStamp(m.stamp_ns); !v.ok) return v;
   if (!allFinite(m.e_v) || !allFinite(m.e_omega) || !allFinite(m.R_prime) || !allFinite(m.R_rd) ||

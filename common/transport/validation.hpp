@@ -53,6 +53,7 @@ Validation validateMessage(const msg::FrameFeatures& m);
 Validation validateMessage(const msg::HomographyEstimate& m);
 Validation validateMessage(const msg::VehiclePose& m);
 Validation validateMessage(const msg::TargetEstimate& m);
+Validation validateMessage(const msg::UavHomography& m);
 Validation validateMessage(const msg::UavError& m);
 Validation validateMessage(const msg::VelocityCommand& m);
 Validation validateMessage(const msg::SimTruth& m);

@@ -2,19 +2,16 @@
 # daisy-chaining of new targets into the vehicle's target map; for a mothership, the UAV paper's
 # regulation errors of its drones.
 # The cores (no DDS) are libraries of their own: their tests and the accuracy test run them in-process.
-find_package(nlohmann_json 3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 add_library(daisy_fusion_core fusion_core.cpp)
 target_include_directories(daisy_fusion_core PUBLIC ${PROJECT_SOURCE_DIR}/services)
 target_link_libraries(daisy_fusion_core PUBLIC daisy_geometry daisy_scenario daisy_mapping daisy_runtime)
 target_compile_options(daisy_fusion_core PRIVATE ${DAISY_WARNINGS})
 
-add_library(daisy_uav_core uav_core.cpp uav_goal.cpp)
+add_library(daisy_uav_core uav_core.cpp)
 target_include_directories(daisy_uav_core PUBLIC ${PROJECT_SOURCE_DIR}/services)
-target_link_libraries(daisy_uav_core PUBLIC daisy_geometry daisy_scenario daisy_vision daisy_feature_core daisy_runtime
-  PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(daisy_uav_core PUBLIC daisy_geometry daisy_uav_homography_core daisy_runtime)
 target_compile_options(daisy_uav_core PRIVATE ${DAISY_WARNINGS})
 
 add_executable(daisy-fusion main.cpp fusion_node.cpp uav_node.cpp)
-target_link_libraries(daisy-fusion PRIVATE daisy_fusion_core daisy_uav_core daisy_runtime ${OpenCV_LIBS})
+target_link_libraries(daisy-fusion PRIVATE daisy_fusion_core daisy_uav_core daisy_runtime)
 target_compile_options(daisy-fusion PRIVATE ${DAISY_WARNINGS})

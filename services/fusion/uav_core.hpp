@@ -1,62 +1,23 @@
 #pragma once
-/// The mothership's fusion (the UAV paper, seeds/001): per image of the mothership's camera and per drone,
-/// the regulation errors e_v, e_ω of the drone against its desired pose, expressed in the a-priori view
-/// I_R (eqs. (20)-(41), common/geometry/uav_regulation), with their covariance from the corners' pixel
-/// noise, and the drone's pose in G from the surveyed reference object. No DDS.
-///
-/// What is known, as in the paper: the reference object F* (surveyed, so T_G_F* and its size), each
-/// drone's target F (same shape as F*, its code and where it sits on the drone, T_V_F), the camera's
-/// intrinsics, and the goal (uav_goal.hpp). R*_r, the rotation of F* in I_R (Remark 1), is the goal's
-/// when it knows it (a goal rendered from a scenario does), else the pose of F* in the goal image from its
-/// corners and known size; z*_r1 always comes from that pose.
+/// The mothership's fusion (the UAV paper, seeds/001): per drone and image of the mothership's camera, from
+/// the homography service's G, G_rd, G_r and their known-normal decompositions (daisy/uav/homography), the
+/// regulation errors e_v, e_ω of the drone against its desired pose, expressed in the a-priori view I_R
+/// (eqs. (11), (25)-(41), geometry::uav::regulationErrorFromHomographies), with their covariance from the
+/// corners' pixel noise, and the poses in G of the drone and of the mothership from the surveyed
+/// reference object. No DDS.
 
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "fusion/uav_goal.hpp"
 #include "geometry/camera.hpp"
-#include "scenario/scenario.hpp"
+#include "homography/uav_site.hpp"
 #include "transport/messages.hpp"
 
 namespace daisy::services::fusion {
 
-struct UavDrone {
-  std::string name;
-  std::uint64_t uav_id = 0;     ///< stableId(name)
-  std::uint64_t target_id = 0;  ///< targetKey of the target it carries
-  geometry::Pose T_V_F = geometry::Pose::Identity();
-};
-
-struct UavSite {
-  std::string mothership;
-  std::string camera_name;
-  std::uint64_t camera_id = 0;
-  std::uint64_t mothership_id = 0;
-  geometry::CameraModel camera;
-  geometry::Pose T_V_C = geometry::Pose::Identity();  ///< the mothership's camera on the mothership
-  std::string reference_name;
-  std::uint64_t reference_id = 0;
-  geometry::Pose T_G_Fstar = geometry::Pose::Identity();
-  double target_width_m = 0, target_height_m = 0;  ///< F* and every F (the paper: s_1i = s_2i)
-  std::vector<UavDrone> drones;
-};
-
-struct UavSiteResult {
-  std::optional<UavSite> site;
-  std::string error;
-};
-
-/// True when `vehicle` regulates drones: an air vehicle with a camera in a scenario where other vehicles
-/// carry targets.
-bool isMothership(const scenario::Scenario& scenario, const std::string& vehicle);
-
-/// The mothership `vehicle`'s site: its first camera, the reference object (the surveyed fixed target of
-/// the goal image) and every other vehicle carrying an AprilTag as a drone. Fails, naming the problem,
-/// when a drone's target or the reference object is not in the goal, the shapes differ, or the goal was
-/// taken with other intrinsics than the camera's.
-UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string& vehicle, const UavGoal& goal);
+using homography::UavSite;
 
 struct UavOptions {
   /// A drone whose e_v or e_ω has a standard deviation above this (any component) is ambiguous.
@@ -67,8 +28,8 @@ struct UavOptions {
   bool level = true;
 };
 
-/// What one image gives: an error per drone (tracked, lost or ambiguous) and the poses in G of the
-/// tracked drones and of the mothership.
+/// What one drone's homographies give: its error (tracked, lost or ambiguous), the pose in G of the
+/// tracked drone and, once per image, of the mothership.
 struct UavOutcome {
   std::vector<msg::UavError> errors;
   std::vector<msg::VehiclePose> poses;
@@ -76,24 +37,20 @@ struct UavOutcome {
 
 class UavCore {
  public:
-  /// Throws std::invalid_argument when the reference object's pose in I_R cannot be found from the goal.
-  UavCore(UavSite site, UavGoal goal, UavOptions options = {});
+  explicit UavCore(UavSite site, UavOptions options = {});
 
-  /// The features of one image of the mothership's camera (others: empty outcome).
-  UavOutcome onFeatures(const msg::FrameFeatures& features) const;
+  /// One drone's homographies (others' cameras or drones: empty outcome). The mothership's pose goes out
+  /// with the first sample of each image.
+  UavOutcome onHomography(const msg::UavHomography& homography);
 
   const UavSite& site() const { return site_; }
-  /// T_IR_F*: the reference object in I_R, from the goal.
-  const geometry::Pose& referenceInGoal() const { return T_IR_Fstar_; }
   std::uint64_t sourceId() const { return source_id_; }
 
  private:
   UavSite site_;
-  UavGoal goal_;
   UavOptions options_;
-  geometry::Pose T_IR_Fstar_ = geometry::Pose::Identity();
-  double z_star_r1_ = 0;
   std::uint64_t source_id_ = 0;
+  std::int64_t mothership_stamp_ns_ = 0;  ///< the image whose mothership pose went out last
 };
 
 }  // namespace daisy::services::fusion

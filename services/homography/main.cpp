@@ -1,5 +1,8 @@
 // daisy-homography: per frame of one vehicle's cameras and per site target seen, the greenhouse
-// paper's homographies against the target's reference view (topic daisy/homography).
+// paper's homographies against the target's reference view (topic daisy/homography); for a mothership,
+// per drone the UAV paper's homographies against the reference object and the goal (daisy/uav/homography).
+#include <opencv2/imgcodecs.hpp>
+
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -8,7 +11,44 @@
 
 #include "homography/homography_core.hpp"
 #include "homography/homography_node.hpp"
+#include "homography/uav_homography_node.hpp"
+#include "homography/uav_site.hpp"
 #include "runtime/service.hpp"
+
+namespace {
+
+using namespace daisy::services::homography;
+
+/// --write-goal: the goal from --goal-image (a real goal image, taken by the mothership's camera) or
+/// rendered from the scenario, saved for --goal.
+int writeGoal(daisy::runtime::Service& service, const std::string& vehicle, const std::vector<std::string>& image_paths,
+              const std::string& out) {
+  const auto& scenario = service.requireScenario();
+  UavGoal goal;
+  if (image_paths.empty()) {
+    goal = loadOrRenderGoal(scenario, vehicle, "");
+  } else {
+    const daisy::scenario::Camera* camera = nullptr;
+    for (const auto& v : scenario.vehicles)
+      if (v.id == vehicle && !v.cameras.empty()) camera = &v.cameras.front();
+    if (camera == nullptr) throw std::runtime_error("vehicle " + vehicle + " has no camera in the scenario");
+    std::vector<cv::Mat> images;
+    for (const std::string& path : image_paths) {
+      images.push_back(cv::imread(path, cv::IMREAD_GRAYSCALE));
+      if (images.back().empty()) throw std::runtime_error("--goal-image: " + path + ": cannot read the image");
+    }
+    UavGoalResult result = goalFromImages(images, camera->intrinsics, "image " + image_paths.front());
+    if (!result.goal) throw std::runtime_error("--goal-image: " + result.error);
+    goal = std::move(*result.goal);
+  }
+  const UavSiteResult site = uavSiteFrom(scenario, vehicle, &goal);
+  if (!site.site) throw std::runtime_error("goal: " + site.error);
+  if (const std::string error = saveGoalFile(goal, out); !error.empty()) throw std::runtime_error(error);
+  service.log().info("goal with {} targets written to {} ({})", goal.targets.size(), out, goal.source);
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace daisy;
@@ -32,10 +72,29 @@ int main(int argc, char** argv) {
                                              : "must be a distance in metres > 0, not '" + value + "'";
           },
           "METRES > 0"));
+  UavHomographyNodeOptions uav;
+  std::string write_goal;
+  std::vector<std::string> goal_images;
+  service.cli()
+      .add_option("--goal", uav.goal_file,
+                  "mothership: the goal (daisy-uav-goal/1 from --write-goal); default: rendered from the scenario")
+      ->check(CLI::ExistingFile);
+  service.cli().add_option("--write-goal", write_goal, "mothership: write the goal to this file and exit");
+  service.cli()
+      .add_option("--goal-image", goal_images,
+                  "mothership, with --write-goal: the goal from these images (taken by the mothership's camera at "
+                  "the reference pose, drones held at their desired poses; corners averaged) instead of the scenario")
+      ->check(CLI::ExistingFile);
   if (auto exit_code = service.parse(argc, argv)) return *exit_code;
   if (service.scenario() == nullptr) {
     std::cerr << "daisy-homography: --scenario FILE is required (the site's targets)\n";
     return 2;
+  }
+  if (!write_goal.empty())
+    return service.run([&](runtime::Service& s) { return writeGoal(s, vehicle, goal_images, write_goal); });
+  if (isMothership(*service.scenario(), vehicle)) {
+    uav.vehicle = vehicle;
+    return service.run([&](runtime::Service& s) { return runUavHomography(s, uav); });
   }
   services::homography::HomographyCoreOptions options;
   try {

@@ -10,7 +10,7 @@ std::string messageTypeOfTopic(const std::string& topic) {
   static const std::pair<const char*, const char*> kTopics[] = {
       {"daisy/camera/info", "CameraInfo"},   {"daisy/features", "FrameFeatures"},
       {"daisy/homography", "HomographyEstimate"}, {"daisy/vehicle/pose", "VehiclePose"},
-      {"daisy/map/targets", "TargetEstimate"}, {"daisy/uav/error", "UavError"},
+      {"daisy/map/targets", "TargetEstimate"}, {"daisy/uav/homography", "UavHomography"}, {"daisy/uav/error", "UavError"},
       {"daisy/uav/command", "VelocityCommand"},
       {"daisy/sim/truth", "SimTruth"},       {"daisy/heartbeat", "Heartbeat"}};
   for (const auto& [name, type] : kTopics)
@@ -53,7 +53,7 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
   demo_cmd->add_option("--bin-dir", demo.bin_dir, "Directory of the daisy-<service> executables (default: daisy's own)")
       ->check(CLI::ExistingDirectory);
   demo_cmd->add_option("--goal", demo.goal_path,
-                       "mothership: the goal file (from daisy-fusion --write-goal) instead of rendering it")
+                       "mothership: the goal file (from daisy-homography --write-goal) instead of rendering it")
       ->check(CLI::ExistingFile);
   demo_cmd->add_option("--run-dir", demo.run_dir, "Keep logs and maps here (default: a temporary directory, removed)");
   demo_cmd->add_option("--log-level", demo.log_level, "The services' log level")

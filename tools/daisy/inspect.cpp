@@ -98,6 +98,7 @@ int runTopics(const InspectOptions& options, runtime::StopSignal& stop) {
   topics.push_back(countTopic<msg::HomographyEstimate>(participant, transport::topics::kHomography, "HomographyEstimate"));
   topics.push_back(countTopic<msg::VehiclePose>(participant, transport::topics::kVehiclePose, "VehiclePose"));
   topics.push_back(countTopic<msg::TargetEstimate>(participant, transport::topics::kMapTargets, "TargetEstimate"));
+  topics.push_back(countTopic<msg::UavHomography>(participant, transport::topics::kUavHomography, "UavHomography"));
   topics.push_back(countTopic<msg::UavError>(participant, transport::topics::kUavError, "UavError"));
   topics.push_back(countTopic<msg::VelocityCommand>(participant, transport::topics::kUavCommand, "VelocityCommand"));
   topics.push_back(countTopic<msg::SimTruth>(participant, transport::topics::kSimTruth, "SimTruth"));
@@ -136,6 +137,7 @@ int runEcho(const InspectOptions& options, runtime::StopSignal& stop) {
   if (type == "HomographyEstimate") return echoTopic<msg::HomographyEstimate>(options, stop);
   if (type == "VehiclePose") return echoTopic<msg::VehiclePose>(options, stop);
   if (type == "TargetEstimate") return echoTopic<msg::TargetEstimate>(options, stop);
+  if (type == "UavHomography") return echoTopic<msg::UavHomography>(options, stop);
   if (type == "UavError") return echoTopic<msg::UavError>(options, stop);
   if (type == "VelocityCommand") return echoTopic<msg::VelocityCommand>(options, stop);
   if (type == "SimTruth") return echoTopic<msg::SimTruth>(options, stop);

@@ -46,8 +46,7 @@ LaunchPlan buildLaunchPlan(const scenario::Scenario& scenario, const std::string
       plan.services.push_back(std::move(spec));
     }
   }
-  // Homography and fusion per vehicle with cameras; a mothership's fusion computes its drones' errors from
-  // the features (the homographies of the UAV paper are its own), so it has no homography service.
+  // Homography and fusion per vehicle with cameras; a mothership's homography service reads the goal.
   const auto carries_drones = [&](const scenario::Vehicle& vehicle) {
     if (vehicle.kind != scenario::VehicleKind::kAir) return false;
     return std::any_of(scenario.targets.begin(), scenario.targets.end(), [&](const scenario::Target& t) {
@@ -55,9 +54,10 @@ LaunchPlan buildLaunchPlan(const scenario::Scenario& scenario, const std::string
     });
   };
   for (const scenario::Vehicle& vehicle : scenario.vehicles) {
-    if (vehicle.cameras.empty() || carries_drones(vehicle)) continue;
+    if (vehicle.cameras.empty()) continue;
     ProcessSpec spec = serviceSpec("homography", "homography/" + vehicle.id, scenario_path, options, domain, run_dir);
     spec.args.insert(spec.args.end(), {"--vehicle", vehicle.id});
+    if (carries_drones(vehicle) && !options.goal_path.empty()) spec.args.insert(spec.args.end(), {"--goal", options.goal_path});
     plan.services.push_back(std::move(spec));
   }
   for (const scenario::Vehicle& vehicle : scenario.vehicles) {
@@ -65,7 +65,6 @@ LaunchPlan buildLaunchPlan(const scenario::Scenario& scenario, const std::string
     ProcessSpec spec = serviceSpec("fusion", "fusion/" + vehicle.id, scenario_path, options, domain, run_dir);
     spec.args.insert(spec.args.end(), {"--vehicle", vehicle.id, "--estimator", options.estimator, "--map-file",
                                        run_dir + "/maps/" + vehicle.id + ".json"});
-    if (carries_drones(vehicle) && !options.goal_path.empty()) spec.args.insert(spec.args.end(), {"--goal", options.goal_path});
     plan.services.push_back(std::move(spec));
   }
   if (std::any_of(scenario.vehicles.begin(), scenario.vehicles.end(), [](const scenario::Vehicle& v) { return v.commanded; }))

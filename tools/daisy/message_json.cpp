@@ -41,22 +41,41 @@ json toJson(const msg::CameraInfo& m) {
           {"skew_px", m.skew_px}, {"distortion", m.distortion}, {"T_V_C", toJson(m.T_V_C)}};
 }
 
+namespace {
+const char* uavStatusName(msg::UavStatus status) {
+  switch (status) {
+    case msg::UavStatus::kTracked: return "tracked";
+    case msg::UavStatus::kLost: return "lost";
+    case msg::UavStatus::kAmbiguous: return "ambiguous";
+  }
+  return "unknown";
+}
+json observationJson(const msg::TargetObservation& t) {
+  return {{"target_id", t.target_id}, {"family", t.family}, {"code", t.code}, {"corners_px", t.corners_px},
+          {"corner_covariance_px2", t.corner_covariance_px2}};
+}
+json candidateJson(const msg::DecompositionCandidate& c) {
+  return {{"R", c.R}, {"x_h", c.x_h}, {"n", c.n}, {"reprojection_error_px", c.reprojection_error_px},
+          {"visible", c.visible}};
+}
+json planeJson(const msg::UavPlaneHomography& h) {
+  json candidates = json::array();
+  for (const auto& c : h.candidates) candidates.push_back(candidateJson(c));
+  return {{"G", h.G}, {"H", h.H}, {"alpha", h.alpha}, {"known_normal", candidateJson(h.known_normal)},
+          {"candidates", candidates}, {"chosen_index", h.chosen_index}, {"margin", h.margin}};
+}
+}  // namespace
+
 json toJson(const msg::FrameFeatures& m) {
   json targets = json::array();
-  for (const msg::TargetObservation& t : m.targets) {
-    targets.push_back({{"target_id", t.target_id}, {"family", t.family}, {"code", t.code},
-                       {"corners_px", t.corners_px}, {"corner_covariance_px2", t.corner_covariance_px2}});
-  }
+  for (const msg::TargetObservation& t : m.targets) targets.push_back(observationJson(t));
   return {{"camera_id", m.camera_id}, {"vehicle_id", m.vehicle_id}, {"stamp_ns", m.stamp_ns},
           {"sequence_number", m.sequence_number}, {"targets", targets}};
 }
 
 json toJson(const msg::HomographyEstimate& m) {
   json candidates = json::array();
-  for (const msg::DecompositionCandidate& c : m.candidates) {
-    candidates.push_back({{"R", c.R}, {"x_h", c.x_h}, {"n", c.n},
-                          {"reprojection_error_px", c.reprojection_error_px}, {"visible", c.visible}});
-  }
+  for (const msg::DecompositionCandidate& c : m.candidates) candidates.push_back(candidateJson(c));
   return {{"camera_id", m.camera_id}, {"target_id", m.target_id}, {"vehicle_id", m.vehicle_id},
           {"reference_camera_id", m.reference_camera_id}, {"stamp_ns", m.stamp_ns},
           {"sequence_number", m.sequence_number}, {"G", m.G}, {"H", m.H}, {"G_plane", m.G_plane},
@@ -79,11 +98,18 @@ json toJson(const msg::TargetEstimate& m) {
           {"observation_count", m.observation_count}, {"revision", m.revision}};
 }
 
+json toJson(const msg::UavHomography& m) {
+  return {{"uav_id", m.uav_id}, {"camera_id", m.camera_id}, {"vehicle_id", m.vehicle_id}, {"stamp_ns", m.stamp_ns},
+          {"sequence_number", m.sequence_number}, {"status", uavStatusName(m.status)}, {"detail", m.detail},
+          {"drone", observationJson(m.drone)}, {"reference", observationJson(m.reference)},
+          {"desired", observationJson(m.desired)}, {"reference_apriori", observationJson(m.reference_apriori)},
+          {"R_star_r", m.R_star_r}, {"reference_depth_m", m.reference_depth_m}, {"G", planeJson(m.G)},
+          {"G_rd", planeJson(m.G_rd)}, {"G_r", planeJson(m.G_r)}};
+}
+
 json toJson(const msg::UavError& m) {
-  static const char* const kStatus[] = {"tracked", "lost", "ambiguous"};
-  const auto status = static_cast<std::size_t>(m.status);
   return {{"uav_id", m.uav_id}, {"source_id", m.source_id}, {"stamp_ns", m.stamp_ns},
-          {"status", status < 3 ? kStatus[status] : "?"}, {"e_v", m.e_v}, {"e_omega", m.e_omega},
+          {"status", uavStatusName(m.status)}, {"e_v", m.e_v}, {"e_omega", m.e_omega},
           {"covariance", m.covariance}, {"R_prime", m.R_prime}, {"R_rd", m.R_rd}, {"m_e", m.m_e},
           {"reference_depth_m", m.reference_depth_m}, {"depth_ratios", m.depth_ratios}, {"detail", m.detail}};
 }

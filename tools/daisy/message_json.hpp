@@ -16,6 +16,7 @@ nlohmann::json toJson(const msg::FrameFeatures& m);
 nlohmann::json toJson(const msg::HomographyEstimate& m);
 nlohmann::json toJson(const msg::VehiclePose& m);
 nlohmann::json toJson(const msg::TargetEstimate& m);
+nlohmann::json toJson(const msg::UavHomography& m);
 nlohmann::json toJson(const msg::UavError& m);
 nlohmann::json toJson(const msg::VelocityCommand& m);
 nlohmann::json toJson(const msg::SimTruth& m);

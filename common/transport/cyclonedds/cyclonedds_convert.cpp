@@ -255,6 +255,100 @@ void fromCyclone(const daisy_TargetEstimate& in, msg::TargetEstimate& out) {
   out.revision = in.revision;
 }
 
+namespace {
+
+void toCObservation(const msg::TargetObservation& t, daisy_TargetObservation& c) {
+  c.target_id = t.target_id;
+  c.family = view(t.family);
+  c.code = t.code;
+  toC(t.corners_px, c.corners_px);
+  toC(t.corner_covariance_px2, c.corner_covariance_px2);
+}
+void fromCObservation(const daisy_TargetObservation& c, msg::TargetObservation& t) {
+  t.target_id = c.target_id;
+  t.family = copyString(c.family);
+  t.code = c.code;
+  toArray(c.corners_px, t.corners_px);
+  toArray(c.corner_covariance_px2, t.corner_covariance_px2);
+}
+void toCCandidate(const msg::DecompositionCandidate& m, daisy_DecompositionCandidate& c) {
+  toC(m.R, c.R);
+  toC(m.x_h, c.x_h);
+  toC(m.n, c.n);
+  c.reprojection_error_px = m.reprojection_error_px;
+  c.visible = m.visible;
+}
+void fromCCandidate(const daisy_DecompositionCandidate& c, msg::DecompositionCandidate& m) {
+  toArray(c.R, m.R);
+  toArray(c.x_h, m.x_h);
+  toArray(c.n, m.n);
+  m.reprojection_error_px = c.reprojection_error_px;
+  m.visible = c.visible;
+}
+void toCPlane(const msg::UavPlaneHomography& in, daisy_UavPlaneHomography& out,
+              std::vector<daisy_DecompositionCandidate>& scratch) {
+  toC(in.G, out.G);
+  toC(in.H, out.H);
+  toC(in.alpha, out.alpha);
+  toCCandidate(in.known_normal, out.known_normal);
+  scratch.resize(in.candidates.size());
+  for (std::size_t i = 0; i < in.candidates.size(); ++i) toCCandidate(in.candidates[i], scratch[i]);
+  viewSequence(scratch, out.candidates);
+  out.chosen_index = in.chosen_index;
+  out.margin = in.margin;
+}
+void fromCPlane(const daisy_UavPlaneHomography& in, msg::UavPlaneHomography& out) {
+  toArray(in.G, out.G);
+  toArray(in.H, out.H);
+  toArray(in.alpha, out.alpha);
+  fromCCandidate(in.known_normal, out.known_normal);
+  const std::uint32_t n = in.candidates._buffer == nullptr ? 0 : in.candidates._length;
+  out.candidates.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) fromCCandidate(in.candidates._buffer[i], out.candidates[i]);
+  out.chosen_index = in.chosen_index;
+  out.margin = in.margin;
+}
+
+}  // namespace
+
+void toCyclone(const msg::UavHomography& in, daisy_UavHomography& out, CycloneScratch& scratch) {
+  out.uav_id = in.uav_id;
+  out.camera_id = in.camera_id;
+  out.vehicle_id = in.vehicle_id;
+  out.stamp_ns = in.stamp_ns;
+  out.sequence_number = in.sequence_number;
+  out.status = static_cast<daisy_UavStatus>(in.status);
+  out.detail = view(in.detail);
+  toCObservation(in.drone, out.drone);
+  toCObservation(in.reference, out.reference);
+  toCObservation(in.desired, out.desired);
+  toCObservation(in.reference_apriori, out.reference_apriori);
+  toC(in.R_star_r, out.R_star_r);
+  out.reference_depth_m = in.reference_depth_m;
+  toCPlane(in.G, out.G, scratch.candidates);
+  toCPlane(in.G_rd, out.G_rd, scratch.candidates_rd);
+  toCPlane(in.G_r, out.G_r, scratch.candidates_r);
+}
+
+void fromCyclone(const daisy_UavHomography& in, msg::UavHomography& out) {
+  out.uav_id = in.uav_id;
+  out.camera_id = in.camera_id;
+  out.vehicle_id = in.vehicle_id;
+  out.stamp_ns = in.stamp_ns;
+  out.sequence_number = in.sequence_number;
+  out.status = static_cast<msg::UavStatus>(in.status);
+  out.detail = copyString(in.detail);
+  fromCObservation(in.drone, out.drone);
+  fromCObservation(in.reference, out.reference);
+  fromCObservation(in.desired, out.desired);
+  fromCObservation(in.reference_apriori, out.reference_apriori);
+  toArray(in.R_star_r, out.R_star_r);
+  out.reference_depth_m = in.reference_depth_m;
+  fromCPlane(in.G, out.G);
+  fromCPlane(in.G_rd, out.G_rd);
+  fromCPlane(in.G_r, out.G_r);
+}
+
 void toCyclone(const msg::UavError& in, daisy_UavError& out, CycloneScratch&) {
   out.uav_id = in.uav_id;
   out.source_id = in.source_id;

@@ -29,6 +29,7 @@ DAISY_CYCLONE_TYPES(FrameFeatures)
 DAISY_CYCLONE_TYPES(HomographyEstimate)
 DAISY_CYCLONE_TYPES(VehiclePose)
 DAISY_CYCLONE_TYPES(TargetEstimate)
+DAISY_CYCLONE_TYPES(UavHomography)
 DAISY_CYCLONE_TYPES(UavError)
 DAISY_CYCLONE_TYPES(VelocityCommand)
 DAISY_CYCLONE_TYPES(SimTruth)
@@ -39,6 +40,7 @@ DAISY_CYCLONE_TYPES(Heartbeat)
 struct CycloneScratch {
   std::vector<daisy_TargetObservation> targets;
   std::vector<daisy_DecompositionCandidate> candidates;
+  std::vector<daisy_DecompositionCandidate> candidates_rd, candidates_r;  ///< UavHomography's G_rd and G_r
   std::vector<daisy_PoseSource> sources;
   std::vector<daisy_Counter> counters;
 };
@@ -49,6 +51,7 @@ void toCyclone(const msg::FrameFeatures& in, daisy_FrameFeatures& out, CycloneSc
 void toCyclone(const msg::HomographyEstimate& in, daisy_HomographyEstimate& out, CycloneScratch& scratch);
 void toCyclone(const msg::VehiclePose& in, daisy_VehiclePose& out, CycloneScratch& scratch);
 void toCyclone(const msg::TargetEstimate& in, daisy_TargetEstimate& out, CycloneScratch& scratch);
+void toCyclone(const msg::UavHomography& in, daisy_UavHomography& out, CycloneScratch& scratch);
 void toCyclone(const msg::UavError& in, daisy_UavError& out, CycloneScratch& scratch);
 void toCyclone(const msg::VelocityCommand& in, daisy_VelocityCommand& out, CycloneScratch& scratch);
 void toCyclone(const msg::SimTruth& in, daisy_SimTruth& out, CycloneScratch& scratch);
@@ -60,6 +63,7 @@ void fromCyclone(const daisy_FrameFeatures& in, msg::FrameFeatures& out);
 void fromCyclone(const daisy_HomographyEstimate& in, msg::HomographyEstimate& out);
 void fromCyclone(const daisy_VehiclePose& in, msg::VehiclePose& out);
 void fromCyclone(const daisy_TargetEstimate& in, msg::TargetEstimate& out);
+void fromCyclone(const daisy_UavHomography& in, msg::UavHomography& out);
 void fromCyclone(const daisy_UavError& in, msg::UavError& out);
 void fromCyclone(const daisy_VelocityCommand& in, msg::VelocityCommand& out);
 void fromCyclone(const daisy_SimTruth& in, msg::SimTruth& out);

@@ -227,6 +227,97 @@ void fromFast(::daisy::TargetEstimate& in, msg::TargetEstimate& out) {
   out.revision = in.revision();
 }
 
+namespace {
+
+void toFastObservation(const msg::TargetObservation& t, ::daisy::TargetObservation& out) {
+  out.target_id(t.target_id);
+  out.family(t.family);
+  out.code(t.code);
+  out.corners_px(t.corners_px);
+  out.corner_covariance_px2(t.corner_covariance_px2);
+}
+void fromFastObservation(::daisy::TargetObservation& t, msg::TargetObservation& out) {
+  out.target_id = t.target_id();
+  out.family = std::move(t.family());
+  out.code = t.code();
+  out.corners_px = t.corners_px();
+  out.corner_covariance_px2 = t.corner_covariance_px2();
+}
+void toFastCandidate(const msg::DecompositionCandidate& c, ::daisy::DecompositionCandidate& out) {
+  out.R(c.R);
+  out.x_h(c.x_h);
+  out.n(c.n);
+  out.reprojection_error_px(c.reprojection_error_px);
+  out.visible(c.visible);
+}
+void fromFastCandidate(const ::daisy::DecompositionCandidate& c, msg::DecompositionCandidate& out) {
+  out.R = c.R();
+  out.x_h = c.x_h();
+  out.n = c.n();
+  out.reprojection_error_px = c.reprojection_error_px();
+  out.visible = c.visible();
+}
+void toFastPlane(const msg::UavPlaneHomography& in, ::daisy::UavPlaneHomography& out) {
+  out.G(in.G);
+  out.H(in.H);
+  out.alpha(in.alpha);
+  toFastCandidate(in.known_normal, out.known_normal());
+  out.candidates().resize(in.candidates.size());
+  for (std::size_t i = 0; i < in.candidates.size(); ++i) toFastCandidate(in.candidates[i], out.candidates()[i]);
+  out.chosen_index(in.chosen_index);
+  out.margin(in.margin);
+}
+void fromFastPlane(const ::daisy::UavPlaneHomography& in, msg::UavPlaneHomography& out) {
+  out.G = in.G();
+  out.H = in.H();
+  out.alpha = in.alpha();
+  fromFastCandidate(in.known_normal(), out.known_normal);
+  out.candidates.resize(in.candidates().size());
+  for (std::size_t i = 0; i < out.candidates.size(); ++i) fromFastCandidate(in.candidates()[i], out.candidates[i]);
+  out.chosen_index = in.chosen_index();
+  out.margin = in.margin();
+}
+
+}  // namespace
+
+void toFast(const msg::UavHomography& in, ::daisy::UavHomography& out) {
+  out.uav_id(in.uav_id);
+  out.camera_id(in.camera_id);
+  out.vehicle_id(in.vehicle_id);
+  out.stamp_ns(in.stamp_ns);
+  out.sequence_number(in.sequence_number);
+  out.status(static_cast<::daisy::UavStatus>(in.status));
+  out.detail(in.detail);
+  toFastObservation(in.drone, out.drone());
+  toFastObservation(in.reference, out.reference());
+  toFastObservation(in.desired, out.desired());
+  toFastObservation(in.reference_apriori, out.reference_apriori());
+  out.R_star_r(in.R_star_r);
+  out.reference_depth_m(in.reference_depth_m);
+  toFastPlane(in.G, out.G());
+  toFastPlane(in.G_rd, out.G_rd());
+  toFastPlane(in.G_r, out.G_r());
+}
+
+void fromFast(::daisy::UavHomography& in, msg::UavHomography& out) {
+  out.uav_id = in.uav_id();
+  out.camera_id = in.camera_id();
+  out.vehicle_id = in.vehicle_id();
+  out.stamp_ns = in.stamp_ns();
+  out.sequence_number = in.sequence_number();
+  out.status = static_cast<msg::UavStatus>(in.status());
+  out.detail = std::move(in.detail());
+  fromFastObservation(in.drone(), out.drone);
+  fromFastObservation(in.reference(), out.reference);
+  fromFastObservation(in.desired(), out.desired);
+  fromFastObservation(in.reference_apriori(), out.reference_apriori);
+  out.R_star_r = in.R_star_r();
+  out.reference_depth_m = in.reference_depth_m();
+  fromFastPlane(in.G(), out.G);
+  fromFastPlane(in.G_rd(), out.G_rd);
+  fromFastPlane(in.G_r(), out.G_r);
+}
+
 void toFast(const msg::UavError& in, ::daisy::UavError& out) {
   out.uav_id(in.uav_id);
   out.source_id(in.source_id);

@@ -24,6 +24,7 @@ DAISY_FAST_TYPES(FrameFeatures)
 DAISY_FAST_TYPES(HomographyEstimate)
 DAISY_FAST_TYPES(VehiclePose)
 DAISY_FAST_TYPES(TargetEstimate)
+DAISY_FAST_TYPES(UavHomography)
 DAISY_FAST_TYPES(UavError)
 DAISY_FAST_TYPES(VelocityCommand)
 DAISY_FAST_TYPES(SimTruth)
@@ -37,6 +38,7 @@ void toFast(const msg::FrameFeatures& in, ::daisy::FrameFeatures& out);
 void toFast(const msg::HomographyEstimate& in, ::daisy::HomographyEstimate& out);
 void toFast(const msg::VehiclePose& in, ::daisy::VehiclePose& out);
 void toFast(const msg::TargetEstimate& in, ::daisy::TargetEstimate& out);
+void toFast(const msg::UavHomography& in, ::daisy::UavHomography& out);
 void toFast(const msg::UavError& in, ::daisy::UavError& out);
 void toFast(const msg::VelocityCommand& in, ::daisy::VelocityCommand& out);
 void toFast(const msg::SimTruth& in, ::daisy::SimTruth& out);
@@ -49,6 +51,7 @@ void fromFast(::daisy::FrameFeatures& in, msg::FrameFeatures& out);
 void fromFast(::daisy::HomographyEstimate& in, msg::HomographyEstimate& out);
 void fromFast(::daisy::VehiclePose& in, msg::VehiclePose& out);
 void fromFast(::daisy::TargetEstimate& in, msg::TargetEstimate& out);
+void fromFast(::daisy::UavHomography& in, msg::UavHomography& out);
 void fromFast(::daisy::UavError& in, msg::UavError& out);
 void fromFast(::daisy::VelocityCommand& in, msg::VelocityCommand& out);
 void fromFast(::daisy::SimTruth& in, msg::SimTruth& out);

@@ -8,7 +8,7 @@ Checks, per drone: the errors the services compute are below 1e-2 (||e_v|| and |
 within 30 s of simulated time to the end; the true final position is within 2 cm and the attitude within
 1 degree of the desired pose; the drone was never lost; and the errors agree with the true ones within the
 covariance the fusion service publishes (the normalized error squared, printed). The mothership's true
-path moves throughout. With --goal-file the goal is written first by daisy-fusion --write-goal and given to
+path moves throughout. With --goal-file the goal is written first by daisy-homography --write-goal and given to
 the demo as a file instead of being rendered by the fusion service.
 """
 import argparse
@@ -79,9 +79,9 @@ def main():
                    str(args.domain), "--report", os.path.join(work, "report.json")]
         if args.goal_file:
             goal = os.path.join(work, "goal.json")
-            w = subprocess.run([os.path.join(bin_dir, "daisy-fusion"), "--scenario", args.scenario, "--vehicle",
+            w = subprocess.run([os.path.join(bin_dir, "daisy-homography"), "--scenario", args.scenario, "--vehicle",
                                 "mothership", "--write-goal", goal], capture_output=True, text=True, timeout=60)
-            check(w.returncode == 0 and os.path.exists(goal), "daisy-fusion --write-goal wrote the goal file")
+            check(w.returncode == 0 and os.path.exists(goal), "daisy-homography --write-goal wrote the goal file")
             if w.returncode != 0:
                 print(w.stderr)
                 return 1

@@ -17,7 +17,7 @@ using testing::TempDir;
 using namespace std::chrono_literals;
 
 const char* const kTypes[] = {"Image",      "CameraInfo",     "FrameFeatures", "HomographyEstimate", "VehiclePose",
-                              "TargetEstimate", "UavError", "VelocityCommand", "SimTruth", "Heartbeat"};
+                              "TargetEstimate", "UavHomography", "UavError", "VelocityCommand", "SimTruth", "Heartbeat"};
 
 struct Direction {
   Backend writer;

@@ -112,7 +112,7 @@ TEST_P(Namespaces, EveryTypeCrossesTheBridge) {
   }  // both processes are gone before the namespaces are deleted
   EXPECT_EQ(reader_exit, 0) << reader_output;
   for (const char* type : {"Image", "CameraInfo", "FrameFeatures", "HomographyEstimate", "VehiclePose",
-                           "TargetEstimate", "UavError", "VelocityCommand", "SimTruth", "Heartbeat"}) {
+                           "TargetEstimate", "UavHomography", "UavError", "VelocityCommand", "SimTruth", "Heartbeat"}) {
     EXPECT_NE(reader_output.find(std::string("RESULT ") + type + " ok"), std::string::npos) << type;
   }
 }

@@ -169,6 +169,54 @@ inline msg::TargetEstimate makeSample<msg::TargetEstimate>(std::uint64_t key, st
 }
 
 template <>
+inline msg::UavHomography makeSample<msg::UavHomography>(std::uint64_t key, std::uint64_t revision) {
+  msg::UavHomography m;
+  m.uav_id = key;
+  m.camera_id = 0xC0000000000000E0ULL + key;
+  m.vehicle_id = 77 + key;
+  m.stamp_ns = stampFor(key, revision);
+  m.sequence_number = revision;
+  m.status = static_cast<msg::UavStatus>((key + 1) % 3);
+  m.detail = "detail " + std::to_string(key);
+  msg::TargetObservation* observations[] = {&m.drone, &m.reference, &m.desired, &m.reference_apriori};
+  for (int o = 0; o < 4; ++o) {
+    auto& t = *observations[o];
+    t.target_id = 900 + key + static_cast<std::uint64_t>(o);
+    t.family = "apriltag36h11";
+    t.code = static_cast<std::uint32_t>(20 + o);
+    for (int i = 0; i < 8; ++i) t.corners_px[i] = 100.0 * value(key, revision, i + 8 * o);
+    for (int i = 0; i < 16; ++i) t.corner_covariance_px2[i] = (i % 5 == 0) ? 0.25 : 0.0;
+  }
+  for (int i = 0; i < 9; ++i) m.R_star_r[i] = value(key, revision, 60 + i);
+  m.reference_depth_m = 6.0 + value(key, revision, 70);
+  msg::UavPlaneHomography* planes[] = {&m.G, &m.G_rd, &m.G_r};
+  for (int p = 0; p < 3; ++p) {
+    auto& h = *planes[p];
+    for (int i = 0; i < 9; ++i) {
+      h.G[i] = value(key, revision, 80 + 10 * p + i);
+      h.H[i] = -value(key, revision, 110 + 10 * p + i);
+    }
+    for (int i = 0; i < 4; ++i) h.alpha[i] = 1.0 + value(key, revision, 140 + 4 * p + i);
+    for (int c = 0; c < 2 + p; ++c) {
+      msg::DecompositionCandidate d;
+      for (int i = 0; i < 9; ++i) d.R[i] = value(key, c + p, i);
+      for (int i = 0; i < 3; ++i) {
+        d.x_h[i] = value(key, c, 10 + i + p);
+        d.n[i] = -value(key, c, 20 + i + p);
+      }
+      d.reprojection_error_px = 0.25 * c;
+      d.visible = (c % 2) == 0;
+      h.candidates.push_back(d);
+    }
+    h.known_normal = h.candidates.back();
+    h.known_normal.reprojection_error_px = 0.125 * p;
+    h.chosen_index = p;
+    h.margin = value(key, revision, 160 + p);
+  }
+  return m;
+}
+
+template <>
 inline msg::UavError makeSample<msg::UavError>(std::uint64_t key, std::uint64_t revision) {
   msg::UavError m;
   m.uav_id = key;

@@ -21,7 +21,7 @@ void expectDropped(const Validation& v, DropReason reason) {
 template <class T>
 class ValidationAll : public ::testing::Test {};
 using AllMessages = ::testing::Types<msg::Image, msg::CameraInfo, msg::FrameFeatures, msg::HomographyEstimate,
-                                     msg::VehiclePose, msg::TargetEstimate, msg::UavError, msg::VelocityCommand, msg::SimTruth,
+                                     msg::VehiclePose, msg::TargetEstimate, msg::UavHomography, msg::UavError, msg::VelocityCommand, msg::SimTruth,
                                      msg::Heartbeat>;
 TYPED_TEST_SUITE(ValidationAll, AllMessages);
 
@@ -135,6 +135,16 @@ TEST(Validation, RejectsNaNInHomographyAndFeatures) {
   auto c = makeSample<msg::VelocityCommand>(1, 1);
   c.angular_radps[2] = kNaN;
   expectDropped(validateMessage(c), DropReason::kNonFinite);
+  for (int part = 0; part < 3; ++part) {
+    auto h3 = makeSample<msg::UavHomography>(1, 1);
+    msg::UavPlaneHomography* planes[] = {&h3.G, &h3.G_rd, &h3.G_r};
+    EXPECT_TRUE(validateMessage(h3).ok);
+    planes[part]->candidates.back().x_h[1] = kNaN;
+    expectDropped(validateMessage(h3), DropReason::kNonFinite);
+  }
+  auto h3 = makeSample<msg::UavHomography>(2, 1);
+  h3.reference_apriori.corners_px[7] = kNaN;
+  expectDropped(validateMessage(h3), DropReason::kNonFinite);
 }
 
 TEST(Validation, EveryReasonHasADistinctName) {

@@ -1,6 +1,6 @@
-// The mothership's fusion core against the true geometry: exact corners give the errors of the UAV paper's
-// definitions (eqs. (38)-(41)) to 1e-6, noisy corners stay within the propagated covariance, and a drone
-// out of view is lost.
+// The mothership's homography and fusion cores together against the true geometry: exact corners give the
+// errors of the UAV paper's definitions (eqs. (38)-(41)) to 1e-6 and homographies that carry the corners
+// exactly, with a free decomposition candidate on the known normal; a drone out of view is lost.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -9,119 +9,86 @@
 #include "fusion/uav_core.hpp"
 #include "fusion_test_support.hpp"
 #include "geometry/uav_regulation.hpp"
+#include "homography/uav_homography_core.hpp"
+#include "uav_test_support.hpp"
 
 namespace daisy::services::fusion {
 namespace {
 
 using geometry::Pose;
+using homography::UavGoal;
+using homography::UavHomographyCore;
+using homography::uavSiteFrom;
+using homography::UavSiteResult;
+using testing::MothershipSite;
+using testing::observe;
 
-Pose paperFrame(const Pose& T) {
-  Pose flip = Pose::Identity();
-  flip.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  return T * flip;
+/// Features through the homography core, each drone's sample through the fusion core.
+UavOutcome process(const UavHomographyCore& homographies, UavCore& fusion, const msg::FrameFeatures& f,
+                   std::vector<msg::UavHomography>* samples = nullptr) {
+  UavOutcome out;
+  const auto hs = homographies.onFeatures(f);
+  for (const auto& h : hs) {
+    UavOutcome one = fusion.onHomography(h);
+    out.errors.insert(out.errors.end(), one.errors.begin(), one.errors.end());
+    out.poses.insert(out.poses.end(), one.poses.begin(), one.poses.end());
+  }
+  if (samples != nullptr) *samples = hs;
+  return out;
 }
 
-bool inView(const scenario::Target& target, const Pose& T_G_T, const geometry::CameraModel& camera, const Pose& T_G_C) {
-  scenario::Target placed = target;
-  placed.T_G_T = T_G_T;
-  const auto seen = scenario::projectTarget(camera, T_G_C, placed);
-  return seen.in_front && seen.facing && seen.inside_image;
-}
-
-msg::TargetObservation observe(const scenario::Target& target, const Pose& T_G_T, const geometry::CameraModel& camera,
-                               const Pose& T_G_C, double sigma_px) {
-  scenario::Target placed = target;
-  placed.T_G_T = T_G_T;
-  const auto seen = scenario::projectTarget(camera, T_G_C, placed);
-  EXPECT_TRUE(seen.in_front && seen.facing && seen.inside_image) << target.id;
-  msg::TargetObservation o;
-  o.family = "apriltag36h11";
-  o.code = static_cast<std::uint32_t>(target.code);
-  o.target_id = testing::targetIdOf(target);
+/// RMS of p_b - G p_a (px).
+double transferErrorPx(const std::array<double, 9>& G_rm, const msg::TargetObservation& a, const msg::TargetObservation& b) {
+  Eigen::Matrix3d G;
+  for (int i = 0; i < 9; ++i) G(i / 3, i % 3) = G_rm[static_cast<std::size_t>(i)];
+  double sum2 = 0;
   for (int k = 0; k < 4; ++k) {
-    o.corners_px[2 * k] = seen.corners_px[k].x();
-    o.corners_px[2 * k + 1] = seen.corners_px[k].y();
-    o.corner_covariance_px2[4 * k] = o.corner_covariance_px2[4 * k + 3] = sigma_px * sigma_px;
+    const Eigen::Vector2d pa(a.corners_px[2 * k], a.corners_px[2 * k + 1]), pb(b.corners_px[2 * k], b.corners_px[2 * k + 1]);
+    sum2 += ((G * pa.homogeneous()).hnormalized() - pb).squaredNorm();
   }
-  return o;
-}
-
-struct MothershipSite {
-  scenario::Scenario site = testing::loadOrDie("mothership.json");
-  const scenario::Vehicle& mothership() const { return site.vehicles.front(); }
-  const scenario::Camera& camera() const { return mothership().cameras.front(); }
-  const scenario::Target& reference() const { return site.targets.front(); }
-  const scenario::Vehicle& drone(std::size_t i) const { return site.vehicles[1 + i]; }
-  const scenario::Target& droneTarget(std::size_t i) const { return site.targets[1 + i]; }
-
-  /// The a-priori image's corners, exact, with R*_r known as a scenario goal has it.
-  UavGoal goal(double sigma_px = 0.0) const {
-    UavGoal g;
-    g.camera = camera().intrinsics;
-    g.source = "exact";
-    const Pose& T_G_IR = *site.reference_camera_pose;
-    g.targets.push_back(observe(reference(), reference().T_G_T, g.camera, T_G_IR, std::max(sigma_px, 0.05)));
-    for (std::size_t i = 0; i < 3; ++i)
-      g.targets.push_back(observe(droneTarget(i), *drone(i).desired_pose * droneTarget(i).T_V_T, g.camera, T_G_IR,
-                                  std::max(sigma_px, 0.05)));
-    g.reference_rotation = Eigen::Quaterniond(T_G_IR.linear().transpose() * reference().T_G_T.linear());
-    return g;
-  }
-};
-
-Pose levelPose(const Eigen::Vector3d& p, double yaw) {
-  Pose T = Pose::Identity();
-  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  T.translation() = p;
-  return T;
+  return std::sqrt(sum2 / 4);
 }
 
 TEST(UavCore, ExactCornersGiveThePapersErrorsOfTheTrueGeometry) {
   const MothershipSite s;
   const UavGoal goal = s.goal();
-  const UavSiteResult site = uavSiteFrom(s.site, "mothership", goal);
+  const UavSiteResult site = uavSiteFrom(s.site, "mothership", &goal);
   ASSERT_TRUE(site.site) << site.error;
+  const UavHomographyCore homographies(*site.site, goal);
   for (bool level : {true, false}) {
     UavOptions options;
     options.covariance = false;
     options.level = level;
-    const UavCore core(*site.site, goal, options);
+    UavCore core(*site.site, options);
     std::mt19937 rng(7);
-    std::uniform_real_distribution<double> u(-1, 1);
-    const Pose T_G_IR = *s.site.reference_camera_pose;
     for (int trial = 0; trial < 50; ++trial) {
-      const double t = 40.0 * (trial + 0.5) / 50;
-      const Pose T_G_C = scenario::cameraPoseAt(s.mothership(), s.camera(), t);
-      msg::FrameFeatures f;
-      f.camera_id = runtime::stableId(s.camera().id);
-      f.vehicle_id = runtime::stableId("mothership");
-      f.stamp_ns = 1'000'000'000 + trial;
-      f.targets.push_back(observe(s.reference(), s.reference().T_G_T, s.camera().intrinsics, T_G_C, 0.05));
-      std::vector<Pose> T_G_V(3);
-      for (std::size_t i = 0; i < 3; ++i) {
-        const Pose& d = *s.drone(i).desired_pose;
-        const double yaw = std::atan2(d.linear()(1, 0), d.linear()(0, 0));
-        do {  // a drone near its desired pose, in view
-          T_G_V[i] = levelPose(d.translation() + Eigen::Vector3d(0.4 * u(rng), 0.4 * u(rng), 0.3 * u(rng)), yaw + 0.6 * u(rng));
-        } while (!inView(s.droneTarget(i), T_G_V[i] * s.droneTarget(i).T_V_T, s.camera().intrinsics, T_G_C));
-        f.targets.push_back(observe(s.droneTarget(i), T_G_V[i] * s.droneTarget(i).T_V_T, s.camera().intrinsics, T_G_C, 0.05));
-      }
-      const UavOutcome out = core.onFeatures(f);
+      std::vector<Pose> T_G_V;
+      const msg::FrameFeatures f = s.randomFrame(40.0 * (trial + 0.5) / 50, 1'000'000'000 + trial, rng, T_G_V);
+      std::vector<msg::UavHomography> samples;
+      const UavOutcome out = process(homographies, core, f, &samples);
       ASSERT_EQ(out.errors.size(), 3u);
+      ASSERT_EQ(samples.size(), 3u);
       for (std::size_t i = 0; i < 3; ++i) {
+        // The homographies carry the corners (eqs. (32)-(33)), and one free candidate is the known normal's.
+        const msg::UavHomography& h = samples[i];
+        EXPECT_LT(transferErrorPx(h.G.G, h.reference, h.drone), 1e-6);
+        EXPECT_LT(transferErrorPx(h.G_rd.G, h.reference_apriori, h.desired), 1e-6);
+        EXPECT_LT(transferErrorPx(h.G_r.G, h.reference, h.reference_apriori), 1e-6);
+        for (const msg::UavPlaneHomography* plane : {&h.G, &h.G_rd, &h.G_r}) {
+          ASSERT_GE(plane->chosen_index, 0);
+          ASSERT_LT(static_cast<std::size_t>(plane->chosen_index), plane->candidates.size());
+          const auto& chosen = plane->candidates[static_cast<std::size_t>(plane->chosen_index)];
+          EXPECT_GT(Eigen::Vector3d(chosen.n.data()).dot(Eigen::Vector3d(plane->known_normal.n.data())), 0.999);
+          EXPECT_LT(plane->known_normal.reprojection_error_px, 1e-6);
+        }
         const msg::UavError& e = out.errors[i];
         ASSERT_EQ(e.status, msg::UavStatus::kTracked) << e.detail;
-        const Pose T_IR_G = T_G_IR.inverse();
-        const auto corners = scenario::targetCornersInTarget(s.droneTarget(i));
-        const Eigen::Vector3d s_1(corners[0].x(), -corners[0].y(), -corners[0].z());  // Rx(π)ᵀ s
-        const auto truth = geometry::uav::regulationErrorFromGeometry(
-            T_IR_G * paperFrame(T_G_V[i] * s.droneTarget(i).T_V_T),
-            T_IR_G * paperFrame(*s.drone(i).desired_pose * s.droneTarget(i).T_V_T),
-            T_IR_G * paperFrame(s.reference().T_G_T), s_1, s_1);
+        const auto truth = s.trueErrors(i, T_G_V[i]);
         EXPECT_LT((Eigen::Vector3d(e.e_v.data()) - truth.e_v).norm(), 1e-6) << "trial " << trial << " drone " << i;
         EXPECT_LT((Eigen::Vector3d(e.e_omega.data()) - truth.e_w).norm(), 1e-6) << "trial " << trial << " drone " << i;
       }
-      // Each drone's pose in G, from the reference object's.
+      // Each drone's pose in G, from the reference object's, and the mothership's once.
+      EXPECT_EQ(out.poses.size(), 4u);
       for (const msg::VehiclePose& p : out.poses) {
         for (std::size_t i = 0; i < 3; ++i) {
           if (p.vehicle_id != runtime::stableId(s.drone(i).id)) continue;
@@ -135,7 +102,8 @@ TEST(UavCore, ExactCornersGiveThePapersErrorsOfTheTrueGeometry) {
 TEST(UavCore, ADroneOutOfViewIsLostAndTheOthersAreTracked) {
   const MothershipSite s;
   const UavGoal goal = s.goal();
-  const UavCore core(*uavSiteFrom(s.site, "mothership", goal).site, goal);
+  const UavHomographyCore homographies(*uavSiteFrom(s.site, "mothership", &goal).site, goal);
+  UavCore core(*uavSiteFrom(s.site, "mothership", nullptr).site);
   const Pose T_G_C = scenario::cameraPoseAt(s.mothership(), s.camera(), 0);
   msg::FrameFeatures f;
   f.camera_id = runtime::stableId(s.camera().id);
@@ -143,7 +111,7 @@ TEST(UavCore, ADroneOutOfViewIsLostAndTheOthersAreTracked) {
   f.targets.push_back(observe(s.reference(), s.reference().T_G_T, s.camera().intrinsics, T_G_C, 0.05));
   f.targets.push_back(observe(s.droneTarget(1), *s.drone(1).desired_pose * s.droneTarget(1).T_V_T, s.camera().intrinsics,
                               T_G_C, 0.05));
-  const UavOutcome out = core.onFeatures(f);
+  const UavOutcome out = process(homographies, core, f);
   ASSERT_EQ(out.errors.size(), 3u);
   EXPECT_EQ(out.errors[0].status, msg::UavStatus::kLost);
   EXPECT_EQ(out.errors[1].status, msg::UavStatus::kTracked) << out.errors[1].detail;
@@ -151,19 +119,24 @@ TEST(UavCore, ADroneOutOfViewIsLostAndTheOthersAreTracked) {
   EXPECT_EQ(out.errors[2].status, msg::UavStatus::kLost);
   // Without the reference object nobody is tracked.
   f.targets.erase(f.targets.begin());
-  for (const auto& e : core.onFeatures(f).errors) EXPECT_EQ(e.status, msg::UavStatus::kLost);
+  f.stamp_ns = 6;
+  const UavOutcome without = process(homographies, core, f);
+  ASSERT_EQ(without.errors.size(), 3u);
+  for (const auto& e : without.errors) EXPECT_EQ(e.status, msg::UavStatus::kLost);
+  EXPECT_TRUE(without.poses.empty());
 }
 
 TEST(UavCore, ASiteWithoutADronesDesiredPoseOrWithOtherIntrinsicsIsRefused) {
   const MothershipSite s;
   UavGoal goal = s.goal();
   goal.targets.pop_back();
-  const UavSiteResult missing = uavSiteFrom(s.site, "mothership", goal);
+  const UavSiteResult missing = uavSiteFrom(s.site, "mothership", &goal);
   EXPECT_FALSE(missing.site);
   EXPECT_NE(missing.error.find("uav3-tag"), std::string::npos) << missing.error;
   goal = s.goal();
   goal.camera.fx *= 1.01;
-  EXPECT_FALSE(uavSiteFrom(s.site, "mothership", goal).site);
+  EXPECT_FALSE(uavSiteFrom(s.site, "mothership", &goal).site);
+  EXPECT_TRUE(uavSiteFrom(s.site, "mothership", nullptr).site);  // the fusion's site needs no goal
 }
 
 }  // namespace

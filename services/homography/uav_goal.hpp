@@ -3,7 +3,7 @@
 /// reference object F* and every drone's target at its desired pose), with the camera that took it.
 /// It comes from a scenario (rendered at reference_camera_pose with the drones at their desired poses,
 /// then detected like any frame) or from a real goal image shown once; either way it is saved as a file
-/// (JSON, format daisy-uav-goal/1, written atomically) that the fusion service reads at start.
+/// (JSON, format daisy-uav-goal/1, written atomically) that the homography service reads at start.
 
 #include <optional>
 #include <string>
@@ -16,7 +16,7 @@
 #include "scenario/scenario.hpp"
 #include "transport/messages.hpp"
 
-namespace daisy::services::fusion {
+namespace daisy::services::homography {
 
 struct UavGoal {
   geometry::CameraModel camera;                  ///< intrinsics of I_R (corners are undistorted: ideal pinhole)
@@ -55,4 +55,4 @@ UavGoalResult loadGoalFile(const std::string& path);
 /// Empty on success, else what failed.
 std::string saveGoalFile(const UavGoal& goal, const std::string& path);
 
-}  // namespace daisy::services::fusion
+}  // namespace daisy::services::homography

@@ -1,4 +1,4 @@
-#include "fusion/uav_goal.hpp"
+#include "homography/uav_goal.hpp"
 
 #include <fstream>
 #include <map>
@@ -11,7 +11,7 @@
 #include "vision/apriltag_detector.hpp"
 #include "vision/renderer.hpp"
 
-namespace daisy::services::fusion {
+namespace daisy::services::homography {
 namespace {
 
 using nlohmann::json;
@@ -196,4 +196,4 @@ std::string saveGoalFile(const UavGoal& goal, const std::string& path) {
   return runtime::writeFileAtomically(path, goalToJson(goal));
 }
 
-}  // namespace daisy::services::fusion
+}  // namespace daisy::services::homography

@@ -1,0 +1,83 @@
+#include "homography/uav_homography_node.hpp"
+
+#include <chrono>
+#include <mutex>
+#include <stdexcept>
+
+#include "homography/uav_homography_core.hpp"
+#include "runtime/rate_limited_log.hpp"
+
+namespace daisy::services::homography {
+
+UavGoal loadOrRenderGoal(const scenario::Scenario& scenario, const std::string& vehicle, const std::string& goal_file) {
+  UavGoalResult goal;
+  if (!goal_file.empty()) {
+    goal = loadGoalFile(goal_file);
+    if (!goal.goal) throw std::runtime_error("--goal: " + goal.error);
+    return *goal.goal;
+  }
+  std::string camera;
+  for (const auto& v : scenario.vehicles)
+    if (v.id == vehicle && !v.cameras.empty()) camera = v.cameras.front().id;
+  goal = goalFromScenario(scenario, camera);
+  if (!goal.goal) throw std::runtime_error("goal: " + goal.error);
+  return *goal.goal;
+}
+
+int runUavHomography(runtime::Service& service, const UavHomographyNodeOptions& options) {
+  const scenario::Scenario& scenario = service.requireScenario();
+  auto& log = service.log();
+  auto& health = service.health();
+  UavGoal goal = loadOrRenderGoal(scenario, options.vehicle, options.goal_file);
+  const UavSiteResult site = uavSiteFrom(scenario, options.vehicle, &goal);
+  if (!site.site) throw std::runtime_error(site.error);
+  log.info("goal: {} ({} targets)", goal.source, goal.targets.size());
+  const UavHomographyCore core(*site.site, std::move(goal));
+  const auto& p = core.referenceInGoal().translation();
+  log.info("mothership {} with camera {}: reference object {} at ({:.3f}, {:.3f}, {:.3f}) m in I_R, {} drones",
+           options.vehicle, core.site().camera_name, core.site().reference_name, p.x(), p.y(), p.z(),
+           core.site().drones.size());
+
+  auto participant = service.makeParticipant();
+  service.startHeartbeat(participant);
+  for (const char* name : {"processed.frames", "uav.tracked", "uav.lost", "uav.ambiguous", "dropped.stale"})
+    health.count(name, 0);
+  auto writer = participant.createWriter<msg::UavHomography>(transport::topics::kUavHomography);
+  std::mutex mutex;  // the writer and the stamp: callbacks come from DDS threads
+  std::int64_t last_stamp_ns = 0;
+  runtime::RateLimitedLog status_log;
+  const auto onFeatures = [&](const msg::FrameFeatures& features) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    // An older image than the last is stale, unless the stream restarted (1 s back).
+    if (features.stamp_ns <= last_stamp_ns && last_stamp_ns - features.stamp_ns < 1'000'000'000) {
+      health.drop("stale");
+      return;
+    }
+    last_stamp_ns = features.stamp_ns;
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<msg::UavHomography> homographies = core.onFeatures(features);
+    health.count("time_us.uav_total", static_cast<std::uint64_t>(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count()));
+    for (const msg::UavHomography& h : homographies) {
+      if (!writer.write(h)) health.drop("write_failed");
+      switch (h.status) {
+        case msg::UavStatus::kTracked: health.count("uav.tracked"); break;
+        case msg::UavStatus::kLost: health.count("uav.lost"); break;
+        case msg::UavStatus::kAmbiguous: health.count("uav.ambiguous"); break;
+      }
+      if (h.status != msg::UavStatus::kTracked && status_log.allow())
+        log.info("drone {:016x}: {} ({})", h.uav_id, h.status == msg::UavStatus::kLost ? "lost" : "ambiguous", h.detail);
+    }
+    health.count("processed.frames");
+  };
+  auto reader = participant.createReader<msg::FrameFeatures>(
+      transport::topics::kFeatures, [&](transport::Sample<msg::FrameFeatures>&& s) {
+        if (s.info.valid_data && s.data.camera_id == core.site().camera_id) onFeatures(s.data);
+      });
+  service.watchReader("features", reader);
+  health.setState(msg::ServiceState::kRunning);
+  service.waitForStop();
+  return 0;
+}
+
+}  // namespace daisy::services::homography
