@@ -15,8 +15,11 @@ double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 Eigen::Matrix3d scaleToUnitMiddleSingularValue(const Eigen::Matrix3d& H) {
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H);
-  const double middle = svd.singularValues()(1);
+  // σ2² is the middle eigenvalue of HᵀH; the closed-form 3x3 eigenvalues are several times faster than a
+  // Jacobi SVD and as accurate for homographies (tests/unit/geometry keep 1e-9).
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  eigen.computeDirect(H.transpose() * H, Eigen::EigenvaluesOnly);
+  const double middle = std::sqrt(std::max(0.0, eigen.eigenvalues()(1)));
   return middle > 0 ? Eigen::Matrix3d(H / middle) : Eigen::Matrix3d(H);
 }
 

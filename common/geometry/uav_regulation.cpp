@@ -18,45 +18,64 @@ Eigen::Matrix3d nearestRotationAbout(const Eigen::Matrix3d& R, const Eigen::Vect
 }
 
 UavHomographies uavHomographies(const UavImagePoints& points, const Eigen::Matrix3d& A, const Eigen::Matrix3d& R_star_r) {
-  UavHomographies h;
-  const Points2 m_star = normalizedPoints(points.reference_px, A);
-  const Points2 m_star_r = normalizedPoints(points.reference_apriori_px, A);
+  return updateUavHomographies(UavHomographies{}, points, A, R_star_r,
+                               kUavPoints | kReferencePoints | kDesiredPoints | kReferenceAprioriPoints);
+}
+
+UavHomographies updateUavHomographies(const UavHomographies& base, const UavImagePoints& points, const Eigen::Matrix3d& A,
+                                      const Eigen::Matrix3d& R_star_r, unsigned changed) {
+  UavHomographies h = base;
+  if (!base.ok()) changed = kUavPoints | kReferencePoints | kDesiredPoints | kReferenceAprioriPoints;
+  const bool new_G = changed & (kUavPoints | kReferencePoints);
+  const bool new_G_rd = changed & (kDesiredPoints | kReferenceAprioriPoints);
+  const bool new_G_r = changed & (kReferencePoints | kReferenceAprioriPoints);
+  const auto fail = [&h](const char* name, HomographyStatus status) {
+    h.status = RegulationStatus::kBadHomography;
+    h.detail = std::string(name) + ": " + toString(status);
+    return h;
+  };
 
   // Eqs. (32)-(33): p_i ~ G p*_i, p_rd,i ~ G_rd p*_r,i, p*_r,i ~ G_r p*_i.
-  const HomographyResult G = estimateHomography(points.reference_px, points.uav_px);
-  const HomographyResult G_rd = estimateHomography(points.reference_apriori_px, points.desired_px);
-  const HomographyResult G_r = estimateHomography(points.reference_px, points.reference_apriori_px);
-  for (const auto& [name, result] : {std::pair{"G", &G}, std::pair{"G_rd", &G_rd}, std::pair{"G_r", &G_r}}) {
-    if (!result->ok()) {
-      h.status = RegulationStatus::kBadHomography;
-      h.detail = std::string(name) + ": " + toString(result->status);
-      return h;
-    }
+  if (new_G) {
+    const HomographyResult G = estimateHomography(points.reference_px, points.uav_px);
+    if (!G.ok()) return fail("G", G.status);
+    h.G = G.G;
   }
-  h.G = G.G;
-  h.G_rd = G_rd.G;
-  h.G_r = G_r.G;
+  if (new_G_rd) {
+    const HomographyResult G_rd = estimateHomography(points.reference_apriori_px, points.desired_px);
+    if (!G_rd.ok()) return fail("G_rd", G_rd.status);
+    h.G_rd = G_rd.G;
+  }
+  if (new_G_r) {
+    const HomographyResult G_r = estimateHomography(points.reference_px, points.reference_apriori_px);
+    if (!G_r.ok()) return fail("G_r", G_r.status);
+    h.G_r = G_r.G;
+  }
+  const Points2 m_star = normalizedPoints(points.reference_px, A);
+  const Points2 m_star_r = normalizedPoints(points.reference_apriori_px, A);
+  Eigen::Vector3d n_star_r = R_star_r.col(2);
+  if (n_star_r.dot(m_star_r.front().homogeneous()) < 0) n_star_r = -n_star_r;  // toward the plane
 
   // Eq. (24): H_r = R_r + x_hr n*ᵀ, from I to I_R. R*_r (Remark 1) gives π*'s normal in I_R, n*_r; the
   // inverse H_r⁻¹ = R_rᵀ + t' n*_rᵀ is then decomposed with that known normal, which stays well posed when
   // the camera is near I_R (a free decomposition's normal degrades as the translation shrinks). Then
   // n* = R_rᵀ n*_r and x_hr = (H_r - R_r) n*.
-  Eigen::Vector3d n_star_r = R_star_r.col(2);
-  if (n_star_r.dot(m_star_r.front().homogeneous()) < 0) n_star_r = -n_star_r;  // toward the plane
-  Eigen::Matrix3d H_r = euclideanHomography(G_r.G, A, A);
-  if (H_r.row(2).dot(m_star.front().homogeneous()) < 0) H_r = -H_r;
-  const HomographySolution inverse = decomposeHomographyWithNormal(H_r.inverse(), n_star_r, m_star_r);
-  HomographySolution r;
-  r.R = inverse.R.transpose();
-  r.n = r.R.transpose() * n_star_r;
-  r.t = (H_r - r.R) * r.n;
-  r.positive_depth = true;
-  h.H_r.H = H_r;
-  h.H_r.solutions = {r};
-  h.H_r.chosen = 0;
-  h.H_r.margin_rad = std::numeric_limits<double>::infinity();
-  h.H_r.depth_ratios = depthRatios(H_r, m_star);
-  h.H_r.status = DecompositionStatus::kOk;
+  if (new_G_r) {
+    Eigen::Matrix3d H_r = euclideanHomography(h.G_r, A, A);
+    if (H_r.row(2).dot(m_star.front().homogeneous()) < 0) H_r = -H_r;
+    const HomographySolution inverse = decomposeHomographyWithNormal(H_r.inverse(), n_star_r, m_star_r);
+    HomographySolution r;
+    r.R = inverse.R.transpose();
+    r.n = r.R.transpose() * n_star_r;
+    r.t = (H_r - r.R) * r.n;
+    r.positive_depth = true;
+    h.H_r.H = H_r;
+    h.H_r.solutions = {r};
+    h.H_r.chosen = 0;
+    h.H_r.margin_rad = std::numeric_limits<double>::infinity();
+    h.H_r.depth_ratios = depthRatios(H_r, m_star);
+    h.H_r.status = DecompositionStatus::kOk;
+  }
 
   // Eq. (22): H = R̄ + x_h n*ᵀ within I (π* to π, which share n*), and eq. (23): H_rd = R̄_rd + x_hrd n*_rᵀ
   // within I_R. The normals are known (n* from H_r, n*_r from R*_r), and the shift between the parallel
@@ -72,9 +91,10 @@ UavHomographies uavHomographies(const UavImagePoints& points, const Eigen::Matri
     d.status = DecompositionStatus::kOk;
     return d;
   };
-  h.H = decomposeKnownNormal(euclideanHomography(G.G, A, A), r.n, m_star);
-  h.H_rd = decomposeKnownNormal(euclideanHomography(G_rd.G, A, A), n_star_r, m_star_r);
+  if (new_G || new_G_r) h.H = decomposeKnownNormal(euclideanHomography(h.G, A, A), h.H_r.best().n, m_star);
+  if (new_G_rd) h.H_rd = decomposeKnownNormal(euclideanHomography(h.G_rd, A, A), n_star_r, m_star_r);
   h.status = RegulationStatus::kOk;
+  h.detail.clear();
   return h;
 }
 

@@ -62,6 +62,19 @@ struct UavHomographies {
 };
 UavHomographies uavHomographies(const UavImagePoints& points, const Eigen::Matrix3d& A, const Eigen::Matrix3d& R_star_r);
 
+/// Which point sets of UavImagePoints changed (a bit mask for updateUavHomographies).
+enum UavPointSet : unsigned {
+  kUavPoints = 1,             ///< uav_px: changes G, hence H
+  kReferencePoints = 2,       ///< reference_px: G and G_r, hence H_r and H
+  kDesiredPoints = 4,         ///< desired_px: G_rd, hence H_rd
+  kReferenceAprioriPoints = 8 ///< reference_apriori_px: G_rd and G_r, hence all three
+};
+/// `base` (from uavHomographies of the same A and R*_r) after the point sets in `changed` moved to `points`:
+/// only what depends on them is estimated again, with the same result as uavHomographies(points, ...).
+/// For numeric derivatives, where one set moves at a time.
+UavHomographies updateUavHomographies(const UavHomographies& base, const UavImagePoints& points, const Eigen::Matrix3d& A,
+                                      const Eigen::Matrix3d& R_star_r, unsigned changed);
+
 /// The second half: R̄, R̄_rd, R_r, H̄_r, the depth ratio (27), e_ω and e_v from the homographies of
 /// `uavHomographies` and point 1 of the drone in I and I_R and of the reference object in I. With `level`
 /// as below. A status other than kOk in `homographies` is passed on.

@@ -48,7 +48,7 @@ Eigen::Matrix<double, 6, 6> rotatedCovariance(const Eigen::Matrix<double, 6, 6>&
 }
 
 /// First order: J C Jᵀ over the 32 corner coordinates (current drone, current reference, goal drone, goal
-/// reference), J by forward differences of the whole chain from the corners. nullopt when a perturbed
+/// reference), J by forward differences of the whole chain from the corners (homographies included). nullopt when a perturbed
 /// chain fails (degenerate corners).
 std::optional<Eigen::Matrix<double, 6, 6>> errorCovariance(const msg::UavHomography& h,
                                                            const geometry::uav::RegulationError& e,
@@ -57,6 +57,9 @@ std::optional<Eigen::Matrix<double, 6, 6>> errorCovariance(const msg::UavHomogra
   geometry::uav::UavImagePoints points = homography::imagePointsOf(h);
   const std::array<const msg::TargetObservation*, 4> sources{&h.drone, &h.reference, &h.desired, &h.reference_apriori};
   std::array<Points2*, 4> sets{&points.uav_px, &points.reference_px, &points.desired_px, &points.reference_apriori_px};
+  using namespace geometry::uav;
+  const std::array<unsigned, 4> set_bits{kUavPoints, kReferencePoints, kDesiredPoints, kReferenceAprioriPoints};
+  const UavHomographies base = homography::homographiesOf(h);
   const Eigen::Matrix<double, 6, 1> e0 = errorVector(e);
   Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
   constexpr double kStep_px = 1e-3;
@@ -65,7 +68,9 @@ std::optional<Eigen::Matrix<double, 6, 6>> errorCovariance(const msg::UavHomogra
       Eigen::Matrix<double, 6, 2> J;
       for (int axis = 0; axis < 2; ++axis) {
         (*sets[s])[c][axis] += kStep_px;
-        const auto ep = geometry::uav::regulationErrorFromImages(points, A, R_star_r, level);
+        // Only what depends on the moved corner is estimated again.
+        const auto ep = regulationErrorFromHomographies(updateUavHomographies(base, points, A, R_star_r, set_bits[s]),
+                                                        points, A, R_star_r, level);
         (*sets[s])[c][axis] -= kStep_px;
         if (!ep.ok()) return std::nullopt;
         J.col(axis) = (errorVector(ep) - e0) / kStep_px;

@@ -120,6 +120,32 @@ TEST(UavRegulation, ErrorsFromImagesEqualThoseFromTheTrueGeometry) {
   }
 }
 
+TEST(UavRegulation, UpdatingOnePointSetEqualsEstimatingEverythingAgain) {
+  std::mt19937 rng(33);
+  std::normal_distribution<double> noise(0, 0.5);
+  for (int trial = 0; trial < 50; ++trial) {
+    const MothershipScene scene = randomScene(rng);
+    const Eigen::Matrix3d R_star_r = (scene.T_G_IR.inverse() * paperFrame(scene.T_G_Fstar)).linear();
+    const UavImagePoints points = imagePoints(scene);
+    const UavHomographies base = uavHomographies(points, scene.A, R_star_r);
+    ASSERT_TRUE(base.ok()) << base.detail;
+    const unsigned sets[] = {kUavPoints, kReferencePoints, kDesiredPoints, kReferenceAprioriPoints};
+    for (int set = 0; set < 4; ++set) {
+      UavImagePoints moved = points;
+      Points2* p[] = {&moved.uav_px, &moved.reference_px, &moved.desired_px, &moved.reference_apriori_px};
+      for (auto& q : *p[set]) q += Eigen::Vector2d(noise(rng), noise(rng));
+      const UavHomographies updated = updateUavHomographies(base, moved, scene.A, R_star_r, sets[set]);
+      const UavHomographies full = uavHomographies(moved, scene.A, R_star_r);
+      ASSERT_TRUE(updated.ok() && full.ok());
+      const RegulationError a = regulationErrorFromHomographies(updated, moved, scene.A, R_star_r, true);
+      const RegulationError b = regulationErrorFromHomographies(full, moved, scene.A, R_star_r, true);
+      EXPECT_LT((a.e_v - b.e_v).norm(), 1e-12) << "trial " << trial << " set " << set;
+      EXPECT_LT((a.e_w - b.e_w).norm(), 1e-12) << "trial " << trial << " set " << set;
+      EXPECT_LT((updated.G - full.G).norm() + (updated.G_rd - full.G_rd).norm() + (updated.G_r - full.G_r).norm(), 1e-12);
+    }
+  }
+}
+
 TEST(UavRegulation, IntermediateQuantitiesMatchTheirDefinitions) {
   std::mt19937 rng(31);
   const MothershipScene scene = randomScene(rng);
