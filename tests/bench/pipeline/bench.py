@@ -13,7 +13,9 @@ Rows of the JSON written to --out:
                     failure) whose feature drop rate is <= 1%; ..._no_frame_loss: also frame loss <= 1%
   dds_overhead      latency p50 end to end / in-process stage sum p50
   mothership/<dds>  the mothership scenario (three drones, one camera at 30 Hz, closed loop): latency image
-                    stamp -> velocity command received, p50/p99 (ms), from `daisy demo mothership`'s report
+                    stamp -> velocity command received, p50/p99 (ms), from `daisy demo mothership`'s report,
+                    and its ratio to mothership_baseline: the same stages in one process
+                    (mothership_stages_bench: render, detect, homographies, errors, commands in sequence)
 Domains 200-219.
 """
 import argparse
@@ -217,9 +219,21 @@ def main():
     out["sustained_fleet_rate_hz"] = sustained
 
     out["mothership"] = {}
+    mothership = os.path.join(root, "deploy", "scenarios", "mothership.json")
+    stages = os.path.join(args.build, "tests", "mothership_stages_bench")
+    if os.access(stages, os.X_OK):
+        run = subprocess.run([stages, "--scenario", mothership, "--duration-s", "20"], capture_output=True, text=True)
+        out["mothership_baseline"] = json.loads(run.stdout) if run.returncode == 0 else {"error": run.stderr[-500:]}
+    else:
+        out["mothership_baseline"] = {"error": "mothership_stages_bench not built"}
+    print("mothership baseline (in-process stages):", json.dumps(out["mothership_baseline"]), flush=True)
+    in_process = out["mothership_baseline"].get("total_ms", {}).get("p50")
     for dds in [b for b in args.backends.split(",") if b != "mixed"]:
         row = run_mothership(args.build, dds, domain, args.duration_s + args.warmup_s, work)
         domain += 1
+        p50 = row.get("command_latency_ms", {}).get("p50") if isinstance(row.get("command_latency_ms"), dict) else None
+        row["in_process_p50_ms"] = in_process
+        row["ratio_to_in_process"] = p50 / in_process if p50 and in_process else None
         out["mothership"][dds] = row
         print("mothership %s: %s" % (dds, json.dumps(row)), flush=True)
     loss_ok = [float(r) for r, row in out["fleet"].items() if row.get("frame_loss") is not None and row["frame_loss"] <= 0.01]
