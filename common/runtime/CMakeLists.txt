@@ -10,6 +10,7 @@ target_compile_options(daisy_atomic_file PRIVATE ${DAISY_WARNINGS})
 add_library(daisy_runtime
   health.cpp
   ids.cpp
+  pose_message.cpp
   service.cpp
   site_cameras.cpp
   stop_signal.cpp

@@ -12,6 +12,8 @@
 #include <system_error>
 
 #include "runtime/ids.hpp"
+#include "runtime/pose_message.hpp"
+#include "runtime/site_cameras.hpp"
 
 namespace daisy::camera {
 
@@ -197,25 +199,8 @@ std::optional<CameraSetup> findCamera(const scenario::Scenario& scenario, const 
 }
 
 msg::CameraInfo cameraInfoFrom(const CameraSetup& camera, std::int64_t stamp_ns) {
-  msg::CameraInfo info;
-  info.camera_id = camera.camera_id;
-  info.vehicle_id = camera.vehicle_id;
-  info.camera_name = camera.camera_name;
-  info.stamp_ns = stamp_ns;
-  info.width_px = static_cast<std::uint32_t>(camera.model.width_px);
-  info.height_px = static_cast<std::uint32_t>(camera.model.height_px);
-  info.fx_px = camera.model.fx;
-  info.fy_px = camera.model.fy;
-  info.cx_px = camera.model.cx;
-  info.cy_px = camera.model.cy;
-  info.distortion.assign(camera.model.distortion.begin(), camera.model.distortion.end());
-  Eigen::Quaterniond q(camera.T_V_C.linear());
-  q.normalize();
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  const Eigen::Vector3d t = camera.T_V_C.translation();
-  info.T_V_C.position_m = {t.x(), t.y(), t.z()};
-  info.T_V_C.quaternion_wxyz = {q.w(), q.x(), q.y(), q.z()};
-  return info;
+  return runtime::cameraInfoOf(camera.camera_id, camera.vehicle_id, camera.camera_name, camera.model, camera.T_V_C,
+                               stamp_ns);
 }
 
 msg::Image toImageMessage(const cv::Mat& image, Encoding encoding, const CameraSetup& camera, std::int64_t stamp_ns,
@@ -268,21 +253,11 @@ std::optional<std::size_t> SyntheticCamera::mountedTargetOf(const msg::SimTruth&
 }
 
 void SyntheticCamera::moveTarget(std::size_t index, const msg::Pose& T_G_T) {
-  const auto& p = T_G_T.position_m;
-  const auto& q = T_G_T.quaternion_wxyz;
-  geometry::Pose T = geometry::Pose::Identity();
-  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-  renderer_.setTargetPose(index, T);
+  renderer_.setTargetPose(index, runtime::toPose(T_G_T));
 }
 
 vision::RenderedFrame SyntheticCamera::render(const msg::SimTruth& truth) {
-  const auto& p = truth.T_G_E.position_m;
-  const auto& q = truth.T_G_E.quaternion_wxyz;
-  geometry::Pose T_G_C = geometry::Pose::Identity();
-  T_G_C.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-  T_G_C.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-  return renderer_.render(camera_.model, T_G_C, frameSeed(camera_.camera_id, truth.stamp_ns));
+  return renderer_.render(camera_.model, runtime::toPose(truth.T_G_E), frameSeed(camera_.camera_id, truth.stamp_ns));
 }
 
 namespace {

@@ -170,23 +170,6 @@ Pose referenceCameraInTarget(double reference_distance_m) {
                   Eigen::Vector3d(0, 0, reference_distance_m));
 }
 
-Pose toPose(const msg::Pose& pose) {
-  const Eigen::Quaterniond q(pose.quaternion_wxyz[0], pose.quaternion_wxyz[1], pose.quaternion_wxyz[2],
-                             pose.quaternion_wxyz[3]);
-  return makePose(q.normalized().toRotationMatrix(),
-                  Eigen::Vector3d(pose.position_m[0], pose.position_m[1], pose.position_m[2]));
-}
-
-msg::Pose toMessage(const Pose& pose) {
-  msg::Pose out;
-  Eigen::Quaterniond q(pose.linear());
-  q.normalize();
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  out.position_m = {pose.translation().x(), pose.translation().y(), pose.translation().z()};
-  out.quaternion_wxyz = {q.w(), q.x(), q.y(), q.z()};
-  return out;
-}
-
 std::vector<SiteTarget> siteTargets(const scenario::Scenario& site) {
   std::vector<SiteTarget> out;
   for (const auto& t : site.targets) {

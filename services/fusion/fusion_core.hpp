@@ -54,6 +54,7 @@
 
 #include "geometry/camera.hpp"
 #include "mapping/target_map.hpp"
+#include "runtime/pose_message.hpp"
 #include "scenario/scenario.hpp"
 #include "transport/messages.hpp"
 
@@ -210,7 +211,7 @@ class FusionCore {
 
 /// T_T_Cref = [Rx(pi), (0, 0, d*)]: the reference view of a target (DESIGN conventions).
 Pose referenceCameraInTarget(double reference_distance_m);
-Pose toPose(const msg::Pose& pose);
-msg::Pose toMessage(const Pose& pose);
+using runtime::toMessage;  // common/runtime/pose_message.hpp
+using runtime::toPose;
 
 }  // namespace daisy::services::fusion

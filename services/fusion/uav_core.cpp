@@ -8,6 +8,7 @@
 #include "geometry/uav_regulation.hpp"
 #include "homography/uav_homography_core.hpp"
 #include "runtime/ids.hpp"
+#include "runtime/pose_message.hpp"
 
 namespace daisy::services::fusion {
 namespace {
@@ -16,16 +17,7 @@ using geometry::Points2;
 using geometry::Pose;
 using homography::cornersOf;
 using homography::meanCornerSigma;
-
-msg::Pose toMsg(const Pose& T) {
-  msg::Pose out;
-  Eigen::Quaterniond q(T.linear());
-  q.normalize();
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  out.position_m = {T.translation().x(), T.translation().y(), T.translation().z()};
-  out.quaternion_wxyz = {q.w(), q.x(), q.y(), q.z()};
-  return out;
-}
+using runtime::toMessage;
 
 template <class M>
 void rowMajor(const M& m, double* out) {
@@ -112,7 +104,7 @@ UavOutcome UavCore::onHomography(const msg::UavHomography& h) {
         mothership.vehicle_id = site_.mothership_id;
         mothership.source_id = source_id_;
         mothership.stamp_ns = h.stamp_ns;
-        mothership.T_G_V = toMsg(T_G_C * site_.T_V_C.inverse());
+        mothership.T_G_V = toMessage(T_G_C * site_.T_V_C.inverse());
         rowMajor(rotatedCovariance(camera_from_ref->covariance, T_G_C.linear()), mothership.covariance.data());
         mothership.sources.push_back({site_.reference_id, site_.camera_id, 0});
         out.poses.push_back(std::move(mothership));
@@ -175,7 +167,7 @@ UavOutcome UavCore::onHomography(const msg::UavHomography& h) {
       pose.vehicle_id = drone->uav_id;
       pose.source_id = source_id_;
       pose.stamp_ns = h.stamp_ns;
-      pose.T_G_V = toMsg(T_G_C * drone_pose.T_C_T * drone->T_V_F.inverse());
+      pose.T_G_V = toMessage(T_G_C * drone_pose.T_C_T * drone->T_V_F.inverse());
       // Both plane poses' covariances, turned into G.
       rowMajor(rotatedCovariance(drone_pose.covariance + camera_from_ref->covariance, T_G_C.linear()),
                pose.covariance.data());

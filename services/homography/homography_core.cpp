@@ -97,14 +97,6 @@ HomographyCoreOptions coreOptionsFor(const scenario::Scenario& site, const std::
   throw std::invalid_argument("no vehicle '" + vehicle_name + "' in scenario '" + site.name + "'");
 }
 
-Pose toPose(const msg::Pose& pose) {
-  Pose T = Pose::Identity();
-  const auto& q = pose.quaternion_wxyz;
-  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(pose.position_m[0], pose.position_m[1], pose.position_m[2]);
-  return T;
-}
-
 Eigen::Matrix3d intrinsicMatrix(const msg::CameraInfo& info) {
   Eigen::Matrix3d K;
   K << info.fx_px, info.skew_px, info.cx_px, 0, info.fy_px, info.cy_px, 0, 0, 1;

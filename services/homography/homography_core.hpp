@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "geometry/camera.hpp"
+#include "runtime/pose_message.hpp"
 #include "runtime/site_cameras.hpp"
 #include "scenario/scenario.hpp"
 #include "transport/messages.hpp"
@@ -164,7 +165,6 @@ std::array<Eigen::Vector2d, 4> referencePixels(const std::array<Eigen::Vector3d,
 /// K of a CameraInfo (fx, fy, cx, cy, skew).
 Eigen::Matrix3d intrinsicMatrix(const msg::CameraInfo& info);
 
-/// Pose <-> msg::Pose.
-Pose toPose(const msg::Pose& pose);
+using runtime::toPose;  // common/runtime/pose_message.hpp
 
 }  // namespace daisy::services::homography

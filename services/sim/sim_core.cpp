@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "runtime/ids.hpp"
+#include "runtime/pose_message.hpp"
 #include "scenario/truth.hpp"
 
 namespace daisy::sim {
@@ -129,16 +130,6 @@ void SimVehicle::advanceTo(double t_s) {
   w_G_ = turn.axis() * turn.angle() / (2 * kHalfStep_s);
 }
 
-msg::Pose toMsgPose(const geometry::Pose& T) {
-  msg::Pose out;
-  Eigen::Quaterniond q(T.linear());
-  q.normalize();
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  out.position_m = {T.translation().x(), T.translation().y(), T.translation().z()};
-  out.quaternion_wxyz = {q.w(), q.x(), q.y(), q.z()};
-  return out;
-}
-
 SimCore::SimCore(const scenario::Scenario& scenario, std::int64_t epoch_ns, std::string source_name)
     : scenario_(&scenario), epoch_ns_(epoch_ns), source_id_(runtime::stableId(source_name)) {
   vehicles_.reserve(scenario.vehicles.size());
@@ -182,7 +173,7 @@ std::vector<msg::SimTruth> SimCore::truthAt(const Tick& tick) {
     truth.kind = kind;
     truth.name = name;
     truth.stamp_ns = stamp_ns;
-    truth.T_G_E = toMsgPose(T_G_E);
+    truth.T_G_E = runtime::toMessage(T_G_E);
     truth.linear_velocity_mps = {v_G.x(), v_G.y(), v_G.z()};
     truth.angular_velocity_radps = {w_G.x(), w_G.y(), w_G.z()};
     out.push_back(std::move(truth));

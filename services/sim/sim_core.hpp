@@ -119,7 +119,4 @@ class SimCore {
   std::vector<SimVehicle> vehicles_;
 };
 
-/// Pose as a message (position, quaternion w, x, y, z with w >= 0).
-msg::Pose toMsgPose(const geometry::Pose& T);
-
 }  // namespace daisy::sim

@@ -8,6 +8,7 @@
 
 #include "metrics.hpp"
 #include "runtime/ids.hpp"
+#include "runtime/pose_message.hpp"
 #include "geometry/uav_regulation.hpp"
 #include "scenario/truth.hpp"
 
@@ -138,10 +139,7 @@ void RunRecorder::addCommand(const msg::VelocityCommand& command, std::int64_t r
 
 void RunRecorder::addTruth(const msg::SimTruth& truth) {
   if (truth.kind != msg::EntityKind::kVehicle && truth.kind != msg::EntityKind::kUav) return;
-  geometry::Pose T = geometry::Pose::Identity();
-  const auto& q = truth.T_G_E.quaternion_wxyz;
-  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(truth.T_G_E.position_m.data());
+  const geometry::Pose T = runtime::toPose(truth.T_G_E);
   std::lock_guard<std::mutex> lock(truth_mutex_);
   truth_[truth.name][truth.stamp_ns] = T;
 }

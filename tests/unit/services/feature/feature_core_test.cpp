@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "runtime/ids.hpp"
+#include "runtime/site_cameras.hpp"
 #include "scenario/loader.hpp"
 #include "scenario/truth.hpp"
 #include "vision/renderer.hpp"
@@ -23,19 +24,8 @@ scenario::Scenario loadScenarioFile(const std::string& name) {
 }
 
 msg::CameraInfo infoOf(const scenario::Camera& camera, const std::string& vehicle) {
-  msg::CameraInfo info;
-  info.camera_id = runtime::stableId(camera.id);
-  info.vehicle_id = runtime::stableId(vehicle);
-  info.camera_name = camera.id;
-  info.stamp_ns = 1;
-  info.width_px = static_cast<std::uint32_t>(camera.intrinsics.width_px);
-  info.height_px = static_cast<std::uint32_t>(camera.intrinsics.height_px);
-  info.fx_px = camera.intrinsics.fx;
-  info.fy_px = camera.intrinsics.fy;
-  info.cx_px = camera.intrinsics.cx;
-  info.cy_px = camera.intrinsics.cy;
-  info.distortion.assign(camera.intrinsics.distortion.begin(), camera.intrinsics.distortion.end());
-  return info;
+  return runtime::cameraInfoOf(runtime::stableId(camera.id), runtime::stableId(vehicle), camera.id, camera.intrinsics,
+                               camera.T_V_C, 1);
 }
 
 msg::Image imageOf(const cv::Mat& mat, std::uint64_t camera_id, std::int64_t stamp_ns, std::uint64_t sequence) {

@@ -5,6 +5,7 @@
 
 #include "fusion/fusion_core.hpp"
 #include "runtime/ids.hpp"
+#include "runtime/site_cameras.hpp"
 #include "scenario/loader.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/truth.hpp"
@@ -21,20 +22,8 @@ inline scenario::Scenario loadOrDie(const std::string& name) {
 }
 
 inline msg::CameraInfo cameraInfo(const scenario::Vehicle& vehicle, const scenario::Camera& camera) {
-  msg::CameraInfo info;
-  info.camera_id = runtime::stableId(camera.id);
-  info.vehicle_id = runtime::stableId(vehicle.id);
-  info.camera_name = camera.id;
-  info.stamp_ns = 1;
-  info.width_px = static_cast<std::uint32_t>(camera.intrinsics.width_px);
-  info.height_px = static_cast<std::uint32_t>(camera.intrinsics.height_px);
-  info.fx_px = camera.intrinsics.fx;
-  info.fy_px = camera.intrinsics.fy;
-  info.cx_px = camera.intrinsics.cx;
-  info.cy_px = camera.intrinsics.cy;
-  info.distortion.assign(camera.intrinsics.distortion.begin(), camera.intrinsics.distortion.end());
-  info.T_V_C = toMessage(camera.T_V_C);
-  return info;
+  return runtime::cameraInfoOf(runtime::stableId(camera.id), runtime::stableId(vehicle.id), camera.id, camera.intrinsics,
+                               camera.T_V_C, 1);
 }
 
 inline std::uint64_t targetIdOf(const scenario::Target& t) {

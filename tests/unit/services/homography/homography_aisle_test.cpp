@@ -19,14 +19,6 @@
 namespace daisy::services::homography {
 namespace {
 
-msg::Pose toMsg(const Pose& T) {
-  msg::Pose p;
-  const Eigen::Quaterniond q(T.linear());
-  p.position_m = {T.translation().x(), T.translation().y(), T.translation().z()};
-  p.quaternion_wxyz = {q.w(), q.x(), q.y(), q.z()};
-  return p;
-}
-
 struct RunStats {
   int estimates = 0, chosen = 0, planar_decided = 0;
   /// Choices where another visible candidate is nearer the true camera position by more than 1 cm.
@@ -52,20 +44,14 @@ RunStats runAisle(double sigma_px) {
     e.target_id = targets[k].target_id;
     e.source_id = 1;
     e.stamp_ns = 1;
-    e.T_G_T = toMsg(site.targets[k].T_G_T);
+    e.T_G_T = runtime::toMessage(site.targets[k].T_G_T);
     e.status = msg::TargetStatus::kCalibrated;
     e.revision = 1;
     EXPECT_EQ(core.setTarget(e), UpdateStatus::kAccepted);
   }
   for (const auto& camera : vehicle.cameras) {
-    msg::CameraInfo info;
-    info.camera_id = runtime::stableId(camera.id);
-    info.vehicle_id = runtime::stableId(vehicle.id);
-    info.fx_px = camera.intrinsics.fx;
-    info.fy_px = camera.intrinsics.fy;
-    info.cx_px = camera.intrinsics.cx;
-    info.cy_px = camera.intrinsics.cy;
-    info.T_V_C = toMsg(camera.T_V_C);
+    const msg::CameraInfo info = runtime::cameraInfoOf(runtime::stableId(camera.id), runtime::stableId(vehicle.id),
+                                                       camera.id, camera.intrinsics, camera.T_V_C, 1);
     EXPECT_EQ(core.setCamera(info), UpdateStatus::kAccepted);
   }
   std::mt19937 rng(9);

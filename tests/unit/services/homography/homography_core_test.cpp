@@ -37,14 +37,6 @@ Pose overheadTarget(const Eigen::Vector3d& position, double yaw) {
   return makePose(yawRotation(yaw) * Eigen::Vector3d(1, -1, -1).asDiagonal(), position);
 }
 
-msg::Pose toMsg(const Pose& T) {
-  msg::Pose p;
-  const Eigen::Quaterniond q(T.linear());
-  p.position_m = {T.translation().x(), T.translation().y(), T.translation().z()};
-  p.quaternion_wxyz = {q.w(), q.x(), q.y(), q.z()};
-  return p;
-}
-
 SiteTarget squareTarget(std::uint32_t code, double size, std::optional<Pose> surveyed) {
   SiteTarget t;
   t.name = "tag" + std::to_string(code);
@@ -89,7 +81,7 @@ msg::CameraInfo cameraInfo(const Pose& T_V_C, std::uint64_t camera_id = kCameraI
   info.cx_px = 321;
   info.cy_px = 239;
   info.skew_px = 0.3;
-  info.T_V_C = toMsg(T_V_C);
+  info.T_V_C = runtime::toMessage(T_V_C);
   return info;
 }
 
@@ -298,7 +290,7 @@ msg::TargetEstimate mapEstimate(const SiteTarget& target, const Pose& T_G_T, msg
   m.code = target.code;
   m.size_m = 0.3;
   m.stamp_ns = stamp_ns;
-  m.T_G_T = toMsg(T_G_T);
+  m.T_G_T = runtime::toMessage(T_G_T);
   m.status = status;
   m.revision = revision;
   return m;

@@ -56,14 +56,6 @@ constexpr const char* kScenario = R"({
   "noise": {"intensity_sigma": 0.0, "blur_sigma_px": 0.0, "seed": 1}
 })";
 
-msg::Pose toMsg(const Pose& T) {
-  msg::Pose p;
-  const Eigen::Quaterniond q(T.linear());
-  p.position_m = {T.translation().x(), T.translation().y(), T.translation().z()};
-  p.quaternion_wxyz = {q.w(), q.x(), q.y(), q.z()};
-  return p;
-}
-
 struct Backends {
   transport::Backend service;
   transport::Backend test;
@@ -119,7 +111,7 @@ TEST_P(HomographyProcess, PublishesHomographiesCountsDropsAndStopsCleanly) {
   info.fy_px = camera.intrinsics.fy;
   info.cx_px = camera.intrinsics.cx;
   info.cy_px = camera.intrinsics.cy;
-  info.T_V_C = toMsg(camera.T_V_C);
+  info.T_V_C = runtime::toMessage(camera.T_V_C);
   ASSERT_TRUE(info_writer.write(info));
 
   const std::int64_t epoch_ns = 1'700'000'000'000'000'000;
@@ -198,7 +190,7 @@ TEST_P(HomographyProcess, PublishesHomographiesCountsDropsAndStopsCleanly) {
   calibrated.code = 1;
   calibrated.size_m = 0.3;
   calibrated.stamp_ns = stampOf(t);
-  calibrated.T_G_T = toMsg(site.targets[1].T_G_T);
+  calibrated.T_G_T = runtime::toMessage(site.targets[1].T_G_T);
   calibrated.status = msg::TargetStatus::kCalibrated;
   calibrated.revision = 1;
   ASSERT_TRUE(target_writer.write(calibrated));
