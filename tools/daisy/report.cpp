@@ -224,7 +224,7 @@ std::vector<VehicleFigures> RunRecorder::vehicleFigures(const VehicleTruthFn& tr
     TargetFigures& t = figures.targets;
     std::vector<double> errors;
     for (const scenario::Target& target : scenario_.targets) {
-      if (target.surveyed) continue;
+      if (target.surveyed || target.mounted()) continue;  // a target riding on a drone is no map target
       const std::uint64_t key = scenarioTargetKey(target);
       const auto seen_it = sightings_.find({vehicle_id, key});
       const std::uint64_t seen = seen_it == sightings_.end() ? 0 : seen_it->second;

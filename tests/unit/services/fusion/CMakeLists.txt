@@ -11,10 +11,11 @@ target_compile_definitions(services_fusion_node_test PRIVATE DAISY_SOURCE_DIR="$
 add_dependencies(services_fusion_node_test daisy-fusion)
 daisy_test(services_uav_core_test SOURCES uav_core_test.cpp LIBS daisy_uav_core LABELS unit)
 target_compile_definitions(services_uav_core_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The mothership's homography and fusion services as processes (DDS domains 210-212).
+# The mothership's homography, fusion and servo services as processes (DDS domains 210-212).
 daisy_test(services_uav_process_test SOURCES uav_process_test.cpp LIBS daisy_uav_homography_core daisy_transport
   LABELS integration TIMEOUT 180)
 target_include_directories(services_uav_process_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
 target_compile_definitions(services_uav_process_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  DAISY_HOMOGRAPHY="$<TARGET_FILE:daisy-homography>" DAISY_FUSION="$<TARGET_FILE:daisy-fusion>")
-add_dependencies(services_uav_process_test daisy-homography daisy-fusion)
+  DAISY_HOMOGRAPHY="$<TARGET_FILE:daisy-homography>" DAISY_FUSION="$<TARGET_FILE:daisy-fusion>"
+  DAISY_SERVO="$<TARGET_FILE:daisy-servo>")
+add_dependencies(services_uav_process_test daisy-homography daisy-fusion daisy-servo)

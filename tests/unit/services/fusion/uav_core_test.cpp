@@ -126,6 +126,42 @@ TEST(UavCore, ADroneOutOfViewIsLostAndTheOthersAreTracked) {
   EXPECT_TRUE(without.poses.empty());
 }
 
+TEST(UavCore, ADroneThatCannotBeSolvedOrIsTooUncertainIsAmbiguousAndHasNoPose) {
+  const MothershipSite s;
+  const UavGoal goal = s.goal();
+  const UavHomographyCore homographies(*uavSiteFrom(s.site, "mothership", &goal).site, goal);
+  std::mt19937 rng(5);
+  std::vector<Pose> T_G_V;
+  msg::FrameFeatures f = s.randomFrame(3.0, 10, rng, T_G_V);
+  // Drone 1's corners on one line: its G cannot be estimated.
+  auto& c = f.targets[1].corners_px;
+  for (int k = 0; k < 4; ++k) c[2 * k + 1] = c[1] + 0.5 * (c[2 * k] - c[0]);
+  UavCore core(*uavSiteFrom(s.site, "mothership", nullptr).site);
+  const auto samples = homographies.onFeatures(f);
+  ASSERT_EQ(samples.size(), 3u);
+  EXPECT_EQ(samples[0].status, msg::UavStatus::kAmbiguous);
+  EXPECT_NE(samples[0].detail.find("G"), std::string::npos) << samples[0].detail;
+  UavOutcome out;
+  for (const auto& h : samples) {
+    const UavOutcome one = core.onHomography(h);
+    out.errors.insert(out.errors.end(), one.errors.begin(), one.errors.end());
+    out.poses.insert(out.poses.end(), one.poses.begin(), one.poses.end());
+  }
+  ASSERT_EQ(out.errors.size(), 3u);
+  EXPECT_EQ(out.errors[0].status, msg::UavStatus::kAmbiguous);
+  EXPECT_EQ(out.errors[1].status, msg::UavStatus::kTracked) << out.errors[1].detail;
+  for (const auto& p : out.poses) EXPECT_NE(p.vehicle_id, runtime::stableId(s.drone(0).id));
+  // Errors whose uncertainty exceeds max_sigma: ambiguous, not steered by.
+  UavOptions strict;
+  strict.max_sigma = 1e-9;
+  UavCore doubtful(*uavSiteFrom(s.site, "mothership", nullptr).site, strict);
+  const UavOutcome uncertain = doubtful.onHomography(samples[1]);
+  ASSERT_EQ(uncertain.errors.size(), 1u);
+  EXPECT_EQ(uncertain.errors[0].status, msg::UavStatus::kAmbiguous);
+  EXPECT_NE(uncertain.errors[0].detail.find("uncertainty"), std::string::npos) << uncertain.errors[0].detail;
+  for (const auto& p : uncertain.poses) EXPECT_NE(p.vehicle_id, runtime::stableId(s.drone(1).id));
+}
+
 TEST(UavCore, ASiteWithoutADronesDesiredPoseOrWithOtherIntrinsicsIsRefused) {
   const MothershipSite s;
   UavGoal goal = s.goal();
