@@ -45,6 +45,58 @@ void fromCPose(const daisy_Pose& in, msg::Pose& out) {
   toArray(in.quaternion_wxyz, out.quaternion_wxyz);
 }
 
+void toCObservation(const msg::TargetObservation& t, daisy_TargetObservation& c) {
+  c.target_id = t.target_id;
+  c.family = view(t.family);
+  c.code = t.code;
+  toC(t.corners_px, c.corners_px);
+  toC(t.corner_covariance_px2, c.corner_covariance_px2);
+}
+void fromCObservation(const daisy_TargetObservation& c, msg::TargetObservation& t) {
+  t.target_id = c.target_id;
+  t.family = copyString(c.family);
+  t.code = c.code;
+  toArray(c.corners_px, t.corners_px);
+  toArray(c.corner_covariance_px2, t.corner_covariance_px2);
+}
+void toCCandidate(const msg::DecompositionCandidate& m, daisy_DecompositionCandidate& c) {
+  toC(m.R, c.R);
+  toC(m.x_h, c.x_h);
+  toC(m.n, c.n);
+  c.reprojection_error_px = m.reprojection_error_px;
+  c.visible = m.visible;
+}
+void fromCCandidate(const daisy_DecompositionCandidate& c, msg::DecompositionCandidate& m) {
+  toArray(c.R, m.R);
+  toArray(c.x_h, m.x_h);
+  toArray(c.n, m.n);
+  m.reprojection_error_px = c.reprojection_error_px;
+  m.visible = c.visible;
+}
+void toCPlane(const msg::UavPlaneHomography& in, daisy_UavPlaneHomography& out,
+              std::vector<daisy_DecompositionCandidate>& scratch) {
+  toC(in.G, out.G);
+  toC(in.H, out.H);
+  toC(in.alpha, out.alpha);
+  toCCandidate(in.known_normal, out.known_normal);
+  scratch.resize(in.candidates.size());
+  for (std::size_t i = 0; i < in.candidates.size(); ++i) toCCandidate(in.candidates[i], scratch[i]);
+  viewSequence(scratch, out.candidates);
+  out.chosen_index = in.chosen_index;
+  out.margin = in.margin;
+}
+void fromCPlane(const daisy_UavPlaneHomography& in, msg::UavPlaneHomography& out) {
+  toArray(in.G, out.G);
+  toArray(in.H, out.H);
+  toArray(in.alpha, out.alpha);
+  fromCCandidate(in.known_normal, out.known_normal);
+  const std::uint32_t n = in.candidates._buffer == nullptr ? 0 : in.candidates._length;
+  out.candidates.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) fromCCandidate(in.candidates._buffer[i], out.candidates[i]);
+  out.chosen_index = in.chosen_index;
+  out.margin = in.margin;
+}
+
 }  // namespace
 
 void toCyclone(const msg::Image& in, daisy_Image& out, CycloneScratch&) {
@@ -110,13 +162,7 @@ void toCyclone(const msg::FrameFeatures& in, daisy_FrameFeatures& out, CycloneSc
   out.sequence_number = in.sequence_number;
   scratch.targets.resize(in.targets.size());
   for (std::size_t i = 0; i < in.targets.size(); ++i) {
-    const auto& t = in.targets[i];
-    auto& c = scratch.targets[i];
-    c.target_id = t.target_id;
-    c.family = view(t.family);
-    c.code = t.code;
-    toC(t.corners_px, c.corners_px);
-    toC(t.corner_covariance_px2, c.corner_covariance_px2);
+    toCObservation(in.targets[i], scratch.targets[i]);
   }
   viewSequence(scratch.targets, out.targets);
 }
@@ -129,13 +175,7 @@ void fromCyclone(const daisy_FrameFeatures& in, msg::FrameFeatures& out) {
   const std::uint32_t n = in.targets._buffer == nullptr ? 0 : in.targets._length;
   out.targets.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) {
-    const auto& c = in.targets._buffer[i];
-    auto& t = out.targets[i];
-    t.target_id = c.target_id;
-    t.family = copyString(c.family);
-    t.code = c.code;
-    toArray(c.corners_px, t.corners_px);
-    toArray(c.corner_covariance_px2, t.corner_covariance_px2);
+    fromCObservation(in.targets._buffer[i], out.targets[i]);
   }
 }
 
@@ -153,13 +193,7 @@ void toCyclone(const msg::HomographyEstimate& in, daisy_HomographyEstimate& out,
   out.reference_distance_m = in.reference_distance_m;
   scratch.candidates.resize(in.candidates.size());
   for (std::size_t i = 0; i < in.candidates.size(); ++i) {
-    const auto& m = in.candidates[i];
-    auto& c = scratch.candidates[i];
-    toC(m.R, c.R);
-    toC(m.x_h, c.x_h);
-    toC(m.n, c.n);
-    c.reprojection_error_px = m.reprojection_error_px;
-    c.visible = m.visible;
+    toCCandidate(in.candidates[i], scratch.candidates[i]);
   }
   viewSequence(scratch.candidates, out.candidates);
   out.chosen_index = in.chosen_index;
@@ -181,15 +215,7 @@ void fromCyclone(const daisy_HomographyEstimate& in, msg::HomographyEstimate& ou
   out.reference_distance_m = in.reference_distance_m;
   const std::uint32_t n = in.candidates._buffer == nullptr ? 0 : in.candidates._length;
   out.candidates.resize(n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const auto& c = in.candidates._buffer[i];
-    auto& m = out.candidates[i];
-    toArray(c.R, m.R);
-    toArray(c.x_h, m.x_h);
-    toArray(c.n, m.n);
-    m.reprojection_error_px = c.reprojection_error_px;
-    m.visible = c.visible;
-  }
+  for (std::uint32_t i = 0; i < n; ++i) fromCCandidate(in.candidates._buffer[i], out.candidates[i]);
   out.chosen_index = in.chosen_index;
   out.margin = in.margin;
   out.choice_reason = copyString(in.choice_reason);
@@ -254,62 +280,6 @@ void fromCyclone(const daisy_TargetEstimate& in, msg::TargetEstimate& out) {
   out.observation_count = in.observation_count;
   out.revision = in.revision;
 }
-
-namespace {
-
-void toCObservation(const msg::TargetObservation& t, daisy_TargetObservation& c) {
-  c.target_id = t.target_id;
-  c.family = view(t.family);
-  c.code = t.code;
-  toC(t.corners_px, c.corners_px);
-  toC(t.corner_covariance_px2, c.corner_covariance_px2);
-}
-void fromCObservation(const daisy_TargetObservation& c, msg::TargetObservation& t) {
-  t.target_id = c.target_id;
-  t.family = copyString(c.family);
-  t.code = c.code;
-  toArray(c.corners_px, t.corners_px);
-  toArray(c.corner_covariance_px2, t.corner_covariance_px2);
-}
-void toCCandidate(const msg::DecompositionCandidate& m, daisy_DecompositionCandidate& c) {
-  toC(m.R, c.R);
-  toC(m.x_h, c.x_h);
-  toC(m.n, c.n);
-  c.reprojection_error_px = m.reprojection_error_px;
-  c.visible = m.visible;
-}
-void fromCCandidate(const daisy_DecompositionCandidate& c, msg::DecompositionCandidate& m) {
-  toArray(c.R, m.R);
-  toArray(c.x_h, m.x_h);
-  toArray(c.n, m.n);
-  m.reprojection_error_px = c.reprojection_error_px;
-  m.visible = c.visible;
-}
-void toCPlane(const msg::UavPlaneHomography& in, daisy_UavPlaneHomography& out,
-              std::vector<daisy_DecompositionCandidate>& scratch) {
-  toC(in.G, out.G);
-  toC(in.H, out.H);
-  toC(in.alpha, out.alpha);
-  toCCandidate(in.known_normal, out.known_normal);
-  scratch.resize(in.candidates.size());
-  for (std::size_t i = 0; i < in.candidates.size(); ++i) toCCandidate(in.candidates[i], scratch[i]);
-  viewSequence(scratch, out.candidates);
-  out.chosen_index = in.chosen_index;
-  out.margin = in.margin;
-}
-void fromCPlane(const daisy_UavPlaneHomography& in, msg::UavPlaneHomography& out) {
-  toArray(in.G, out.G);
-  toArray(in.H, out.H);
-  toArray(in.alpha, out.alpha);
-  fromCCandidate(in.known_normal, out.known_normal);
-  const std::uint32_t n = in.candidates._buffer == nullptr ? 0 : in.candidates._length;
-  out.candidates.resize(n);
-  for (std::uint32_t i = 0; i < n; ++i) fromCCandidate(in.candidates._buffer[i], out.candidates[i]);
-  out.chosen_index = in.chosen_index;
-  out.margin = in.margin;
-}
-
-}  // namespace
 
 void toCyclone(const msg::UavHomography& in, daisy_UavHomography& out, CycloneScratch& scratch) {
   out.uav_id = in.uav_id;

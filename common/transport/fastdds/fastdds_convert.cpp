@@ -26,6 +26,55 @@ void toFastHeader(const msg::Image& in, ::daisy::Image& out) {
   out.encoding(in.encoding);
 }
 
+void toFastObservation(const msg::TargetObservation& t, ::daisy::TargetObservation& out) {
+  out.target_id(t.target_id);
+  out.family(t.family);
+  out.code(t.code);
+  out.corners_px(t.corners_px);
+  out.corner_covariance_px2(t.corner_covariance_px2);
+}
+void fromFastObservation(::daisy::TargetObservation& t, msg::TargetObservation& out) {
+  out.target_id = t.target_id();
+  out.family = std::move(t.family());
+  out.code = t.code();
+  out.corners_px = t.corners_px();
+  out.corner_covariance_px2 = t.corner_covariance_px2();
+}
+void toFastCandidate(const msg::DecompositionCandidate& c, ::daisy::DecompositionCandidate& out) {
+  out.R(c.R);
+  out.x_h(c.x_h);
+  out.n(c.n);
+  out.reprojection_error_px(c.reprojection_error_px);
+  out.visible(c.visible);
+}
+void fromFastCandidate(const ::daisy::DecompositionCandidate& c, msg::DecompositionCandidate& out) {
+  out.R = c.R();
+  out.x_h = c.x_h();
+  out.n = c.n();
+  out.reprojection_error_px = c.reprojection_error_px();
+  out.visible = c.visible();
+}
+void toFastPlane(const msg::UavPlaneHomography& in, ::daisy::UavPlaneHomography& out) {
+  out.G(in.G);
+  out.H(in.H);
+  out.alpha(in.alpha);
+  toFastCandidate(in.known_normal, out.known_normal());
+  out.candidates().resize(in.candidates.size());
+  for (std::size_t i = 0; i < in.candidates.size(); ++i) toFastCandidate(in.candidates[i], out.candidates()[i]);
+  out.chosen_index(in.chosen_index);
+  out.margin(in.margin);
+}
+void fromFastPlane(const ::daisy::UavPlaneHomography& in, msg::UavPlaneHomography& out) {
+  out.G = in.G();
+  out.H = in.H();
+  out.alpha = in.alpha();
+  fromFastCandidate(in.known_normal(), out.known_normal);
+  out.candidates.resize(in.candidates().size());
+  for (std::size_t i = 0; i < out.candidates.size(); ++i) fromFastCandidate(in.candidates()[i], out.candidates[i]);
+  out.chosen_index = in.chosen_index();
+  out.margin = in.margin();
+}
+
 }  // namespace
 
 void toFast(const msg::Image& in, ::daisy::Image& out) {
@@ -90,12 +139,7 @@ void toFast(const msg::FrameFeatures& in, ::daisy::FrameFeatures& out) {
   auto& targets = out.targets();
   targets.resize(in.targets.size());
   for (std::size_t i = 0; i < in.targets.size(); ++i) {
-    const auto& t = in.targets[i];
-    targets[i].target_id(t.target_id);
-    targets[i].family(t.family);
-    targets[i].code(t.code);
-    targets[i].corners_px(t.corners_px);
-    targets[i].corner_covariance_px2(t.corner_covariance_px2);
+    toFastObservation(in.targets[i], targets[i]);
   }
 }
 
@@ -106,12 +150,7 @@ void fromFast(::daisy::FrameFeatures& in, msg::FrameFeatures& out) {
   out.sequence_number = in.sequence_number();
   out.targets.resize(in.targets().size());
   for (std::size_t i = 0; i < out.targets.size(); ++i) {
-    auto& t = in.targets()[i];
-    out.targets[i].target_id = t.target_id();
-    out.targets[i].family = std::move(t.family());
-    out.targets[i].code = t.code();
-    out.targets[i].corners_px = t.corners_px();
-    out.targets[i].corner_covariance_px2 = t.corner_covariance_px2();
+    fromFastObservation(in.targets()[i], out.targets[i]);
   }
 }
 
@@ -130,12 +169,7 @@ void toFast(const msg::HomographyEstimate& in, ::daisy::HomographyEstimate& out)
   auto& candidates = out.candidates();
   candidates.resize(in.candidates.size());
   for (std::size_t i = 0; i < in.candidates.size(); ++i) {
-    const auto& c = in.candidates[i];
-    candidates[i].R(c.R);
-    candidates[i].x_h(c.x_h);
-    candidates[i].n(c.n);
-    candidates[i].reprojection_error_px(c.reprojection_error_px);
-    candidates[i].visible(c.visible);
+    toFastCandidate(in.candidates[i], candidates[i]);
   }
   out.chosen_index(in.chosen_index);
   out.margin(in.margin);
@@ -156,12 +190,7 @@ void fromFast(::daisy::HomographyEstimate& in, msg::HomographyEstimate& out) {
   out.reference_distance_m = in.reference_distance_m();
   out.candidates.resize(in.candidates().size());
   for (std::size_t i = 0; i < out.candidates.size(); ++i) {
-    const auto& c = in.candidates()[i];
-    out.candidates[i].R = c.R();
-    out.candidates[i].x_h = c.x_h();
-    out.candidates[i].n = c.n();
-    out.candidates[i].reprojection_error_px = c.reprojection_error_px();
-    out.candidates[i].visible = c.visible();
+    fromFastCandidate(in.candidates()[i], out.candidates[i]);
   }
   out.chosen_index = in.chosen_index();
   out.margin = in.margin();
@@ -226,59 +255,6 @@ void fromFast(::daisy::TargetEstimate& in, msg::TargetEstimate& out) {
   out.observation_count = in.observation_count();
   out.revision = in.revision();
 }
-
-namespace {
-
-void toFastObservation(const msg::TargetObservation& t, ::daisy::TargetObservation& out) {
-  out.target_id(t.target_id);
-  out.family(t.family);
-  out.code(t.code);
-  out.corners_px(t.corners_px);
-  out.corner_covariance_px2(t.corner_covariance_px2);
-}
-void fromFastObservation(::daisy::TargetObservation& t, msg::TargetObservation& out) {
-  out.target_id = t.target_id();
-  out.family = std::move(t.family());
-  out.code = t.code();
-  out.corners_px = t.corners_px();
-  out.corner_covariance_px2 = t.corner_covariance_px2();
-}
-void toFastCandidate(const msg::DecompositionCandidate& c, ::daisy::DecompositionCandidate& out) {
-  out.R(c.R);
-  out.x_h(c.x_h);
-  out.n(c.n);
-  out.reprojection_error_px(c.reprojection_error_px);
-  out.visible(c.visible);
-}
-void fromFastCandidate(const ::daisy::DecompositionCandidate& c, msg::DecompositionCandidate& out) {
-  out.R = c.R();
-  out.x_h = c.x_h();
-  out.n = c.n();
-  out.reprojection_error_px = c.reprojection_error_px();
-  out.visible = c.visible();
-}
-void toFastPlane(const msg::UavPlaneHomography& in, ::daisy::UavPlaneHomography& out) {
-  out.G(in.G);
-  out.H(in.H);
-  out.alpha(in.alpha);
-  toFastCandidate(in.known_normal, out.known_normal());
-  out.candidates().resize(in.candidates.size());
-  for (std::size_t i = 0; i < in.candidates.size(); ++i) toFastCandidate(in.candidates[i], out.candidates()[i]);
-  out.chosen_index(in.chosen_index);
-  out.margin(in.margin);
-}
-void fromFastPlane(const ::daisy::UavPlaneHomography& in, msg::UavPlaneHomography& out) {
-  out.G = in.G();
-  out.H = in.H();
-  out.alpha = in.alpha();
-  fromFastCandidate(in.known_normal(), out.known_normal);
-  out.candidates.resize(in.candidates().size());
-  for (std::size_t i = 0; i < out.candidates.size(); ++i) fromFastCandidate(in.candidates()[i], out.candidates[i]);
-  out.chosen_index = in.chosen_index();
-  out.margin = in.margin();
-}
-
-}  // namespace
 
 void toFast(const msg::UavHomography& in, ::daisy::UavHomography& out) {
   out.uav_id(in.uav_id);

@@ -24,25 +24,14 @@
 #include "runtime/ids.hpp"
 #include "scenario/loader.hpp"
 #include "sim/sim_core.hpp"
+#include "stage_stats.hpp"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-
-nlohmann::json stats(std::vector<double> v) {
-  if (v.empty()) return nullptr;
-  std::sort(v.begin(), v.end());
-  auto q = [&](double p) { return v[std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5))]; };
-  double sum = 0;
-  for (double x : v) sum += x;
-  return {{"p50", q(0.5)}, {"p99", q(0.99)}, {"mean", sum / v.size()}, {"n", v.size()}};
-}
-
-int fail(const std::string& m) {
-  std::fprintf(stderr, "pipeline_stages_bench: %s\n", m.c_str());
-  return 2;
-}
+using daisy::bench::Clock;
+using daisy::bench::msSince;
+using daisy::bench::stats;
+int fail(const std::string& m) { return daisy::bench::fail("pipeline_stages_bench", m); }
 
 }  // namespace
 
