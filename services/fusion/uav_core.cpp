@@ -8,6 +8,7 @@
 #include "geometry/uav_regulation.hpp"
 #include "homography/uav_homography_core.hpp"
 #include "runtime/ids.hpp"
+#include "runtime/matrix_message.hpp"
 #include "runtime/pose_message.hpp"
 
 namespace daisy::services::fusion {
@@ -17,13 +18,8 @@ using geometry::Points2;
 using geometry::Pose;
 using homography::cornersOf;
 using homography::meanCornerSigma;
+using runtime::rowMajor;
 using runtime::toMessage;
-
-template <class M>
-void rowMajor(const M& m, double* out) {
-  for (int r = 0; r < m.rows(); ++r)
-    for (int c = 0; c < m.cols(); ++c) out[r * m.cols() + c] = m(r, c);
-}
 
 Eigen::Matrix<double, 6, 1> errorVector(const geometry::uav::RegulationError& e) {
   Eigen::Matrix<double, 6, 1> v;
@@ -105,7 +101,7 @@ UavOutcome UavCore::onHomography(const msg::UavHomography& h) {
         mothership.source_id = source_id_;
         mothership.stamp_ns = h.stamp_ns;
         mothership.T_G_V = toMessage(T_G_C * site_.T_V_C.inverse());
-        rowMajor(rotatedCovariance(camera_from_ref->covariance, T_G_C.linear()), mothership.covariance.data());
+        mothership.covariance = rowMajor(rotatedCovariance(camera_from_ref->covariance, T_G_C.linear()));
         mothership.sources.push_back({site_.reference_id, site_.camera_id, 0});
         out.poses.push_back(std::move(mothership));
       }
@@ -139,8 +135,8 @@ UavOutcome UavCore::onHomography(const msg::UavHomography& h) {
     error.e_omega[static_cast<std::size_t>(i)] = e.e_w[i];
     error.m_e[static_cast<std::size_t>(i)] = e.m_e[i];
   }
-  rowMajor(Eigen::Matrix3d(e.R_prime * flip), error.R_prime.data());
-  rowMajor(Eigen::Matrix3d(e.R_rd * flip), error.R_rd.data());
+  error.R_prime = rowMajor(Eigen::Matrix3d(e.R_prime * flip));
+  error.R_rd = rowMajor(Eigen::Matrix3d(e.R_rd * flip));
   error.depth_ratios = {e.alpha_1, e.alpha_r1, e.alpha_rd1, e.depth_ratio_1};
 
   if (options_.covariance) {
@@ -151,7 +147,7 @@ UavOutcome UavCore::onHomography(const msg::UavHomography& h) {
       out.errors.push_back(std::move(error));
       return out;
     }
-    rowMajor(*cov, error.covariance.data());
+    error.covariance = rowMajor(*cov);
     const double sigma_max = std::sqrt(cov->diagonal().maxCoeff());
     if (sigma_max > options_.max_sigma) {
       error.status = msg::UavStatus::kAmbiguous;
@@ -169,8 +165,7 @@ UavOutcome UavCore::onHomography(const msg::UavHomography& h) {
       pose.stamp_ns = h.stamp_ns;
       pose.T_G_V = toMessage(T_G_C * drone_pose.T_C_T * drone->T_V_F.inverse());
       // Both plane poses' covariances, turned into G.
-      rowMajor(rotatedCovariance(drone_pose.covariance + camera_from_ref->covariance, T_G_C.linear()),
-               pose.covariance.data());
+      pose.covariance = rowMajor(rotatedCovariance(drone_pose.covariance + camera_from_ref->covariance, T_G_C.linear()));
       pose.sources.push_back({drone->target_id, site_.camera_id, 0});
       out.poses.push_back(std::move(pose));
     }

@@ -13,6 +13,7 @@
 #include "geometry/homography.hpp"
 #include "geometry/homography_decomposition.hpp"
 #include "runtime/ids.hpp"
+#include "runtime/matrix_message.hpp"
 #include "scenario/truth.hpp"
 
 namespace daisy::services::homography {
@@ -24,15 +25,8 @@ constexpr double kBehindCameraErrorPx = 1e6;
 constexpr double kQuaternionTolerance = 1e-6;
 constexpr const char* kNotCalibratedReason = "target not calibrated";
 
-template <class Matrix>
-std::array<double, 9> rowMajor(const Matrix& M) {
-  std::array<double, 9> out{};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) out[static_cast<std::size_t>(3 * r + c)] = M(r, c);
-  return out;
-}
-
-std::array<double, 3> asArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+using runtime::asArray;
+using runtime::rowMajor;
 
 bool finitePose(const msg::Pose& pose) {
   for (const double v : pose.position_m)

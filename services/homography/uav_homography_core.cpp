@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "geometry/plane_pose.hpp"
+#include "runtime/matrix_message.hpp"
 
 namespace daisy::services::homography {
 namespace {
@@ -16,21 +17,10 @@ using geometry::Points2;
 
 constexpr double kPi = 3.14159265358979323846;
 
-template <class M>
-std::array<double, 9> rowMajor(const M& m) {
-  std::array<double, 9> out{};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) out[static_cast<std::size_t>(3 * r + c)] = m(r, c);
-  return out;
-}
-Eigen::Matrix3d fromRowMajor(const std::array<double, 9>& a) {
-  Eigen::Matrix3d m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m(r, c) = a[static_cast<std::size_t>(3 * r + c)];
-  return m;
-}
-std::array<double, 3> asArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-Eigen::Vector3d asVector(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+using runtime::asArray;
+using runtime::asVector;
+using runtime::rowMajor;
+using runtime::matrixFromRowMajor;
 
 const msg::TargetObservation* findTarget(const msg::FrameFeatures& f, std::uint64_t id) {
   for (const auto& t : f.targets)
@@ -86,13 +76,13 @@ msg::UavPlaneHomography planeOf(const Eigen::Matrix3d& G, const HomographyDecomp
 HomographyDecomposition decompositionOf(const msg::UavPlaneHomography& p) {
   HomographyDecomposition d;
   HomographySolution s;
-  s.R = fromRowMajor(p.known_normal.R);
+  s.R = matrixFromRowMajor(p.known_normal.R);
   s.t = asVector(p.known_normal.x_h);
   s.n = asVector(p.known_normal.n);
   s.positive_depth = p.known_normal.visible;
   d.solutions = {s};
   d.chosen = 0;
-  d.H = fromRowMajor(p.H);
+  d.H = matrixFromRowMajor(p.H);
   d.depth_ratios.assign(p.alpha.begin(), p.alpha.end());
   d.margin_rad = std::numeric_limits<double>::infinity();
   d.status = geometry::DecompositionStatus::kOk;
@@ -167,9 +157,9 @@ geometry::uav::UavHomographies homographiesOf(const msg::UavHomography& h) {
     out.detail = h.detail;
     return out;
   }
-  out.G = fromRowMajor(h.G.G);
-  out.G_rd = fromRowMajor(h.G_rd.G);
-  out.G_r = fromRowMajor(h.G_r.G);
+  out.G = matrixFromRowMajor(h.G.G);
+  out.G_rd = matrixFromRowMajor(h.G_rd.G);
+  out.G_r = matrixFromRowMajor(h.G_r.G);
   out.H = decompositionOf(h.G);
   out.H_rd = decompositionOf(h.G_rd);
   out.H_r = decompositionOf(h.G_r);
@@ -177,6 +167,6 @@ geometry::uav::UavHomographies homographiesOf(const msg::UavHomography& h) {
   return out;
 }
 
-Eigen::Matrix3d referenceRotationOf(const msg::UavHomography& h) { return fromRowMajor(h.R_star_r); }
+Eigen::Matrix3d referenceRotationOf(const msg::UavHomography& h) { return matrixFromRowMajor(h.R_star_r); }
 
 }  // namespace daisy::services::homography
