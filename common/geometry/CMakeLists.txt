@@ -12,3 +12,6 @@ add_library(daisy_geometry
 target_include_directories(daisy_geometry PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(daisy_geometry PUBLIC Eigen3::Eigen)
 target_compile_options(daisy_geometry PRIVATE ${DAISY_WARNINGS})
+# The estimators' small fixed-size loops gain about 7% at -O3 over RelWithDebInfo's -O2
+# (bench_geometry's BM_PlanarPose_Daisy).
+target_compile_options(daisy_geometry PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)

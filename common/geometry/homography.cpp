@@ -61,24 +61,31 @@ HomographyStatus checkConfiguration(const Points2& points, double tolerance) {
   return HomographyStatus::kOk;
 }
 
-/// DLT in normalized coordinates. Four points: the exact 8x8 solve with h33 = 1; more: least squares.
+/// The projective map taking e1, e2, e3 and (1, 1, 1) to the four points (Hartley & Zisserman, 2nd ed.,
+/// exercise 2.10 (iii)). False when three of them are collinear.
+bool basisMap(const Points2& p, Eigen::Matrix3d& P) {
+  Eigen::Matrix3d M;
+  M << p[0].homogeneous(), p[1].homogeneous(), p[2].homogeneous();
+  Eigen::Matrix3d M_inverse;
+  bool invertible = false;
+  M.computeInverseWithCheck(M_inverse, invertible, 1e-12);
+  if (!invertible) return false;
+  const Eigen::Vector3d lambda = M_inverse * p[3].homogeneous();
+  if (!(lambda.cwiseAbs().minCoeff() > 1e-12 * lambda.cwiseAbs().maxCoeff())) return false;
+  P = M * lambda.asDiagonal();
+  return true;
+}
+
+/// DLT in normalized coordinates. Four points: exact, composed from the two basis maps (a closed form
+/// that costs a fifth of the 8x8 solve); more: least squares.
 bool solveDlt(const Points2& a, const Points2& b, Eigen::Matrix3d& G_normalized) {
   const size_t n = a.size();
   if (n == 4) {
-    Eigen::Matrix<double, 8, 8> M;
-    Eigen::Matrix<double, 8, 1> rhs;
-    for (int i = 0; i < 4; ++i) {
-      const double x = a[i].x(), y = a[i].y(), u = b[i].x(), v = b[i].y();
-      M.row(2 * i) << x, y, 1, 0, 0, 0, -u * x, -u * y;
-      M.row(2 * i + 1) << 0, 0, 0, x, y, 1, -v * x, -v * y;
-      rhs(2 * i) = u;
-      rhs(2 * i + 1) = v;
+    Eigen::Matrix3d P_a, P_b;
+    if (basisMap(a, P_a) && basisMap(b, P_b)) {
+      G_normalized = P_b * P_a.inverse();
+      if (G_normalized.allFinite()) return true;
     }
-    const Eigen::PartialPivLU<Eigen::Matrix<double, 8, 8>> lu(M);
-    const Eigen::Matrix<double, 8, 1> h = lu.solve(rhs);
-    G_normalized << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), 1.0;
-    // h33 = 1 fails only when the centroid maps to infinity; the general solve below handles that.
-    if (G_normalized.allFinite() && (M * h - rhs).norm() <= 1e-9 * (1 + rhs.norm())) return true;
   }
   Eigen::Matrix<double, 9, 9> AtA = Eigen::Matrix<double, 9, 9>::Zero();
   for (size_t i = 0; i < n; ++i) {

@@ -58,16 +58,18 @@ PlanePoseResult estimatePlanePose(const Points2& corners_T, const Points2& pixel
     observations[i].pixel_px = pixels_px[i];
     observations[i].covariance_px = covariance;
   }
-  // Steps below 1e-8 (m, rad) are far below what four corners resolve; stopping there saves the
-  // iterations that only polish the last digits.
+  // Four corners fix the tilt weakly, so the iteration converges linearly (each step about a tenth of
+  // the last). A step below 1e-4 (m, rad) is taken as the last: what remains is ~1e-5, a hundredth of
+  // what corner noise of 0.5 px leaves (bench_geometry: 2.9 mm, 0.89 deg, unchanged by stopping here).
   PoseEstimationOptions options;
-  options.step_tolerance = 1e-8;
+  options.step_tolerance = 1e-4;
   options.relative_cost_tolerance = 1e-6;
   const PoseEstimate refined = estimateTargetPose(observations, T_C_T_initial, PoseModel::kFull6Dof, options);
   result.status = refined.status;
   result.T_C_T = refined.T_G_B;
   result.covariance = refined.covariance;
   result.rms_px = refined.rms_px;
+  result.iterations = refined.iterations;
   return result;
 }
 

@@ -19,6 +19,7 @@ struct PlanePoseResult {
   /// Covariance of T_C_T over (δt, δθ) in C: t <- t + δt, R <- exp([δθ]x) R.
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   double rms_px = 0;
+  int iterations = 0;  ///< of the reprojection-error refinement
   bool ok() const { return status == PoseStatus::kOk; }
 };
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "geometry/rotation.hpp"
+#include "geometry/small_cholesky.hpp"
 
 namespace daisy::geometry {
 namespace {
@@ -18,7 +19,8 @@ constexpr FreeParameters<6> kFull = {0, 1, 2, 3, 4, 5};
 constexpr FreeParameters<3> kPlanar = {0, 1, 5};
 constexpr FreeParameters<4> kLevel = {0, 1, 2, 5};
 
-/// Normal equations at one pose; fixed-size so the solver allocates nothing but the camera inverses.
+/// Whitened normal equations at one pose (lower triangle of JᵀWJ); fixed-size so the solver allocates
+/// nothing per iteration.
 template <int N>
 struct Linearization {
   Eigen::Matrix<double, N, N> JtWJ = Eigen::Matrix<double, N, N>::Zero();
@@ -28,40 +30,53 @@ struct Linearization {
   bool in_front = true;
 };
 
-/// Point in the camera frame and its derivative with respect to (δt, δθ). `T_C_camera` is the
-/// inverse of the observation's camera pose (T_C_B for the body problem, T_C_G for the target one).
-void cameraPoint(const PoseObservation& o, const Eigen::Isometry3d& T_C_camera, const Pose& T_G_B, Problem problem,
-                 Eigen::Vector3d& p_C, Eigen::Matrix<double, 3, 6>& dp_C) {
+/// What the solver precomputes per observation: the camera's inverse pose and the whitening factor.
+struct Prepared {
+  Eigen::Matrix3d R_C_camera;  // rotation of T_camera⁻¹ (T_C_B for the body problem, T_C_G for the target)
+  Eigen::Vector3d t_C_camera;
+  Eigen::Matrix2d L;  // Lᵀ L = covariance⁻¹, so |L r|² = rᵀ W r
+};
+
+/// Upper-triangular L with Lᵀ L = C⁻¹ for a positive-definite 2x2 C, in closed form.
+Eigen::Matrix2d whitening(const Eigen::Matrix2d& C) {
+  const double det = C(0, 0) * C(1, 1) - C(0, 1) * C(1, 0);
+  const double w00 = C(1, 1) / det, w01 = -0.5 * (C(0, 1) + C(1, 0)) / det, w11 = C(0, 0) / det;
+  const double l00 = std::sqrt(w00);
+  Eigen::Matrix2d L;
+  L << l00, w01 / l00, 0, std::sqrt(w11 - w01 * w01 / w00);
+  return L;
+}
+
+/// Point in the camera frame and its derivative with respect to (δt, δθ), in factored form:
+/// ∂p_C/∂δt = R_C_frame and ∂p_C/∂δθ = -R_C_frame [lever]x.
+void cameraPoint(const PoseObservation& o, const Prepared& c, const Pose& T_G_B, Problem problem,
+                 Eigen::Vector3d& p_C, Eigen::Matrix3d& R_C_frame, Eigen::Vector3d& lever) {
   const Eigen::Matrix3d& R = T_G_B.linear();
   const Eigen::Vector3d& t = T_G_B.translation();
   if (problem == Problem::kBody) {
-    // p_B = Rᵀ (p_G - t); p_C = T_C_B p_B.
-    const Eigen::Matrix3d R_C_G = T_C_camera.linear() * R.transpose();
-    const Eigen::Vector3d p_G_minus_t = o.point - t;
-    p_C = R_C_G * p_G_minus_t + T_C_camera.translation();
-    dp_C.leftCols<3>() = -R_C_G;
-    dp_C.rightCols<3>() = R_C_G * skew(p_G_minus_t);
+    // p_B = Rᵀ (p_G - t); p_C = T_C_B p_B: ∂p_C/∂δt = -R_C_G, ∂p_C/∂δθ = R_C_G [p_G - t]x.
+    R_C_frame = c.R_C_camera * R.transpose();
+    lever = o.point - t;
+    p_C = R_C_frame * lever + c.t_C_camera;
+    R_C_frame = -R_C_frame;  // then -R_C_frame [lever]x = R_C_G [p_G - t]x
   } else {
-    // p_G = R p_B + t; p_C = T_C_G p_G.
-    const Eigen::Vector3d Rp = R * o.point;
-    p_C = T_C_camera * (Rp + t);
-    dp_C.leftCols<3>() = T_C_camera.linear();
-    dp_C.rightCols<3>() = -T_C_camera.linear() * skew(Rp);
+    // p_G = R p_B + t; p_C = T_C_G p_G: ∂p_C/∂δt = R_C_G, ∂p_C/∂δθ = -R_C_G [R p_B]x.
+    lever = R * o.point;
+    p_C = c.R_C_camera * (lever + t) + c.t_C_camera;
+    R_C_frame = c.R_C_camera;
   }
 }
 
-using CameraInverses = std::vector<Eigen::Isometry3d>;
-
 template <int N>
-Linearization<N> linearize(const std::vector<PoseObservation>& observations, const CameraInverses& inverses,
-                           const std::vector<Eigen::Matrix2d>& weights, const Pose& T_G_B, Problem problem,
-                           const FreeParameters<N>& free) {
+Linearization<N> linearize(const std::vector<PoseObservation>& observations, const std::vector<Prepared>& prepared,
+                           const Pose& T_G_B, Problem problem, const FreeParameters<N>& free) {
   Linearization<N> lin;
   for (size_t k = 0; k < observations.size(); ++k) {
     const PoseObservation& o = observations[k];
-    Eigen::Vector3d p_C;
-    Eigen::Matrix<double, 3, 6> dp_C;
-    cameraPoint(o, inverses[k], T_G_B, problem, p_C, dp_C);
+    const Prepared& c = prepared[k];
+    Eigen::Vector3d p_C, lever;
+    Eigen::Matrix3d R_C_frame;
+    cameraPoint(o, c, T_G_B, problem, p_C, R_C_frame, lever);
     if (!(p_C.z() > 0)) {
       lin.in_front = false;
       return lin;
@@ -72,14 +87,26 @@ Linearization<N> linearize(const std::vector<PoseObservation>& observations, con
     const Eigen::Vector2d r(fx * x + s * y + o.K(0, 2) - o.pixel_px.x(), fy * y + o.K(1, 2) - o.pixel_px.y());
     Eigen::Matrix<double, 2, 3> dproj;
     dproj << fx * iz, s * iz, -(fx * x + s * y) * iz, 0, fy * iz, -fy * y * iz;
-    const Eigen::Matrix<double, 2, 6> J6 = dproj * dp_C;
+    // Whitened: rows of L · dproj · [R_C_frame | -R_C_frame [lever]x]; a row m of M R_C_frame gives
+    // -m [lever]x = lever × m for the rotation part.
+    const Eigen::Matrix<double, 2, 3> M = (c.L * dproj) * R_C_frame;
+    Eigen::Matrix<double, 2, 6> J6;
+    J6.leftCols<3>() = M;
+    J6.row(0).tail<3>() = lever.cross(M.row(0).transpose()).transpose();
+    J6.row(1).tail<3>() = lever.cross(M.row(1).transpose()).transpose();
+    const Eigen::Vector2d rw = c.L * r;
     Eigen::Matrix<double, 2, N> J;
-    for (int c = 0; c < N; ++c) J.col(c) = J6.col(free[static_cast<size_t>(c)]);
-    const Eigen::Matrix2d& W = weights[k];
-    const Eigen::Matrix<double, 2, N> WJ = W * J;
-    lin.JtWJ.noalias() += J.transpose() * WJ;
-    lin.JtWr.noalias() += WJ.transpose() * r;
-    lin.cost += r.dot(W * r);
+    if constexpr (N == 6) {
+      J = J6;
+    } else {
+      for (int col = 0; col < N; ++col) J.col(col) = J6.col(free[static_cast<size_t>(col)]);
+    }
+    // Lower triangle only: that is all SmallCholesky reads.
+    for (int i = 0; i < N; ++i) {
+      for (int j = 0; j <= i; ++j) lin.JtWJ(i, j) += J(0, i) * J(0, j) + J(1, i) * J(1, j);
+      lin.JtWr(i) += J(0, i) * rw(0) + J(1, i) * rw(1);
+    }
+    lin.cost += rw.squaredNorm();
     lin.squared_px += r.squaredNorm();
   }
   return lin;
@@ -109,22 +136,23 @@ PoseEstimate solve(const std::vector<PoseObservation>& observations, const Pose&
     estimate.status = PoseStatus::kNonFinite;
     return estimate;
   }
-  CameraInverses inverses;
-  std::vector<Eigen::Matrix2d> weights;
-  inverses.reserve(observations.size());
-  weights.reserve(observations.size());
+  std::vector<Prepared> prepared;
+  prepared.reserve(observations.size());
   for (const auto& o : observations) {
     if (!o.K.allFinite() || !o.T_camera.matrix().allFinite() || !o.point.allFinite() || !o.pixel_px.allFinite() ||
-        !o.covariance_px.allFinite() || !(o.covariance_px.determinant() > 0)) {
+        !o.covariance_px.allFinite() || !(o.covariance_px(0, 0) > 0) || !(o.covariance_px.determinant() > 0)) {
       estimate.status = PoseStatus::kNonFinite;
       return estimate;
     }
-    inverses.push_back(o.T_camera.inverse());
-    weights.push_back(o.covariance_px.inverse());
+    Prepared c;
+    c.R_C_camera = o.T_camera.linear().transpose();
+    c.t_C_camera = -(c.R_C_camera * o.T_camera.translation());
+    c.L = whitening(o.covariance_px);
+    prepared.push_back(c);
   }
 
   Pose T = T_initial;
-  Linearization<N> lin = linearize<N>(observations, inverses, weights, T, problem, free);
+  Linearization<N> lin = linearize<N>(observations, prepared, T, problem, free);
   if (!lin.in_front) {
     estimate.status = PoseStatus::kBehindCamera;
     return estimate;
@@ -137,8 +165,8 @@ PoseEstimate solve(const std::vector<PoseObservation>& observations, const Pose&
     for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {
       Eigen::Matrix<double, N, N> A = lin.JtWJ;
       A.diagonal() *= (1 + lambda);
-      const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(A);  // SPD: Cholesky without pivoting is enough
-      if (llt.info() != Eigen::Success) {
+      const SmallCholesky<N> llt(A);  // SPD: Cholesky without pivoting is enough
+      if (!llt.ok()) {
         lambda *= 10;
         continue;
       }
@@ -153,7 +181,7 @@ PoseEstimate solve(const std::vector<PoseObservation>& observations, const Pose&
         converged = true;
         break;
       }
-      Linearization<N> next = linearize<N>(observations, inverses, weights, candidate, problem, free);
+      Linearization<N> next = linearize<N>(observations, prepared, candidate, problem, free);
       if (next.in_front && next.cost <= lin.cost) {
         T = candidate;
         const double decrease = lin.cost - next.cost;
@@ -171,13 +199,12 @@ PoseEstimate solve(const std::vector<PoseObservation>& observations, const Pose&
   estimate.iterations = iteration;
   estimate.T_G_B = T;
   // Degenerate when a Cholesky pivot of the normal equations vanishes against the largest (rank deficiency).
-  const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(lin.JtWJ);
-  const Eigen::Matrix<double, N, 1> pivots = llt.matrixLLT().diagonal().cwiseAbs2();
-  if (llt.info() != Eigen::Success || !(pivots.minCoeff() > 1e-12 * pivots.maxCoeff())) {
+  const SmallCholesky<N> llt(lin.JtWJ);
+  if (!llt.ok() || !(llt.pivots().minCoeff() > 1e-12 * llt.pivots().maxCoeff())) {
     estimate.status = PoseStatus::kDegenerate;
     return estimate;
   }
-  const Eigen::Matrix<double, N, N> covariance = lin.JtWJ.inverse();  // fixed size: no blocked solve
+  const Eigen::Matrix<double, N, N> covariance = llt.inverse();
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) estimate.covariance(free[static_cast<size_t>(i)], free[static_cast<size_t>(j)]) = covariance(i, j);
   estimate.rms_px = std::sqrt(lin.squared_px / static_cast<double>(observations.size()));

@@ -187,9 +187,10 @@ void BM_EstimateDecompose_OpenCV(benchmark::State& state) {
 BENCHMARK(BM_EstimateDecompose_OpenCV);
 
 struct PoseAccuracy {
-  double translation_m = 0, rotation_deg = 0;
+  double translation_m = 0, rotation_deg = 0, iterations = 0;
   int count = 0;
-  void add(const Scene& s, const Pose& T_C_T) {
+  void add(const Scene& s, const Pose& T_C_T, int iterations_taken = 0) {
+    iterations += iterations_taken;
     translation_m += (T_C_T.translation() - s.T_b_T.translation()).norm();
     rotation_deg += rotationAngle(T_C_T.linear() * s.T_b_T.linear().transpose()) * 180 / M_PI;
     ++count;
@@ -197,6 +198,7 @@ struct PoseAccuracy {
   void report(benchmark::State& state) const {
     state.counters["t_err_mm"] = 1e3 * translation_m / count;
     state.counters["rot_err_deg"] = rotation_deg / count;
+    if (iterations > 0) state.counters["iterations"] = iterations / count;
   }
 };
 
@@ -208,7 +210,7 @@ void BM_PlanarPose_Daisy(benchmark::State& state) {
     const Scene& s = all[i % all.size()];
     const PlanePoseResult result = estimatePlanePose(s.corners_T, s.pixels_b, s.K, kSigmaPx);
     benchmark::DoNotOptimize(result.T_C_T);
-    if (i < all.size() && result.ok()) accuracy.add(s, result.T_C_T);
+    if (i < all.size() && result.ok()) accuracy.add(s, result.T_C_T, result.iterations);
     ++i;
   }
   accuracy.report(state);

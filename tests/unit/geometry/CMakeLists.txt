@@ -2,6 +2,7 @@ daisy_test(geometry_camera_test SOURCES camera_test.cpp LIBS daisy_geometry LABE
 daisy_test(geometry_homography_test SOURCES homography_test.cpp LIBS daisy_geometry LABELS unit)
 daisy_test(geometry_homography_decomposition_test SOURCES homography_decomposition_test.cpp LIBS daisy_geometry LABELS unit)
 daisy_test(geometry_pose_estimation_test SOURCES pose_estimation_test.cpp LIBS daisy_geometry LABELS unit)
+daisy_test(geometry_small_cholesky_test SOURCES small_cholesky_test.cpp LIBS daisy_geometry LABELS unit)
 daisy_test(geometry_uav_regulation_test SOURCES uav_regulation_test.cpp LIBS daisy_geometry LABELS unit)
 daisy_test(geometry_greenhouse_paper_test SOURCES greenhouse_paper_test.cpp LIBS daisy_paper_experiment LABELS unit)
 daisy_test(geometry_greenhouse_cases_test SOURCES greenhouse_cases_test.cpp LIBS daisy_geometry LABELS unit)
