@@ -2,10 +2,12 @@
 // ParticipantOptions; participant, topic, writer and reader entities over the idlc types.
 
 #include <dds/dds.h>
+#include <dds/ddsi/ddsi_serdata.h>
 
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <type_traits>
 
 #include "transport/backend.hpp"
 #include "transport/cyclonedds/cyclonedds_convert.hpp"
@@ -140,6 +142,10 @@ class CycloneReader final : public ReaderBackend {
   void drain(dds_entity_t reader) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (closing_) return;
+    if constexpr (std::is_same_v<T, msg::Image>) {
+      drainSerialized(reader);
+      return;
+    }
     constexpr int kBatch = 16;
     void* samples[kBatch] = {nullptr};
     dds_sample_info_t infos[kBatch];
@@ -159,6 +165,45 @@ class CycloneReader final : public ReaderBackend {
       dds_return_loan(reader, samples, n);
       if (n < kBatch) break;
     }
+  }
+  /// Images: decoded from the received serialized form, one copy of the pixels instead of two
+  /// (dds_take would copy them into the C sample, fromCyclone again into the plain message).
+  void drainSerialized(dds_entity_t reader) {
+    constexpr int kBatch = 16;
+    ddsi_serdata* samples[kBatch];
+    dds_sample_info_t infos[kBatch];
+    for (;;) {
+      const dds_return_t n = dds_takecdr(reader, samples, kBatch, infos, DDS_ANY_STATE);
+      if (n <= 0) break;
+      for (dds_return_t i = 0; i < n; ++i) {
+        T message;
+        // Cyclone checked the serialized form on receipt; a sample neither decoder reads is skipped.
+        const bool decoded = !infos[i].valid_data || decode(samples[i], message);
+        if (decoded) {
+          SampleInfo info;
+          info.valid_data = infos[i].valid_data;
+          info.instance_state = toInstanceState(infos[i].instance_state);
+          info.source_stamp_ns = infos[i].source_timestamp;
+          sink_(&message, info);
+        }
+        ddsi_serdata_unref(samples[i]);
+      }
+      if (n < kBatch) break;
+    }
+  }
+  static bool decode(ddsi_serdata* serialized, T& message) {
+    const std::uint32_t size = ddsi_serdata_size(serialized);
+    ddsrt_iovec_t ref{};
+    ddsi_serdata* held = ddsi_serdata_to_ser_ref(serialized, 0, size, &ref);
+    const bool ok = cyclonedds::imageFromCdr(static_cast<const unsigned char*>(ref.iov_base), ref.iov_len, message);
+    ddsi_serdata_to_ser_unref(held, &ref);
+    if (ok) return true;
+    // An encoding imageFromCdr does not read: Cyclone's own deserializer into the C sample.
+    C sample{};
+    if (!ddsi_serdata_to_sample(serialized, &sample, nullptr, nullptr)) return false;
+    cyclonedds::fromCyclone(sample, message);
+    dds_sample_free(&sample, cyclonedds::CycloneTypes<T>::descriptor(), DDS_FREE_CONTENTS);
+    return true;
   }
   int matchedWriters() const override {
     dds_subscription_matched_status_t status{};

@@ -32,6 +32,11 @@ std::string configXml(const ParticipantOptions& options) {
       << "<SocketReceiveBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
       << "<SocketSendBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
       << "<Watermarks><WhcHigh>16MB</WhcHigh></Watermarks>"
+      // Samples of writers with transport priority >= 1 (daisy's reliable ones) are delivered on the
+      // receive thread; the rest (best effort: images) through the delivery queue, so that converting a
+      // 2.7 MB frame never stalls the thread that drains the socket (a stall of two frame periods
+      // overflows the receive buffer, and best effort resends nothing).
+      << "<SynchronousDeliveryPriorityThreshold>1</SynchronousDeliveryPriorityThreshold>"
       // Fast DDS finds the instance of a dispose or unregister by its key hash only.
       << "<GenerateKeyhash>true</GenerateKeyhash>"
       << "</Internal>";
@@ -52,6 +57,9 @@ void applyQos(const Qos& qos, dds_qos_t* q, bool writer) {
   dds_qset_history(q, qos.history == History::kKeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
                    qos.depth);
   if (writer) {
+    // Against SynchronousDeliveryPriorityThreshold in configXml: reliable samples are delivered on the
+    // receive thread (lowest latency; a lost datagram is resent), best-effort ones through a queue.
+    dds_qset_transport_priority(q, qos.reliability == Reliability::kReliable ? 1 : 0);
     dds_qset_writer_data_lifecycle(q, false);
     // Cyclone serves late joiners from the durability-service history (default: keep last 1);
     // make it the writer's history, as Fast DDS does.

@@ -1,6 +1,9 @@
 // Round trips of every message type through the idlc C types: plain -> C view -> plain.
 
+#include <dds/ddsi/ddsi_cdrstream.h>
 #include <gtest/gtest.h>
+
+#include <vector>
 
 #include "test_samples.hpp"
 #include "transport/cyclonedds/cyclonedds_convert.hpp"
@@ -51,6 +54,67 @@ TEST(CycloneConversion, KeyOnlySampleWithNullStringsGivesEmptyStrings) {
   EXPECT_EQ(back.source_id, 9u);
   EXPECT_TRUE(back.target_name.empty());
   EXPECT_TRUE(back.family.empty());
+}
+
+/// An Image serialized by Cyclone's own CDR writer, behind the encapsulation header of `kind`
+/// (0 CDR_BE, 1 CDR_LE, 6 PLAIN_CDR2_BE, 7 PLAIN_CDR2_LE).
+std::vector<unsigned char> cycloneCdr(const msg::Image& image, unsigned char kind) {
+  daisy_Image c{};
+  cyclonedds::CycloneScratch scratch;
+  cyclonedds::toCyclone(image, c, scratch);
+  const uint32_t xcdr = kind >= 6 ? 2 : 1;
+  const char* data = reinterpret_cast<const char*>(&c);
+  std::vector<unsigned char> out = {0, kind, 0, 0};
+  dds_ostream_t os;
+  if ((kind & 1) != 0) {
+    dds_ostreamLE_t le;
+    dds_ostreamLE_init(&le, 0, xcdr);
+    dds_stream_writeLE(&le, data, daisy_Image_desc.m_ops);
+    os = le.x;
+  } else {
+    dds_ostreamBE_t be;
+    dds_ostreamBE_init(&be, 0, xcdr);
+    dds_stream_writeBE(&be, data, daisy_Image_desc.m_ops);
+    os = be.x;
+  }
+  out.insert(out.end(), os.m_buffer, os.m_buffer + os.m_index);
+  dds_ostream_fini(&os);
+  return out;
+}
+
+TEST(CycloneImageFromCdr, ReadsWhatCycloneWritesInEveryPlainEncoding) {
+  for (unsigned char kind : {0, 1, 6, 7}) {
+    const msg::Image original = testing::makeSample<msg::Image>(5, 2);
+    const std::vector<unsigned char> cdr = cycloneCdr(original, kind);
+    msg::Image back;
+    ASSERT_TRUE(cyclonedds::imageFromCdr(cdr.data(), cdr.size(), back)) << "encoding " << int(kind);
+    EXPECT_EQ(back, original) << "encoding " << int(kind);
+  }
+}
+
+TEST(CycloneImageFromCdr, RefusesEveryTruncationAndOtherEncodings) {
+  const std::vector<unsigned char> cdr = cycloneCdr(testing::makeSample<msg::Image>(1, 1), 1);
+  for (std::size_t size = 0; size < cdr.size(); ++size) {
+    msg::Image out;
+    EXPECT_FALSE(cyclonedds::imageFromCdr(cdr.data(), size, out)) << "size " << size << " of " << cdr.size();
+  }
+  for (unsigned char kind : {2, 3, 8, 9, 10, 11}) {  // PL_CDR, PL_CDR2, D_CDR2: not plain
+    std::vector<unsigned char> other = cdr;
+    other[1] = kind;
+    msg::Image out;
+    EXPECT_FALSE(cyclonedds::imageFromCdr(other.data(), other.size(), out)) << "encoding " << int(kind);
+  }
+}
+
+TEST(CycloneImageFromCdr, RefusesAStringWithoutItsTerminator) {
+  msg::Image image = testing::makeSample<msg::Image>(1, 1);
+  std::vector<unsigned char> cdr = cycloneCdr(image, 1);
+  // The encoding string follows 4 u64 and 3 u32 fields: its length at payload offset 44.
+  const std::size_t string_start = 4 + 44 + 4;
+  ASSERT_EQ(cdr[string_start + image.encoding.size()], '\0');
+  cdr[string_start + image.encoding.size()] = 'x';
+  msg::Image out;
+  EXPECT_FALSE(cyclonedds::imageFromCdr(cdr.data(), cdr.size(), out));
 }
 
 }  // namespace
