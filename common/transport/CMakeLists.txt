@@ -43,6 +43,7 @@ endif()
 target_include_directories(daisy_transport_types INTERFACE ${DAISY_IDL_OUT})
 
 add_library(daisy_transport
+  heap_tuning.cpp
   options.cpp
   participant.cpp
   qos.cpp

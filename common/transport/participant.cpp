@@ -1,5 +1,7 @@
 #include "transport/participant.hpp"
 
+#include "transport/heap_tuning.hpp"
+
 namespace daisy::transport {
 
 namespace detail {
@@ -17,6 +19,7 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
   if (const std::string problem = options.validate(); !problem.empty()) {
     throw TransportError("participant options: " + problem);
   }
+  keepLargeBlocksInHeap();
   switch (options.backend) {
     case Backend::kFastDds:
 #ifdef DAISY_HAVE_FASTDDS

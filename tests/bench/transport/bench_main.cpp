@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "bench_link.hpp"
+#include "transport/heap_tuning.hpp"
 
 namespace {
 
@@ -140,6 +141,9 @@ int runPing(const std::string& path, const LinkConfig& config, const std::vector
 }  // namespace
 
 int main(int argc, char** argv) {
+  // As every daisy Participant does: the raw paths get the same allocator, so the comparison is
+  // of the API alone.
+  daisy::transport::keepLargeBlocksInHeap();
   std::string role, path = "daisy";
   LinkConfig config;
   std::vector<std::size_t> sizes = {64, 4096, 307200, 921600, 2764800};
