@@ -12,6 +12,7 @@
 #include "transport/backend.hpp"
 #include "transport/cyclonedds/cyclonedds_convert.hpp"
 #include "transport/cyclonedds/cyclonedds_qos.hpp"
+#include "transport/image_cdr.hpp"
 
 namespace daisy::transport::detail {
 namespace {
@@ -195,7 +196,7 @@ class CycloneReader final : public ReaderBackend {
     const std::uint32_t size = ddsi_serdata_size(serialized);
     ddsrt_iovec_t ref{};
     ddsi_serdata* held = ddsi_serdata_to_ser_ref(serialized, 0, size, &ref);
-    const bool ok = cyclonedds::imageFromCdr(static_cast<const unsigned char*>(ref.iov_base), ref.iov_len, message);
+    const bool ok = imageFromCdr(static_cast<const unsigned char*>(ref.iov_base), ref.iov_len, message);
     ddsi_serdata_to_ser_unref(held, &ref);
     if (ok) return true;
     // An encoding imageFromCdr does not read: Cyclone's own deserializer into the C sample.

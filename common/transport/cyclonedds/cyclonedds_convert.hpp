@@ -69,10 +69,4 @@ void fromCyclone(const daisy_VelocityCommand& in, msg::VelocityCommand& out);
 void fromCyclone(const daisy_SimTruth& in, msg::SimTruth& out);
 void fromCyclone(const daisy_Heartbeat& in, msg::Heartbeat& out);
 
-/// An Image straight from its serialized form (`cdr`: the 4-byte encapsulation header, then the
-/// payload), so a received frame is copied once, into `out.pixels`, instead of into the C sample
-/// first. Plain XCDR1 and XCDR2, either byte order; false (nothing promised about `out`) for any
-/// other encoding or a buffer that ends early: the caller then falls back to the C sample.
-bool imageFromCdr(const unsigned char* cdr, std::size_t size, msg::Image& out);
-
 }  // namespace daisy::transport::cyclonedds

@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "transport/image_cdr.hpp"
+
 namespace daisy::transport::fastdds {
 namespace {
 
@@ -85,6 +87,13 @@ void toFast(const msg::Image& in, ::daisy::Image& out) {
 void toFast(msg::Image&& in, ::daisy::Image& out) {
   toFastHeader(in, out);
   out.pixels(std::move(in.pixels));
+}
+
+bool ImageTopicType::deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) {
+  msg::Image image;
+  if (!imageFromCdr(payload->data, payload->length, image)) return ::daisy::ImagePubSubType::deserialize(payload, data);
+  toFast(std::move(image), *static_cast<::daisy::Image*>(data));
+  return true;
 }
 
 void fromFast(::daisy::Image& in, msg::Image& out) {

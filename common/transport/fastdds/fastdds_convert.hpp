@@ -9,16 +9,27 @@
 
 namespace daisy::transport::fastdds {
 
+/// The generated Image's TopicDataType, except that a received image is read by imageFromCdr:
+/// one copy of the pixels, where Fast-CDR resizes the vector (a zero fill) and then copies.
+class ImageTopicType final : public ::daisy::ImagePubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override;
+};
+
 /// The generated type and its TopicDataType for each plain message struct.
 template <class T>
 struct FastTypes;
+template <>
+struct FastTypes<msg::Image> {
+  using Type = ::daisy::Image;
+  using PubSubType = ImageTopicType;
+};
 #define DAISY_FAST_TYPES(T)                \
   template <>                              \
   struct FastTypes<msg::T> {               \
     using Type = ::daisy::T;               \
     using PubSubType = ::daisy::T##PubSubType; \
   };
-DAISY_FAST_TYPES(Image)
 DAISY_FAST_TYPES(CameraInfo)
 DAISY_FAST_TYPES(FrameFeatures)
 DAISY_FAST_TYPES(HomographyEstimate)

@@ -51,6 +51,78 @@ struct Mailbox {
   }
 };
 
+/// Round trips measured as ddsperf measures them: the thread that receives a reply sends the next
+/// ping at once (a hand-over to another thread would add its wake-up to every round trip).
+class PingLoop {
+ public:
+  /// Starts `warmup + count` round trips from sequence `first`; false if the first send failed.
+  bool start(Link& link, std::uint64_t first, int warmup, int count) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      link_ = &link;
+      expected_ = first;
+      warmup_ = warmup;
+      total_ = warmup + count;
+      done_ = 0;
+      rtt_us_.clear();
+      rtt_us_.reserve(static_cast<std::size_t>(count));
+      active_ = true;
+      sent_at_ = Clock::now();
+    }
+    return link.send(first, true);
+  }
+  /// The reply callback: true if the reply belonged to the loop.
+  bool onReply(std::uint64_t seq) {
+    std::uint64_t next = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!active_ || seq != expected_) return false;
+      const auto now = Clock::now();
+      if (done_ >= warmup_) rtt_us_.push_back(std::chrono::duration<double, std::micro>(now - sent_at_).count());
+      if (++done_ == total_) {
+        active_ = false;
+        cv_.notify_all();
+        return true;
+      }
+      next = ++expected_;
+      sent_at_ = Clock::now();
+    }
+    if (!link_->send(next, true)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      active_ = false;
+      cv_.notify_all();
+    }
+    return true;
+  }
+  /// Waits until the loop ends; false on a lost round trip (no reply within `timeout` of the last).
+  bool wait(std::chrono::milliseconds timeout, std::uint64_t& last_seq) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    int seen = -1;
+    while (active_) {
+      seen = done_;
+      if (!cv_.wait_for(lock, timeout, [&] { return !active_ || done_ != seen; })) break;
+    }
+    last_seq = expected_;
+    const bool complete = !active_ && done_ == total_;
+    active_ = false;
+    return complete;
+  }
+  std::vector<double> rtt_us() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return rtt_us_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  Link* link_ = nullptr;
+  bool active_ = false;
+  std::uint64_t expected_ = 0;
+  int warmup_ = 0, total_ = 0, done_ = 0;
+  Clock::time_point sent_at_;
+  std::vector<double> rtt_us_;
+};
+
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
@@ -82,7 +154,10 @@ int runPong(const std::string& path, const LinkConfig& config, int timeout_s) {
 
 int runPing(const std::string& path, const LinkConfig& config, const std::vector<std::size_t>& sizes, int timeout_s) {
   Mailbox mailbox;
-  auto link = makeLink(path, config, [&](std::uint64_t seq) { mailbox.post(seq); });
+  PingLoop loop;
+  auto link = makeLink(path, config, [&](std::uint64_t seq) {
+    if (!loop.onReply(seq)) mailbox.post(seq);
+  });
   if (!waitMatched(*link, std::chrono::seconds(timeout_s))) {
     std::fprintf(stderr, "transport_bench: no pong\n");
     return 3;
@@ -94,19 +169,14 @@ int runPing(const std::string& path, const LinkConfig& config, const std::vector
     const int warmup = count / 10;
     const int burst = size <= 4096 ? 4000 : size <= 400000 ? 200 : size <= 1000000 ? 100 : 50;
     link->resize(size);
-    std::vector<double> rtt_us;
-    rtt_us.reserve(static_cast<std::size_t>(count));
-    for (int i = 0; i < warmup + count; ++i) {
-      ++seq;
-      const auto t0 = Clock::now();
-      const bool sent = link->send(seq, true);
-      if (!sent || !mailbox.waitFor(seq, std::chrono::seconds(5))) {
-        std::fprintf(stderr, "transport_bench: %s round trip %llu at size %zu\n", sent ? "lost" : "could not send",
-                     static_cast<unsigned long long>(seq), size);
-        return 4;
-      }
-      if (i >= warmup) rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    std::uint64_t last = 0;
+    if (!loop.start(*link, seq + 1, warmup, count) || !loop.wait(std::chrono::seconds(5), last)) {
+      std::fprintf(stderr, "transport_bench: round trip %llu at size %zu lost or not sent\n",
+                   static_cast<unsigned long long>(last), size);
+      return 4;
     }
+    seq = last;
+    const std::vector<double> rtt_us = loop.rtt_us();
     // Throughput: `burst` samples pipelined with at most `window` in flight (about 4 MB: an echo
     // that blocks on a full writer history would otherwise stall both sides); counts samples that
     // came all the way back.

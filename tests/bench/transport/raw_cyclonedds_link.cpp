@@ -39,7 +39,14 @@ class RawCycloneLink final : public Link {
 
   static void onData(dds_entity_t reader, void* arg) { static_cast<RawCycloneLink*>(arg)->drain(reader); }
   void drain(dds_entity_t reader) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<std::uint64_t> replies;  // reported after unlocking: the ping sends its next from on_reply_
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      take(reader, replies);
+    }
+    for (const std::uint64_t seq : replies) on_reply_(seq);
+  }
+  void take(dds_entity_t reader, std::vector<std::uint64_t>& replies) {
     void* samples[8] = {nullptr};
     dds_sample_info_t infos[8];
     for (;;) {
@@ -52,8 +59,7 @@ class RawCycloneLink final : public Link {
         if (pong_) {
           dds_write(writer_, image);  // the loaned sample goes straight back out
         } else {
-          reply_.assign(image->pixels._buffer, image->pixels._buffer + image->pixels._length);
-          on_reply_(image->sequence_number);
+          replies.push_back(image->sequence_number);
         }
       }
       dds_return_loan(reader, samples, n);
@@ -70,11 +76,12 @@ class RawCycloneLink final : public Link {
   void resize(std::size_t bytes) override {
     std::lock_guard<std::mutex> lock(mutex_);
     prepared_.assign(bytes, 0x5a);
-    reply_ = prepared_;
   }
-  bool send(std::uint64_t sequence, bool reuse_reply) override {
+  /// The loaned reply went back to the reader: with the C API the prepared buffer (the same bytes)
+  /// goes out without a copy either way.
+  bool send(std::uint64_t sequence, bool /*reuse_reply*/) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<std::uint8_t>& pixels = reuse_reply ? reply_ : prepared_;
+    std::vector<std::uint8_t>& pixels = prepared_;
     daisy_Image image{};
     image.camera_id = 1;
     image.stamp_ns = 1;
@@ -98,7 +105,6 @@ class RawCycloneLink final : public Link {
   dds_entity_t reader_ = 0;
   std::mutex mutex_;
   std::vector<std::uint8_t> prepared_;
-  std::vector<std::uint8_t> reply_;
 };
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <mutex>
+#include <vector>
 #include <stdexcept>
 
 #include "bench_link.hpp"
@@ -48,16 +49,20 @@ class RawFastLink final : public Link, public dds::DataReaderListener {
   }
 
   void on_data_available(dds::DataReader* reader) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    dds::SampleInfo info;
-    while (reader->take_next_sample(&received_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      if (pong_) {
-        writer_->write(&received_);
-      } else {
-        on_reply_(received_.sequence_number());
+    std::vector<std::uint64_t> replies;  // reported after unlocking: the ping sends its next from on_reply_
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      dds::SampleInfo info;
+      while (reader->take_next_sample(&received_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        if (pong_) {
+          writer_->write(&received_);
+        } else {
+          replies.push_back(received_.sequence_number());
+        }
       }
     }
+    for (const std::uint64_t seq : replies) on_reply_(seq);
   }
 
   bool matched() const override {

@@ -3,8 +3,8 @@
 # through daisy's API and the raw vendor API (same configuration), plus Cyclone's ddsperf as the
 # outside baseline. Writes BUILD_DIR/bench/transport.json: an array of rows
 #   {"backend", "path": "daisy"|"raw"|"ddsperf", "size", "p50_us", "p99_us", "samples_per_s"}
-# with round-trip figures (ddsperf prints half round trips: doubled here). For ddsperf,
-# samples_per_s is its ping-pong rate (round trips per second); for daisy/raw it is the echo
+# (medians over DAISY_BENCH_ROUNDS rounds, default 3) with round-trip figures (ddsperf prints
+# half round trips: doubled here). For ddsperf, samples_per_s is its ping-pong rate (round trips per second); for daisy/raw it is the echo
 # throughput of a pipelined burst.
 set -euo pipefail
 build="$(cd "${1:?usage: run.sh BUILD_DIR}" && pwd)"
@@ -21,6 +21,10 @@ cleanup() {
 }
 trap cleanup EXIT
 
+# Rounds interleave daisy and raw (and ddsperf) so that a noisy stretch of a shared machine hits
+# every path alike; each row of the JSON is the median over the rounds.
+rounds="${DAISY_BENCH_ROUNDS:-3}"
+for round in $(seq "$rounds"); do
 domain=50
 for backend in fastdds cyclonedds; do
   for path in daisy raw; do
@@ -37,7 +41,6 @@ for backend in fastdds cyclonedds; do
     wait "$pong" || true
   done
 done
-
 # ddsperf, same loopback configuration as daisy's Cyclone participants (large-sample profile).
 cat >"$work/cyclone.xml" <<'XML'
 <CycloneDDS><Domain id="any"><General><Interfaces><NetworkInterface address="127.0.0.1"/></Interfaces>
@@ -73,13 +76,22 @@ if rows:
 PY
   done
 fi
+done
 
-python3 - "$work/rows.jsonl" "$out" <<'PY'
-import json, sys
-rows = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+python3 - "$work/rows.jsonl" "$out" "$rounds" <<'PY'
+import json, statistics, sys
+runs = {}
+for line in open(sys.argv[1]):
+    if line.strip():
+        r = json.loads(line)
+        runs.setdefault((r["backend"], r["path"], r["size"]), []).append(r)
+rows = []
+for (backend, path, size), rs in sorted(runs.items()):
+    rows.append({"backend": backend, "path": path, "size": size,
+                 **{k: round(statistics.median(r[k] for r in rs), 1) for k in ("p50_us", "p99_us", "samples_per_s")}})
 json.dump(rows, open(sys.argv[2], "w"), indent=1)
 by = {(r["backend"], r["path"], r["size"]): r for r in rows}
-print("transport bench: %d rows -> %s" % (len(rows), sys.argv[2]))
+print("transport bench: %d rows (medians of %s rounds) -> %s" % (len(rows), sys.argv[3], sys.argv[2]))
 print("%-11s %9s %12s %12s %12s %12s" % ("backend", "size", "daisy p50", "raw p50", "overhead", "ddsperf p50"))
 for backend in ("fastdds", "cyclonedds"):
     for size in sorted({r["size"] for r in rows}):
@@ -88,4 +100,17 @@ for backend in ("fastdds", "cyclonedds"):
         if d and r:
             print("%-11s %9d %12.1f %12.1f %11.1f%% %12s" % (backend, size, d["p50_us"], r["p50_us"],
                   100.0 * (d["p50_us"] / r["p50_us"] - 1.0), "%.1f" % p["p50_us"] if p else "-"))
+# The goals: daisy adds at most 10% to the raw vendor p50 at every size; for >= 307,200 B the
+# better backend (through daisy) has a p50 below ddsperf's.
+for size in sorted({r["size"] for r in rows}):
+    over = [100.0 * (by[(b, "daisy", size)]["p50_us"] / by[(b, "raw", size)]["p50_us"] - 1.0)
+            for b in ("fastdds", "cyclonedds") if (b, "daisy", size) in by and (b, "raw", size) in by]
+    line = "goal %9d B: overhead %s (<= 10%%: %s)" % (size, " / ".join("%.1f%%" % o for o in over),
+                                                      "met" if over and max(over) <= 10.0 else "NOT met")
+    p = by.get(("cyclonedds", "ddsperf", size))
+    best = min((by[(b, "daisy", size)]["p50_us"], b) for b in ("fastdds", "cyclonedds") if (b, "daisy", size) in by)
+    if size >= 307200 and p:
+        line += "; better backend %s %.1f us vs ddsperf %.1f us: %.2fx (%s)" % (
+            best[1], best[0], p["p50_us"], p["p50_us"] / best[0], "met" if best[0] < p["p50_us"] else "NOT met")
+    print(line)
 PY

@@ -59,6 +59,26 @@ TYPED_TEST(Conversion, FastDdsRoundTripThroughCdrIsExact) {
   }
 }
 
+TEST(FastDdsConversion, ImageTopicTypeReadsWhatTheGeneratedTypeWrites) {
+  const msg::Image original = makeSample<msg::Image>(4, 9);
+  ::daisy::Image fast;
+  fastdds::toFast(original, fast);
+  ::daisy::ImagePubSubType generated;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(generated.getSerializedSizeProvider(&fast)());
+  ASSERT_TRUE(generated.serialize(&fast, &payload));
+
+  fastdds::ImageTopicType ours;
+  ::daisy::Image decoded;
+  ASSERT_TRUE(ours.deserialize(&payload, &decoded));
+  msg::Image back;
+  fastdds::fromFast(decoded, back);
+  EXPECT_EQ(back, original);
+
+  payload.length = 20;  // ends inside the header fields: imageFromCdr refuses, Fast-CDR's reader refuses too
+  ::daisy::Image truncated;
+  EXPECT_FALSE(ours.deserialize(&payload, &truncated));
+}
+
 TEST(FastDdsConversion, MovingWriteHandsPixelsOverWithoutCopy) {
   msg::Image image = makeSample<msg::Image>(1, 1);
   const std::uint8_t* data = image.pixels.data();

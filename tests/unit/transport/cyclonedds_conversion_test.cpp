@@ -7,6 +7,7 @@
 
 #include "test_samples.hpp"
 #include "transport/cyclonedds/cyclonedds_convert.hpp"
+#include "transport/image_cdr.hpp"
 
 namespace daisy::transport {
 namespace {
@@ -87,7 +88,7 @@ TEST(CycloneImageFromCdr, ReadsWhatCycloneWritesInEveryPlainEncoding) {
     const msg::Image original = testing::makeSample<msg::Image>(5, 2);
     const std::vector<unsigned char> cdr = cycloneCdr(original, kind);
     msg::Image back;
-    ASSERT_TRUE(cyclonedds::imageFromCdr(cdr.data(), cdr.size(), back)) << "encoding " << int(kind);
+    ASSERT_TRUE(imageFromCdr(cdr.data(), cdr.size(), back)) << "encoding " << int(kind);
     EXPECT_EQ(back, original) << "encoding " << int(kind);
   }
 }
@@ -96,13 +97,13 @@ TEST(CycloneImageFromCdr, RefusesEveryTruncationAndOtherEncodings) {
   const std::vector<unsigned char> cdr = cycloneCdr(testing::makeSample<msg::Image>(1, 1), 1);
   for (std::size_t size = 0; size < cdr.size(); ++size) {
     msg::Image out;
-    EXPECT_FALSE(cyclonedds::imageFromCdr(cdr.data(), size, out)) << "size " << size << " of " << cdr.size();
+    EXPECT_FALSE(imageFromCdr(cdr.data(), size, out)) << "size " << size << " of " << cdr.size();
   }
   for (unsigned char kind : {2, 3, 8, 9, 10, 11}) {  // PL_CDR, PL_CDR2, D_CDR2: not plain
     std::vector<unsigned char> other = cdr;
     other[1] = kind;
     msg::Image out;
-    EXPECT_FALSE(cyclonedds::imageFromCdr(other.data(), other.size(), out)) << "encoding " << int(kind);
+    EXPECT_FALSE(imageFromCdr(other.data(), other.size(), out)) << "encoding " << int(kind);
   }
 }
 
@@ -114,7 +115,7 @@ TEST(CycloneImageFromCdr, RefusesAStringWithoutItsTerminator) {
   ASSERT_EQ(cdr[string_start + image.encoding.size()], '\0');
   cdr[string_start + image.encoding.size()] = 'x';
   msg::Image out;
-  EXPECT_FALSE(cyclonedds::imageFromCdr(cdr.data(), cdr.size(), out));
+  EXPECT_FALSE(imageFromCdr(cdr.data(), cdr.size(), out));
 }
 
 }  // namespace
