@@ -4,8 +4,8 @@
 # outside baseline. Writes BUILD_DIR/bench/transport.json: an array of rows
 #   {"backend", "path": "daisy"|"raw"|"ddsperf", "size", "p50_us", "p99_us", "samples_per_s"}
 # (medians over DAISY_BENCH_ROUNDS rounds, default 3) with round-trip figures (ddsperf prints
-# half round trips: doubled here). For ddsperf, samples_per_s is its ping-pong rate (round trips per second); for daisy/raw it is the echo
-# throughput of a pipelined burst.
+# half round trips: doubled here). For ddsperf, samples_per_s is its ping-pong rate (round trips
+# per second); for daisy/raw it is the echo throughput of a pipelined burst.
 set -euo pipefail
 build="$(cd "${1:?usage: run.sh BUILD_DIR}" && pwd)"
 bench="$build/bin/transport_bench"
