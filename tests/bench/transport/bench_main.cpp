@@ -28,22 +28,17 @@ using namespace daisy::transport;
 using namespace daisy::transport::bench;
 using Clock = std::chrono::steady_clock;
 
+/// Counts the replies of the throughput burst.
 struct Mailbox {
   std::mutex mutex;
   std::condition_variable cv;
-  std::uint64_t last = 0;
   std::uint64_t count = 0;
-  void post(std::uint64_t seq) {
+  void post() {
     {
       std::lock_guard<std::mutex> lock(mutex);
-      last = seq;
       ++count;
     }
     cv.notify_all();
-  }
-  bool waitFor(std::uint64_t seq, std::chrono::milliseconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex);
-    return cv.wait_for(lock, timeout, [&] { return last == seq; });
   }
   bool waitCount(std::uint64_t n, std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex);
@@ -156,7 +151,7 @@ int runPing(const std::string& path, const LinkConfig& config, const std::vector
   Mailbox mailbox;
   PingLoop loop;
   auto link = makeLink(path, config, [&](std::uint64_t seq) {
-    if (!loop.onReply(seq)) mailbox.post(seq);
+    if (!loop.onReply(seq)) mailbox.post();
   });
   if (!waitMatched(*link, std::chrono::seconds(timeout_s))) {
     std::fprintf(stderr, "transport_bench: no pong\n");
