@@ -157,11 +157,7 @@ class CycloneReader final : public ReaderBackend {
       for (dds_return_t i = 0; i < n; ++i) {
         T message;
         cyclonedds::fromCyclone(*static_cast<const C*>(samples[i]), message);
-        SampleInfo info;
-        info.valid_data = infos[i].valid_data;
-        info.instance_state = toInstanceState(infos[i].instance_state);
-        info.source_stamp_ns = infos[i].source_timestamp;
-        sink_(&message, info);
+        sink_(&message, sampleInfoOf(infos[i]));
       }
       dds_return_loan(reader, samples, n);
       if (n < kBatch) break;
@@ -181,16 +177,19 @@ class CycloneReader final : public ReaderBackend {
         // Cyclone checked the serialized form on receipt; a sample neither decoder reads is skipped.
         const bool decoded = !infos[i].valid_data || decode(samples[i], message);
         if (decoded) {
-          SampleInfo info;
-          info.valid_data = infos[i].valid_data;
-          info.instance_state = toInstanceState(infos[i].instance_state);
-          info.source_stamp_ns = infos[i].source_timestamp;
-          sink_(&message, info);
+          sink_(&message, sampleInfoOf(infos[i]));
         }
         ddsi_serdata_unref(samples[i]);
       }
       if (n < kBatch) break;
     }
+  }
+  static SampleInfo sampleInfoOf(const dds_sample_info_t& in) {
+    SampleInfo info;
+    info.valid_data = in.valid_data;
+    info.instance_state = toInstanceState(in.instance_state);
+    info.source_stamp_ns = in.source_timestamp;
+    return info;
   }
   static bool decode(ddsi_serdata* serialized, T& message) {
     const std::uint32_t size = ddsi_serdata_size(serialized);
