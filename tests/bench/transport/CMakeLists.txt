@@ -2,7 +2,7 @@
 if(NOT DAISY_BUILD_BENCHMARKS OR NOT DAISY_WITH_FASTDDS OR NOT DAISY_WITH_CYCLONEDDS)
   return()
 endif()
-add_executable(transport_bench bench_main.cpp daisy_link.cpp)
+add_executable(transport_bench bench_main.cpp bench_link.cpp daisy_link.cpp)
 target_link_libraries(transport_bench PRIVATE daisy_transport)
 target_compile_options(transport_bench PRIVATE ${DAISY_WARNINGS})
 foreach(vendor fastdds cyclonedds)

@@ -1,7 +1,8 @@
 #pragma once
-// One side of the ping-pong benchmark over one path (daisy's API or a vendor's raw API). Both
-// directions carry daisy::Image samples (mono8, width = payload bytes), reliable.
-// A pong echoes every sample it receives; a ping reports every reply's sequence number.
+// One side of the ping-pong benchmark over one path (daisy's API or a vendor's raw API). Every
+// topic carries daisy::Image samples (mono8, width = payload bytes), reliable.
+// A pong echoes every sample it receives on the same channel; a ping reports every reply's
+// sequence number.
 
 #include <chrono>
 #include <cstdint>
@@ -19,30 +20,36 @@ struct LinkConfig {
   bool pong = false;
 };
 
+/// Each link has two topic pairs. Latency: one sample in flight, keep last 1, as ddsperf's
+/// ping-pong. Throughput: a pipelined burst, keep last 64 so that nothing in flight is replaced.
+enum class Channel { kLatency, kThroughput };
+inline constexpr Channel kChannels[] = {Channel::kLatency, Channel::kThroughput};
+
 using OnReply = std::function<void(std::uint64_t sequence)>;
 
 class Link {
  public:
   virtual ~Link() = default;
-  /// Both directions matched (writer to a reader, reader from a writer).
+  /// Both directions of both channels matched (writer to a reader, reader from a writer).
   virtual bool matched() const = 0;
   /// Ping only: makes the sample to send `bytes` long.
   virtual void resize(std::size_t bytes) = 0;
-  /// Ping only: writes the sample with `sequence`. With reuse_reply the last reply's buffer goes
-  /// back out (no copy where the path allows it); otherwise a copy of the prepared sample.
-  virtual bool send(std::uint64_t sequence, bool reuse_reply) = 0;
+  /// Ping only: writes the sample with `sequence` on `channel`. Latency: the last reply's buffer goes
+  /// back out (no copy where the path allows it). Throughput: a copy of the prepared sample.
+  virtual bool send(Channel channel, std::uint64_t sequence) = 0;
 };
 
-inline constexpr const char* kPingTopic = "daisy/bench/ping";
-inline constexpr const char* kPongTopic = "daisy/bench/pong";
+/// The ping's topic and the pong's topic of a channel.
+const char* pingTopic(Channel channel);
+const char* pongTopic(Channel channel);
 
 std::unique_ptr<Link> makeDaisyLink(const LinkConfig& config, OnReply on_reply);
 std::unique_ptr<Link> makeRawFastDdsLink(const LinkConfig& config, OnReply on_reply);
 std::unique_ptr<Link> makeRawCycloneDdsLink(const LinkConfig& config, OnReply on_reply);
 
-/// The QoS of both topics: reliable, volatile, keep last 64 (DAISY_BENCH_DEPTH overrides), writers
-/// block up to 5 s. Cyclone: keep-all stalled 300 KB+ ping-pongs here; keep-last 1 gives a 720p
-/// round trip near ddsperf's (3.6 ms) but keep-last 64 about 20-30 ms.
-Qos benchQos();
+/// The QoS of a channel's topics: reliable, volatile, keep last 1 (latency; DAISY_BENCH_DEPTH
+/// overrides) or 64 (throughput), writers block up to 5 s. Cyclone's reliable round trip grows
+/// with the depth at these sizes (about 10% from 1 to 64 at 300 KB-2.7 MB here).
+Qos benchQos(Channel channel);
 
 }  // namespace daisy::transport::bench

@@ -3,8 +3,8 @@
 //   transport_bench --role pong --path daisy|raw --dds fastdds|cyclonedds --domain N
 //   transport_bench --role ping --path daisy|raw --dds fastdds|cyclonedds --domain N --sizes 64,4096,...
 //
-// The ping measures, per size, the round trip of one sample in flight (p50, p99 over --count
-// round trips after --warmup) and the echo throughput of a burst (samples per second that make
+// The ping measures, per size, the round trip of one sample in flight (p50, p99 over a fixed
+// number of round trips after a warm-up, see kWarmupRoundTrips) and the echo throughput of a burst (samples per second that make
 // the full round trip, at most about 4 MB in flight), and prints one JSON row per size. The pong echoes until the ping leaves.
 
 #include <unistd.h>
@@ -28,6 +28,13 @@ using namespace daisy::transport;
 using namespace daisy::transport::bench;
 using Clock = std::chrono::steady_clock;
 
+/// Each size is measured after a warm-up of at least this many round trips and this long. After the
+/// sample size grows, Cyclone's first 100-200 round trips of 300 KB-2.7 MB are 5-15x slower than its
+/// steady state (up to 2.6 s at 2.7 MB here); ddsperf shows the same in its first second, and run.sh
+/// reports ddsperf's fourth second. Fast DDS settles within a few round trips.
+constexpr int kWarmupRoundTrips = 300;
+constexpr Clock::duration kWarmupTime = std::chrono::seconds(1);
+
 /// Counts the replies of the throughput burst.
 struct Mailbox {
   std::mutex mutex;
@@ -50,21 +57,23 @@ struct Mailbox {
 /// ping at once (a hand-over to another thread would add its wake-up to every round trip).
 class PingLoop {
  public:
-  /// Starts `warmup + count` round trips from sequence `first`; false if the first send failed.
-  bool start(Link& link, std::uint64_t first, int warmup, int count) {
+  /// Starts round trips from sequence `first`: a warm-up of at least `warmup` round trips and at
+  /// least `warmup_time`, then `count` measured ones; false if the first send failed.
+  bool start(Link& link, std::uint64_t first, int warmup, Clock::duration warmup_time, int count) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       link_ = &link;
       expected_ = first;
       warmup_ = warmup;
-      total_ = warmup + count;
+      count_ = count;
       done_ = 0;
       rtt_us_.clear();
       rtt_us_.reserve(static_cast<std::size_t>(count));
       active_ = true;
       sent_at_ = Clock::now();
+      warm_at_ = sent_at_ + warmup_time;
     }
-    return link.send(first, true);
+    return link.send(Channel::kLatency, first);
   }
   /// The reply callback: true if the reply belonged to the loop.
   bool onReply(std::uint64_t seq) {
@@ -73,8 +82,11 @@ class PingLoop {
       std::lock_guard<std::mutex> lock(mutex_);
       if (!active_ || seq != expected_) return false;
       const auto now = Clock::now();
-      if (done_ >= warmup_) rtt_us_.push_back(std::chrono::duration<double, std::micro>(now - sent_at_).count());
-      if (++done_ == total_) {
+      if (done_ >= warmup_ && now >= warm_at_) {
+        rtt_us_.push_back(std::chrono::duration<double, std::micro>(now - sent_at_).count());
+      }
+      ++done_;
+      if (static_cast<int>(rtt_us_.size()) == count_) {
         active_ = false;
         cv_.notify_all();
         return true;
@@ -82,7 +94,7 @@ class PingLoop {
       next = ++expected_;
       sent_at_ = Clock::now();
     }
-    if (!link_->send(next, true)) {
+    if (!link_->send(Channel::kLatency, next)) {
       std::lock_guard<std::mutex> lock(mutex_);
       active_ = false;
       cv_.notify_all();
@@ -98,7 +110,7 @@ class PingLoop {
       if (!cv_.wait_for(lock, timeout, [&] { return !active_ || done_ != seen; })) break;
     }
     last_seq = expected_;
-    const bool complete = !active_ && done_ == total_;
+    const bool complete = !active_ && static_cast<int>(rtt_us_.size()) == count_;
     active_ = false;
     return complete;
   }
@@ -113,8 +125,9 @@ class PingLoop {
   Link* link_ = nullptr;
   bool active_ = false;
   std::uint64_t expected_ = 0;
-  int warmup_ = 0, total_ = 0, done_ = 0;
+  int warmup_ = 0, count_ = 0, done_ = 0;
   Clock::time_point sent_at_;
+  Clock::time_point warm_at_;
   std::vector<double> rtt_us_;
 };
 
@@ -161,11 +174,10 @@ int runPing(const std::string& path, const LinkConfig& config, const std::vector
   std::uint64_t seq = 0;
   for (const std::size_t size : sizes) {
     const int count = size <= 4096 ? 2000 : size <= 400000 ? 400 : size <= 1000000 ? 200 : 100;
-    const int warmup = count / 10;
     const int burst = size <= 4096 ? 4000 : size <= 400000 ? 200 : size <= 1000000 ? 100 : 50;
     link->resize(size);
     std::uint64_t last = 0;
-    if (!loop.start(*link, seq + 1, warmup, count) || !loop.wait(std::chrono::seconds(5), last)) {
+    if (!loop.start(*link, seq + 1, kWarmupRoundTrips, kWarmupTime, count) || !loop.wait(std::chrono::seconds(5), last)) {
       std::fprintf(stderr, "transport_bench: round trip %llu at size %zu lost or not sent\n",
                    static_cast<unsigned long long>(last), size);
       return 4;
@@ -174,22 +186,27 @@ int runPing(const std::string& path, const LinkConfig& config, const std::vector
     const std::vector<double> rtt_us = loop.rtt_us();
     // Throughput: `burst` samples pipelined with at most `window` in flight (about 4 MB: an echo
     // that blocks on a full writer history would otherwise stall both sides); counts samples that
-    // came all the way back.
+    // came all the way back. The throughput topics warm up as the latency ones do, with an
+    // untimed burst of kWarmupRoundTrips samples.
     const std::uint64_t window = std::max<std::uint64_t>(2, std::min<std::uint64_t>(64, (4u << 20) / size));
-    std::uint64_t base;
-    {
-      std::lock_guard<std::mutex> lock(mailbox.mutex);
-      base = mailbox.count;
-    }
-    const auto t0 = Clock::now();
-    bool stalled = false;
-    for (int i = 0; i < burst && !stalled; ++i) {
-      if (static_cast<std::uint64_t>(i) >= window) {
-        stalled = !mailbox.waitCount(base + static_cast<std::uint64_t>(i) - window + 1, std::chrono::seconds(10));
+    auto runBurst = [&](int n) {
+      std::uint64_t base;
+      {
+        std::lock_guard<std::mutex> lock(mailbox.mutex);
+        base = mailbox.count;
       }
-      link->send(++seq, false);
-    }
-    if (stalled || !mailbox.waitCount(base + static_cast<std::uint64_t>(burst), std::chrono::seconds(30))) {
+      for (int i = 0; i < n; ++i) {
+        if (static_cast<std::uint64_t>(i) >= window &&
+            !mailbox.waitCount(base + static_cast<std::uint64_t>(i) - window + 1, std::chrono::seconds(10))) {
+          return false;
+        }
+        link->send(Channel::kThroughput, ++seq);
+      }
+      return mailbox.waitCount(base + static_cast<std::uint64_t>(n), std::chrono::seconds(30));
+    };
+    const bool warmed = runBurst(kWarmupRoundTrips);
+    const auto t0 = Clock::now();
+    if (!warmed || !runBurst(burst)) {
       std::fprintf(stderr, "transport_bench: burst incomplete at size %zu\n", size);
       return 5;
     }

@@ -1,19 +1,9 @@
-#include <cstdlib>
 #include <mutex>
 
 #include "bench_link.hpp"
 #include "transport/participant.hpp"
 
 namespace daisy::transport::bench {
-
-Qos benchQos() {
-  Qos qos = qosProfile(QosProfile::kState);
-  qos.depth = 64;  // >= the throughput window: nothing in flight is ever replaced
-  if (const char* d = std::getenv("DAISY_BENCH_DEPTH")) qos.depth = std::atoi(d);
-  qos.max_blocking_ms = 5000;
-  return qos;
-}
-
 namespace {
 
 msg::Image makeImage(std::size_t bytes) {
@@ -31,35 +21,22 @@ msg::Image makeImage(std::size_t bytes) {
 class DaisyLink final : public Link {
  public:
   DaisyLink(const LinkConfig& config, OnReply on_reply)
-      : participant_(ParticipantOptions::loopback(config.backend, config.domain)),
-        writer_(participant_.createWriter<msg::Image>(config.pong ? kPongTopic : kPingTopic, benchQos())),
-        reader_(participant_.createReader<msg::Image>(
-            config.pong ? kPingTopic : kPongTopic,
-            [this, pong = config.pong, on_reply = std::move(on_reply)](Sample<msg::Image>&& s) {
-              if (!s.info.valid_data) return;
-              if (pong) {
-                writer_.write(std::move(s.data));
-                return;
-              }
-              const std::uint64_t seq = s.data.sequence_number;
-              {
-                std::lock_guard<std::mutex> lock(mutex_);
-                reply_ = std::move(s.data);
-              }
-              on_reply(seq);
-            },
-            benchQos())) {}
+      : pong_(config.pong),
+        on_reply_(std::move(on_reply)),
+        participant_(ParticipantOptions::loopback(config.backend, config.domain)),
+        latency_(participant_, config.pong, Channel::kLatency, *this),
+        throughput_(participant_, config.pong, Channel::kThroughput, *this) {}
 
-  bool matched() const override { return writer_.matchedReaders() > 0 && reader_.matchedWriters() > 0; }
+  bool matched() const override { return latency_.matched() && throughput_.matched(); }
   void resize(std::size_t bytes) override {
     std::lock_guard<std::mutex> lock(mutex_);
     prepared_ = makeImage(bytes);
     reply_ = prepared_;
   }
-  bool send(std::uint64_t sequence, bool reuse_reply) override {
-    if (!reuse_reply) {
+  bool send(Channel channel, std::uint64_t sequence) override {
+    if (channel == Channel::kThroughput) {
       prepared_.sequence_number = sequence;
-      return writer_.write(prepared_);
+      return throughput_.writer.write(prepared_);
     }
     msg::Image out;
     {
@@ -67,16 +44,46 @@ class DaisyLink final : public Link {
       out = std::move(reply_);
     }
     out.sequence_number = sequence;
-    return writer_.write(std::move(out));
+    return latency_.writer.write(std::move(out));
   }
 
  private:
+  /// One channel: the pong echoes on it, the ping hands the latency reply's buffer back to send.
+  struct Endpoints {
+    Endpoints(Participant& participant, bool pong, Channel channel, DaisyLink& link)
+        : writer(participant.createWriter<msg::Image>(pong ? pongTopic(channel) : pingTopic(channel),
+                                                      benchQos(channel))),
+          reader(participant.createReader<msg::Image>(
+              pong ? pingTopic(channel) : pongTopic(channel),
+              [this, &link, channel](Sample<msg::Image>&& s) { link.onSample(channel, *this, std::move(s)); },
+              benchQos(channel))) {}
+    bool matched() const { return writer.matchedReaders() > 0 && reader.matchedWriters() > 0; }
+    Writer<msg::Image> writer;
+    Reader<msg::Image> reader;  // last: its callbacks stop first
+  };
+
+  void onSample(Channel channel, Endpoints& endpoints, Sample<msg::Image>&& s) {
+    if (!s.info.valid_data) return;
+    if (pong_) {
+      endpoints.writer.write(std::move(s.data));
+      return;
+    }
+    const std::uint64_t seq = s.data.sequence_number;
+    if (channel == Channel::kLatency) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      reply_ = std::move(s.data);
+    }
+    on_reply_(seq);
+  }
+
+  bool pong_;
+  OnReply on_reply_;
   Participant participant_;
   std::mutex mutex_;
   msg::Image prepared_;
   msg::Image reply_;
-  Writer<msg::Image> writer_;
-  Reader<msg::Image> reader_;  // last: its callbacks stop first
+  Endpoints latency_;
+  Endpoints throughput_;
 };
 
 }  // namespace

@@ -20,66 +20,45 @@ class RawCycloneLink final : public Link {
     const std::string xml = cyclonedds::configXml(ParticipantOptions::loopback(config.backend, config.domain));
     domain_ = dds_create_domain(config.domain, xml.c_str());
     participant_ = dds_create_participant(config.domain, nullptr, nullptr);
-    const dds_entity_t ping = dds_create_topic(participant_, &daisy_Image_desc, kPingTopic, nullptr, nullptr);
-    const dds_entity_t pong = dds_create_topic(participant_, &daisy_Image_desc, kPongTopic, nullptr, nullptr);
-    dds_qos_t* wq = dds_create_qos();
-    cyclonedds::applyQos(benchQos(), wq, true);
-    dds_qos_t* rq = dds_create_qos();
-    cyclonedds::applyQos(benchQos(), rq, false);
-    writer_ = dds_create_writer(participant_, pong_ ? pong : ping, wq, nullptr);
-    dds_listener_t* listener = dds_create_listener(this);
-    dds_lset_data_available(listener, &RawCycloneLink::onData);
-    reader_ = dds_create_reader(participant_, pong_ ? ping : pong, rq, listener);
-    dds_delete_listener(listener);
-    dds_delete_qos(wq);
-    dds_delete_qos(rq);
-    if (domain_ < 0 || participant_ < 0 || writer_ < 0 || reader_ < 0) throw std::runtime_error("raw cyclonedds: setup failed");
+    for (const Channel channel : kChannels) {
+      Endpoints& e = endpoints(channel);
+      e.link = this;
+      const dds_entity_t ping = dds_create_topic(participant_, &daisy_Image_desc, pingTopic(channel), nullptr, nullptr);
+      const dds_entity_t pong = dds_create_topic(participant_, &daisy_Image_desc, pongTopic(channel), nullptr, nullptr);
+      dds_qos_t* wq = dds_create_qos();
+      cyclonedds::applyQos(benchQos(channel), wq, true);
+      dds_qos_t* rq = dds_create_qos();
+      cyclonedds::applyQos(benchQos(channel), rq, false);
+      e.writer = dds_create_writer(participant_, pong_ ? pong : ping, wq, nullptr);
+      dds_listener_t* listener = dds_create_listener(&e);
+      dds_lset_data_available(listener, &RawCycloneLink::onData);
+      e.reader = dds_create_reader(participant_, pong_ ? ping : pong, rq, listener);
+      dds_delete_listener(listener);
+      dds_delete_qos(wq);
+      dds_delete_qos(rq);
+      if (e.writer < 0 || e.reader < 0) throw std::runtime_error("raw cyclonedds: endpoints failed");
+    }
+    if (domain_ < 0 || participant_ < 0) throw std::runtime_error("raw cyclonedds: setup failed");
   }
   ~RawCycloneLink() override { dds_delete(domain_); }
 
-  static void onData(dds_entity_t reader, void* arg) { static_cast<RawCycloneLink*>(arg)->drain(reader); }
-  void drain(dds_entity_t reader) {
-    std::vector<std::uint64_t> replies;  // reported after unlocking: the ping sends its next from on_reply_
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      take(reader, replies);
-    }
-    for (const std::uint64_t seq : replies) on_reply_(seq);
-  }
-  void take(dds_entity_t reader, std::vector<std::uint64_t>& replies) {
-    void* samples[8] = {nullptr};
-    dds_sample_info_t infos[8];
-    for (;;) {
-      samples[0] = nullptr;
-      const dds_return_t n = dds_take(reader, samples, infos, 8, 8);
-      if (n <= 0) break;
-      for (dds_return_t i = 0; i < n; ++i) {
-        if (!infos[i].valid_data) continue;
-        const auto* image = static_cast<const daisy_Image*>(samples[i]);
-        if (pong_) {
-          dds_write(writer_, image);  // the loaned sample goes straight back out
-        } else {
-          replies.push_back(image->sequence_number);
-        }
-      }
-      dds_return_loan(reader, samples, n);
-    }
-  }
-
   bool matched() const override {
-    dds_publication_matched_status_t p{};
-    dds_subscription_matched_status_t s{};
-    dds_get_publication_matched_status(writer_, &p);
-    dds_get_subscription_matched_status(reader_, &s);
-    return p.current_count > 0 && s.current_count > 0;
+    for (const Endpoints* e : {&latency_, &throughput_}) {
+      dds_publication_matched_status_t p{};
+      dds_subscription_matched_status_t s{};
+      dds_get_publication_matched_status(e->writer, &p);
+      dds_get_subscription_matched_status(e->reader, &s);
+      if (p.current_count == 0 || s.current_count == 0) return false;
+    }
+    return true;
   }
   void resize(std::size_t bytes) override {
     std::lock_guard<std::mutex> lock(mutex_);
     prepared_.assign(bytes, 0x5a);
   }
   /// The loaned reply went back to the reader: with the C API the prepared buffer (the same bytes)
-  /// goes out without a copy either way.
-  bool send(std::uint64_t sequence, bool /*reuse_reply*/) override {
+  /// goes out without a copy on either channel.
+  bool send(Channel channel, std::uint64_t sequence) override {
     std::lock_guard<std::mutex> lock(mutex_);
     std::vector<std::uint8_t>& pixels = prepared_;
     daisy_Image image{};
@@ -93,18 +72,58 @@ class RawCycloneLink final : public Link {
     image.pixels._buffer = pixels.data();
     image.pixels._length = image.pixels._maximum = static_cast<std::uint32_t>(pixels.size());
     image.pixels._release = false;
-    return dds_write(writer_, &image) == DDS_RETCODE_OK;
+    return dds_write(endpoints(channel).writer, &image) == DDS_RETCODE_OK;
   }
 
  private:
+  struct Endpoints {
+    RawCycloneLink* link = nullptr;
+    dds_entity_t writer = 0;
+    dds_entity_t reader = 0;
+  };
+
+  Endpoints& endpoints(Channel channel) { return channel == Channel::kLatency ? latency_ : throughput_; }
+
+  static void onData(dds_entity_t reader, void* arg) {
+    auto* e = static_cast<Endpoints*>(arg);
+    e->link->drain(*e, reader);
+  }
+  void drain(const Endpoints& e, dds_entity_t reader) {
+    std::vector<std::uint64_t> replies;  // reported after unlocking: the ping sends its next from on_reply_
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      take(e, reader, replies);
+    }
+    for (const std::uint64_t seq : replies) on_reply_(seq);
+  }
+  void take(const Endpoints& e, dds_entity_t reader, std::vector<std::uint64_t>& replies) {
+    void* samples[8] = {nullptr};
+    dds_sample_info_t infos[8];
+    for (;;) {
+      samples[0] = nullptr;
+      const dds_return_t n = dds_take(reader, samples, infos, 8, 8);
+      if (n <= 0) break;
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        const auto* image = static_cast<const daisy_Image*>(samples[i]);
+        if (pong_) {
+          dds_write(e.writer, image);  // the loaned sample goes straight back out
+        } else {
+          replies.push_back(image->sequence_number);
+        }
+      }
+      dds_return_loan(reader, samples, n);
+    }
+  }
+
   bool pong_;
   OnReply on_reply_;
   dds_entity_t domain_ = 0;
   dds_entity_t participant_ = 0;
-  dds_entity_t writer_ = 0;
-  dds_entity_t reader_ = 0;
   std::mutex mutex_;
   std::vector<std::uint8_t> prepared_;
+  Endpoints latency_;
+  Endpoints throughput_;
 };
 
 }  // namespace

@@ -24,7 +24,7 @@ namespace {
 
 namespace dds = eprosima::fastdds::dds;
 
-class RawFastLink final : public Link, public dds::DataReaderListener {
+class RawFastLink final : public Link {
  public:
   RawFastLink(const LinkConfig& config, OnReply on_reply) : pong_(config.pong), on_reply_(std::move(on_reply)) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
@@ -33,44 +33,35 @@ class RawFastLink final : public Link, public dds::DataReaderListener {
     if (participant_ == nullptr) throw std::runtime_error("raw fastdds: create_participant failed");
     dds::TypeSupport type(new ::daisy::ImagePubSubType());
     type.register_type(participant_);
-    auto* ping = participant_->create_topic(kPingTopic, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-    auto* pong = participant_->create_topic(kPongTopic, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     auto* publisher = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     auto* subscriber = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-    writer_ = publisher->create_datawriter(pong_ ? pong : ping, fastdds::writerQos(benchQos()));
-    reader_ = subscriber->create_datareader(pong_ ? ping : pong, fastdds::readerQos(benchQos()), this,
-                                            dds::StatusMask::data_available());
-    if (writer_ == nullptr || reader_ == nullptr) throw std::runtime_error("raw fastdds: endpoints failed");
+    for (const Channel channel : kChannels) {
+      Endpoints& e = endpoints(channel);
+      e.link = this;
+      e.channel = channel;
+      auto* ping = participant_->create_topic(pingTopic(channel), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+      auto* pong = participant_->create_topic(pongTopic(channel), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+      e.writer = publisher->create_datawriter(pong_ ? pong : ping, fastdds::writerQos(benchQos(channel)));
+      e.reader = subscriber->create_datareader(pong_ ? ping : pong, fastdds::readerQos(benchQos(channel)), &e,
+                                               dds::StatusMask::data_available());
+      if (e.writer == nullptr || e.reader == nullptr) throw std::runtime_error("raw fastdds: endpoints failed");
+    }
   }
   ~RawFastLink() override {
-    reader_->set_listener(nullptr);
+    for (const Channel channel : kChannels) endpoints(channel).reader->set_listener(nullptr);
     participant_->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
 
-  void on_data_available(dds::DataReader* reader) override {
-    std::vector<std::uint64_t> replies;  // reported after unlocking: the ping sends its next from on_reply_
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      dds::SampleInfo info;
-      while (reader->take_next_sample(&received_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        if (pong_) {
-          writer_->write(&received_);
-        } else {
-          replies.push_back(received_.sequence_number());
-        }
-      }
-    }
-    for (const std::uint64_t seq : replies) on_reply_(seq);
-  }
-
   bool matched() const override {
-    dds::PublicationMatchedStatus p;
-    dds::SubscriptionMatchedStatus s;
-    writer_->get_publication_matched_status(p);
-    reader_->get_subscription_matched_status(s);
-    return p.current_count > 0 && s.current_count > 0;
+    for (const Endpoints* e : {&latency_, &throughput_}) {
+      dds::PublicationMatchedStatus p;
+      dds::SubscriptionMatchedStatus s;
+      e->writer->get_publication_matched_status(p);
+      e->reader->get_subscription_matched_status(s);
+      if (p.current_count == 0 || s.current_count == 0) return false;
+    }
+    return true;
   }
   void resize(std::size_t bytes) override {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -81,24 +72,52 @@ class RawFastLink final : public Link, public dds::DataReaderListener {
     prepared_.step_bytes(static_cast<std::uint32_t>(bytes));
     prepared_.encoding("mono8");
     prepared_.pixels().assign(bytes, 0x5a);
-    received_ = prepared_;
+    latency_.received = prepared_;
   }
-  bool send(std::uint64_t sequence, bool reuse_reply) override {
+  bool send(Channel channel, std::uint64_t sequence) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    ::daisy::Image& out = reuse_reply ? received_ : prepared_;
+    ::daisy::Image& out = channel == Channel::kLatency ? latency_.received : prepared_;
     out.sequence_number(sequence);
-    return writer_->write(&out);
+    return endpoints(channel).writer->write(&out);
   }
 
  private:
+  /// One channel; the latency channel's last reply is the next ping.
+  struct Endpoints final : public dds::DataReaderListener {
+    void on_data_available(dds::DataReader* reader) override { link->drain(*this, reader); }
+    RawFastLink* link = nullptr;
+    Channel channel = Channel::kLatency;
+    dds::DataWriter* writer = nullptr;
+    dds::DataReader* reader = nullptr;
+    ::daisy::Image received;
+  };
+
+  Endpoints& endpoints(Channel channel) { return channel == Channel::kLatency ? latency_ : throughput_; }
+
+  void drain(Endpoints& e, dds::DataReader* reader) {
+    std::vector<std::uint64_t> replies;  // reported after unlocking: the ping sends its next from on_reply_
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      dds::SampleInfo info;
+      while (reader->take_next_sample(&e.received, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        if (pong_) {
+          e.writer->write(&e.received);
+        } else {
+          replies.push_back(e.received.sequence_number());
+        }
+      }
+    }
+    for (const std::uint64_t seq : replies) on_reply_(seq);
+  }
+
   bool pong_;
   OnReply on_reply_;
   dds::DomainParticipant* participant_ = nullptr;
-  dds::DataWriter* writer_ = nullptr;
-  dds::DataReader* reader_ = nullptr;
   std::mutex mutex_;
   ::daisy::Image prepared_;
-  ::daisy::Image received_;
+  Endpoints latency_;
+  Endpoints throughput_;
 };
 
 }  // namespace
