@@ -33,13 +33,7 @@ class CdrReader {
     position_ += length;
     return true;
   }
-  bool readOctets(std::vector<std::uint8_t>& value) {
-    std::uint32_t length = 0;
-    if (!read(length) || size_ - position_ < length) return false;
-    value.assign(data_ + position_, data_ + position_ + length);
-    position_ += length;
-    return true;
-  }
+  std::size_t position() const { return position_; }
 
  private:
   bool align(std::size_t alignment) {
@@ -57,7 +51,7 @@ class CdrReader {
 
 }  // namespace
 
-bool imageFromCdr(const unsigned char* cdr, std::size_t size, msg::Image& out) {
+bool imageFieldsFromCdr(const unsigned char* cdr, std::size_t size, msg::Image& out, ImageCdrPixels& pixels) {
   if (size < 4 || cdr[0] != 0) return false;
   // Encapsulation identifiers (DDS-XTypes 7.6.3.1.2): CDR_BE 0, CDR_LE 1, PLAIN_CDR2_BE 6, PLAIN_CDR2_LE 7.
   const unsigned char kind = cdr[1];
@@ -65,9 +59,45 @@ bool imageFromCdr(const unsigned char* cdr, std::size_t size, msg::Image& out) {
   constexpr bool kHostLittle = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
   const bool little = (kind & 1) != 0;
   CdrReader in(cdr + 4, size - 4, little != kHostLittle, kind >= 6 ? 4 : 8);
-  return in.read(out.camera_id) && in.read(out.vehicle_id) && in.read(out.stamp_ns) &&
-         in.read(out.sequence_number) && in.read(out.width_px) && in.read(out.height_px) &&
-         in.read(out.step_bytes) && in.readString(out.encoding) && in.readOctets(out.pixels);
+  if (!(in.read(out.camera_id) && in.read(out.vehicle_id) && in.read(out.stamp_ns) &&
+        in.read(out.sequence_number) && in.read(out.width_px) && in.read(out.height_px) &&
+        in.read(out.step_bytes) && in.readString(out.encoding) && in.read(pixels.count))) {
+    return false;
+  }
+  pixels.offset = 4 + in.position();
+  return true;
+}
+
+bool imageFromCdr(const unsigned char* cdr, std::size_t size, msg::Image& out) {
+  ImageCdrPixels pixels;
+  if (!imageFieldsFromCdr(cdr, size, out, pixels) || size - pixels.offset < pixels.count) return false;
+  out.pixels.assign(cdr + pixels.offset, cdr + pixels.offset + pixels.count);
+  return true;
+}
+
+std::vector<unsigned char> imageCdrHead(const msg::Image& image) {
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "imageCdrHead writes the host's byte order as CDR_LE");
+  std::vector<unsigned char> head = {0, 1, 0, 0};  // CDR_LE; options set below
+  auto put = [&head](const auto& value) {
+    const std::size_t alignment = sizeof(value);  // XCDR1: natural alignment from the payload start
+    while ((head.size() - 4) % alignment != 0) head.push_back(0);
+    const auto* bytes = reinterpret_cast<const unsigned char*>(&value);
+    head.insert(head.end(), bytes, bytes + sizeof(value));
+  };
+  put(image.camera_id);
+  put(image.vehicle_id);
+  put(image.stamp_ns);
+  put(image.sequence_number);
+  put(image.width_px);
+  put(image.height_px);
+  put(image.step_bytes);
+  put(static_cast<std::uint32_t>(image.encoding.size() + 1));
+  head.insert(head.end(), image.encoding.begin(), image.encoding.end());
+  head.push_back(0);
+  put(static_cast<std::uint32_t>(image.pixels.size()));
+  // Options (big endian): the number of padding bytes after the payload (XTypes 1.3 7.6.3.1.2).
+  head[3] = static_cast<unsigned char>((4 - (head.size() + image.pixels.size()) % 4) % 4);
+  return head;
 }
 
 }  // namespace daisy::transport

@@ -4,6 +4,8 @@
 /// vector resize a zero fill before it).
 
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "transport/messages.hpp"
 
@@ -13,5 +15,20 @@ namespace daisy::transport {
 /// order; false (nothing promised about `out`) for any other encoding or a buffer that ends early:
 /// the caller then falls back to the vendor's own deserializer.
 bool imageFromCdr(const unsigned char* cdr, std::size_t size, msg::Image& out);
+
+/// Where the pixel bytes of a serialized Image are: they are its last member.
+struct ImageCdrPixels {
+  std::size_t offset = 0;    ///< from the start of the encapsulation header
+  std::uint32_t count = 0;   ///< bytes
+};
+
+/// imageFromCdr without the pixels: reads every other field from `cdr`, which need only reach the
+/// first pixel byte; false as imageFromCdr for other encodings or bytes that end before it.
+bool imageFieldsFromCdr(const unsigned char* cdr, std::size_t size, msg::Image& out, ImageCdrPixels& pixels);
+
+/// The serialized form (XCDR1 little endian, encapsulation header included) of every field of
+/// `image` before its pixel bytes, ending with their count: the pixel bytes follow it directly.
+/// The header's options hold the padding that brings head + pixels to a multiple of 4 bytes.
+std::vector<unsigned char> imageCdrHead(const msg::Image& image);
 
 }  // namespace daisy::transport

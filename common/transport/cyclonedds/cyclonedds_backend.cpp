@@ -11,8 +11,8 @@
 
 #include "transport/backend.hpp"
 #include "transport/cyclonedds/cyclonedds_convert.hpp"
+#include "transport/cyclonedds/cyclonedds_image_type.hpp"
 #include "transport/cyclonedds/cyclonedds_qos.hpp"
-#include "transport/image_cdr.hpp"
 
 namespace daisy::transport::detail {
 namespace {
@@ -79,14 +79,21 @@ template <class T>
 class CycloneWriter final : public WriterBackend {
  public:
   using C = typename cyclonedds::CycloneTypes<T>::Type;
-  CycloneWriter(std::shared_ptr<CycloneParticipant> owner, dds_entity_t topic, dds_entity_t writer)
-      : owner_(std::move(owner)), topic_(topic), writer_(writer) {}
+  CycloneWriter(std::shared_ptr<CycloneParticipant> owner, dds_entity_t topic, const ddsi_sertype* type,
+                dds_entity_t writer)
+      : owner_(std::move(owner)), topic_(topic), type_(type), writer_(writer) {}
   ~CycloneWriter() override {
     dds_delete(writer_);
     dds_delete(topic_);
   }
-  bool write(void* message, bool) override {
+  bool write(void* message, bool may_move) override {
     std::lock_guard<std::mutex> lock(mutex_);
+    if constexpr (std::is_same_v<T, msg::Image>) {
+      // daisy's Image type: the pixels go out of the message's own vector (moved when allowed).
+      msg::Image& image = *static_cast<msg::Image*>(message);
+      ddsi_serdata* serdata = cyclonedds::imageSerdata(type_, may_move ? std::move(image) : msg::Image(image));
+      return serdata != nullptr && dds_writecdr(writer_, serdata) == DDS_RETCODE_OK;
+    }
     C sample{};
     cyclonedds::toCyclone(*static_cast<const T*>(message), sample, scratch_);
     return dds_write(writer_, &sample) == DDS_RETCODE_OK;
@@ -114,6 +121,7 @@ class CycloneWriter final : public WriterBackend {
  private:
   std::shared_ptr<CycloneParticipant> owner_;
   dds_entity_t topic_;
+  const ddsi_sertype* type_;  // Image only: daisy's Image type of the topic
   dds_entity_t writer_;
   std::mutex mutex_;
   cyclonedds::CycloneScratch scratch_;
@@ -163,8 +171,7 @@ class CycloneReader final : public ReaderBackend {
       if (n < kBatch) break;
     }
   }
-  /// Images: decoded from the received serialized form, one copy of the pixels instead of two
-  /// (dds_take would copy them into the C sample, fromCyclone again into the plain message).
+  /// Images arrive as daisy's Image type (cyclonedds_image_type.hpp): their pixels move out.
   void drainSerialized(dds_entity_t reader) {
     constexpr int kBatch = 16;
     ddsi_serdata* samples[kBatch];
@@ -174,9 +181,8 @@ class CycloneReader final : public ReaderBackend {
       if (n <= 0) break;
       for (dds_return_t i = 0; i < n; ++i) {
         T message;
-        // Cyclone checked the serialized form on receipt; a sample neither decoder reads is skipped.
-        const bool decoded = !infos[i].valid_data || decode(samples[i], message);
-        if (decoded) {
+        // Cyclone read every received image into the type; a sample it could not read never got here.
+        if (!infos[i].valid_data || cyclonedds::imageFromSerdata(samples[i], message)) {
           sink_(&message, sampleInfoOf(infos[i]));
         }
         ddsi_serdata_unref(samples[i]);
@@ -190,20 +196,6 @@ class CycloneReader final : public ReaderBackend {
     info.instance_state = toInstanceState(in.instance_state);
     info.source_stamp_ns = in.source_timestamp;
     return info;
-  }
-  static bool decode(ddsi_serdata* serialized, T& message) {
-    const std::uint32_t size = ddsi_serdata_size(serialized);
-    ddsrt_iovec_t ref{};
-    ddsi_serdata* held = ddsi_serdata_to_ser_ref(serialized, 0, size, &ref);
-    const bool ok = imageFromCdr(static_cast<const unsigned char*>(ref.iov_base), ref.iov_len, message);
-    ddsi_serdata_to_ser_unref(held, &ref);
-    if (ok) return true;
-    // An encoding imageFromCdr does not read: Cyclone's own deserializer into the C sample.
-    C sample{};
-    if (!ddsi_serdata_to_sample(serialized, &sample, nullptr, nullptr)) return false;
-    cyclonedds::fromCyclone(sample, message);
-    dds_sample_free(&sample, cyclonedds::CycloneTypes<T>::descriptor(), DDS_FREE_CONTENTS);
-    return true;
   }
   int matchedWriters() const override {
     dds_subscription_matched_status_t status{};
@@ -260,10 +252,16 @@ class CycloneParticipant final : public ParticipantBackend,
   }
 
  private:
+  /// Image topics are of daisy's Image type (`type`), all others of the idlc type.
   template <class T>
-  dds_entity_t makeTopic(const std::string& name) {
-    const dds_entity_t topic =
-        dds_create_topic(participant_, cyclonedds::CycloneTypes<T>::descriptor(), name.c_str(), nullptr, nullptr);
+  dds_entity_t makeTopic(const std::string& name, const ddsi_sertype** type) {
+    dds_entity_t topic;
+    if constexpr (std::is_same_v<T, msg::Image>) {
+      topic = cyclonedds::createImageTopic(participant_, name, type);
+    } else {
+      topic = dds_create_topic(participant_, cyclonedds::CycloneTypes<T>::descriptor(), name.c_str(), nullptr, nullptr);
+      *type = nullptr;
+    }
     if (topic < 0) {
       throw TransportError("cyclonedds: dds_create_topic(" + name + ") failed: " + dds_strretcode(topic));
     }
@@ -272,7 +270,8 @@ class CycloneParticipant final : public ParticipantBackend,
 
   template <class T>
   std::unique_ptr<WriterBackend> makeWriter(const std::string& name, const Qos& qos) {
-    const dds_entity_t topic = makeTopic<T>(name);
+    const ddsi_sertype* type = nullptr;
+    const dds_entity_t topic = makeTopic<T>(name, &type);
     QosHandle q;
     cyclonedds::applyQos(qos, q.qos, true);
     const dds_entity_t writer = dds_create_writer(participant_, topic, q.qos, nullptr);
@@ -280,12 +279,13 @@ class CycloneParticipant final : public ParticipantBackend,
       dds_delete(topic);
       throw TransportError("cyclonedds: dds_create_writer(" + name + ") failed: " + dds_strretcode(writer));
     }
-    return std::make_unique<CycloneWriter<T>>(shared_from_this(), topic, writer);
+    return std::make_unique<CycloneWriter<T>>(shared_from_this(), topic, type, writer);
   }
 
   template <class T>
   std::unique_ptr<ReaderBackend> makeReader(const std::string& name, const Qos& qos, SampleSink sink) {
-    const dds_entity_t topic = makeTopic<T>(name);
+    const ddsi_sertype* type = nullptr;
+    const dds_entity_t topic = makeTopic<T>(name, &type);
     auto reader = std::make_unique<CycloneReader<T>>(shared_from_this(), std::move(sink));
     QosHandle q;
     cyclonedds::applyQos(qos, q.qos, false);

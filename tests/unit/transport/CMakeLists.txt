@@ -16,4 +16,8 @@ if(DAISY_WITH_CYCLONEDDS)
     LIBS daisy_transport daisy_transport_test_samples LABELS unit TIMEOUT 60)
   target_include_directories(transport_cyclonedds_conversion_test PRIVATE
     ${CMAKE_BINARY_DIR}/common/transport/generated/cyclonedds)
+  daisy_test(transport_cyclonedds_image_type_test SOURCES cyclonedds_image_type_test.cpp
+    LIBS daisy_transport daisy_transport_test_samples LABELS unit TIMEOUT 60)
+  target_include_directories(transport_cyclonedds_image_type_test PRIVATE
+    ${CMAKE_BINARY_DIR}/common/transport/generated/cyclonedds)
 endif()
