@@ -63,9 +63,15 @@ class ImageAssembler {
   explicit ImageAssembler(ImageSerdata* d) : d_(d) {}
   /// The next `n` bytes of the serialized form; false if they cannot be an image.
   bool add(const unsigned char* bytes, std::size_t n) {
+    if (!fields_read_ && head_.empty() && imageFieldsFromCdr(bytes, n, d_->image, pixels_)) {
+      // The common case: the first piece holds every field before the pixels.
+      fields_read_ = true;
+      d_->image.pixels.reserve(pixels_.count);
+      appendPixels(bytes + pixels_.offset, n - pixels_.offset);
+      return true;
+    }
     if (!fields_read_) {
-      // The fields before the pixels (a few dozen bytes, nearly always within the first piece) are
-      // collected until they parse.
+      // Else the fields (a few dozen bytes) are collected across pieces until they parse.
       const std::size_t take = std::min(n, kMaxHead - head_.size());
       head_.insert(head_.end(), bytes, bytes + take);
       bytes += take;
@@ -93,16 +99,16 @@ class ImageAssembler {
   bool fields_read_ = false;
 };
 
-ddsi_serdata* fromPieces(const ddsi_sertype* type, ddsi_serdata_kind kind,
-                         const std::vector<std::pair<const unsigned char*, std::size_t>>& pieces) {
+/// A serdata of `kind` from the pieces `for_each_piece` hands to its callback in order.
+template <class ForEachPiece>
+ddsi_serdata* assemble(const ddsi_sertype* type, ddsi_serdata_kind kind, ForEachPiece&& for_each_piece) {
   if (kind != SDK_DATA) return &keyOnly(type)->c;
   ImageSerdata* d = newSerdata(type, SDK_DATA);
   if (d == nullptr) return nullptr;
   ImageAssembler assembler(d);
-  for (const auto& [bytes, n] : pieces) {
-    if (!assembler.add(bytes, n)) break;
-  }
-  if (!assembler.done()) {
+  bool readable = true;
+  for_each_piece([&](const unsigned char* bytes, std::size_t n) { readable = readable && assembler.add(bytes, n); });
+  if (!readable || !assembler.done()) {
     delete d;  // an encoding or a length this type does not read: Cyclone drops the sample
     return nullptr;
   }
@@ -118,30 +124,30 @@ uint32_t getSize(const ddsi_serdata* d) {
 }
 
 ddsi_serdata* fromSer(const ddsi_sertype* type, ddsi_serdata_kind kind, const nn_rdata* fragchain, size_t size) {
-  // The fragments may overlap; each adds what lies beyond the bytes already seen (as Cyclone's own).
-  std::vector<std::pair<const unsigned char*, std::size_t>> pieces;
-  std::size_t seen = 0;
-  for (const nn_rdata* f = fragchain; f != nullptr && seen < size; f = f->nextfrag) {
-    if (f->maxp1 <= seen) continue;
-    if (f->min > seen) break;  // a gap: never in a sample Cyclone hands over complete
-    const unsigned char* payload = NN_RMSG_PAYLOADOFF(f->rmsg, NN_RDATA_PAYLOAD_OFF(f));
-    const std::size_t end = std::min<std::size_t>(f->maxp1, size);
-    pieces.emplace_back(payload + (seen - f->min), end - seen);
-    seen = end;
-  }
-  return fromPieces(type, kind, pieces);
+  return assemble(type, kind, [&](auto&& piece) {
+    // Fragments may overlap: each adds what lies beyond the bytes already seen (as Cyclone's own).
+    std::size_t seen = 0;
+    for (const nn_rdata* f = fragchain; f != nullptr && seen < size; f = f->nextfrag) {
+      if (f->maxp1 <= seen) continue;
+      if (f->min > seen) return;  // a gap: never in a sample Cyclone hands over complete
+      const unsigned char* payload = NN_RMSG_PAYLOADOFF(f->rmsg, NN_RDATA_PAYLOAD_OFF(f));
+      const std::size_t end = std::min<std::size_t>(f->maxp1, size);
+      piece(payload + (seen - f->min), end - seen);
+      seen = end;
+    }
+  });
 }
 
 ddsi_serdata* fromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt_msg_iovlen_t niov,
                          const ddsrt_iovec_t* iov, size_t size) {
-  std::vector<std::pair<const unsigned char*, std::size_t>> pieces;
-  std::size_t seen = 0;
-  for (ddsrt_msg_iovlen_t i = 0; i < niov && seen < size; ++i) {
-    const std::size_t n = std::min<std::size_t>(iov[i].iov_len, size - seen);
-    pieces.emplace_back(static_cast<const unsigned char*>(iov[i].iov_base), n);
-    seen += n;
-  }
-  return fromPieces(type, kind, pieces);
+  return assemble(type, kind, [&](auto&& piece) {
+    std::size_t seen = 0;
+    for (ddsrt_msg_iovlen_t i = 0; i < niov && seen < size; ++i) {
+      const std::size_t n = std::min<std::size_t>(iov[i].iov_len, size - seen);
+      piece(static_cast<const unsigned char*>(iov[i].iov_base), n);
+      seen += n;
+    }
+  });
 }
 
 ddsi_serdata* fromKeyhash(const ddsi_sertype* type, const ddsi_keyhash*) { return &keyOnly(type)->c; }

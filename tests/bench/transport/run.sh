@@ -3,7 +3,7 @@
 # through daisy's API and the raw vendor API (same configuration), plus Cyclone's ddsperf as the
 # outside baseline. Writes BUILD_DIR/bench/transport.json: an array of rows
 #   {"backend", "path": "daisy"|"raw"|"ddsperf", "size", "p50_us", "p99_us", "samples_per_s"}
-# (medians over DAISY_BENCH_ROUNDS rounds, default 3) with round-trip figures (ddsperf prints
+# (medians over DAISY_BENCH_ROUNDS rounds, default 5) with round-trip figures (ddsperf prints
 # half round trips: doubled here). For ddsperf, samples_per_s is its ping-pong rate (round trips
 # per second); for daisy/raw it is the echo throughput of a pipelined burst.
 set -euo pipefail
@@ -23,7 +23,7 @@ trap cleanup EXIT
 
 # Rounds interleave daisy and raw (and ddsperf) so that a noisy stretch of a shared machine hits
 # every path alike; each row of the JSON is the median over the rounds.
-rounds="${DAISY_BENCH_ROUNDS:-3}"
+rounds="${DAISY_BENCH_ROUNDS:-5}"
 for round in $(seq "$rounds"); do
 domain=50
 for backend in fastdds cyclonedds; do
