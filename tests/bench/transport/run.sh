@@ -34,7 +34,7 @@ for backend in fastdds cyclonedds; do
     pong=$!
     pids+=("$pong")
     if ! "$bench" --role ping --path "$path" --dds "$backend" --domain "$domain" --sizes "$sizes" \
-         --timeout-s 240 >>"$work/rows.jsonl" 2>"$work/ping.err"; then
+         --timeout-s 240 >>"$work/rows.$round.jsonl" 2>"$work/ping.err"; then
       echo "transport bench: $backend/$path failed:" >&2
       cat "$work/ping.err" >&2
     fi
@@ -61,7 +61,7 @@ if command -v ddsperf >/dev/null; then
     # ddsperf's KS topic needs size >= 12; it prints one line per second: use the last.
     ddsperf -D 4 -i "$domain" ping size "$size" >"$work/ddsperf.out" 2>&1 || true
     wait "$pong" || true
-    python3 - "$size" "$work/ddsperf.out" >>"$work/rows.jsonl" <<'PY'
+    python3 - "$size" "$work/ddsperf.out" >>"$work/rows.$round.jsonl" <<'PY'
 import json, re, sys
 size, path = int(sys.argv[1]), sys.argv[2]
 rows = [l for l in open(path) if re.search(r" size \d+ mean ", l)]
@@ -78,20 +78,24 @@ PY
 fi
 done
 
-python3 - "$work/rows.jsonl" "$out" "$rounds" <<'PY'
+python3 - "$out" "$work"/rows.*.jsonl <<'PY'
 import json, statistics, sys
-runs = {}
-for line in open(sys.argv[1]):
-    if line.strip():
-        r = json.loads(line)
-        runs.setdefault((r["backend"], r["path"], r["size"]), []).append(r)
-rows = []
-for (backend, path, size), rs in sorted(runs.items()):
-    rows.append({"backend": backend, "path": path, "size": size,
-                 **{k: round(statistics.median(r[k] for r in rs), 1) for k in ("p50_us", "p99_us", "samples_per_s")}})
-json.dump(rows, open(sys.argv[2], "w"), indent=1)
+out, round_files = sys.argv[1], sys.argv[2:]
+per_round = []  # {(backend, path, size): row} for each round
+for name in round_files:
+    rs = {}
+    for line in open(name):
+        if line.strip():
+            r = json.loads(line)
+            rs[(r["backend"], r["path"], r["size"])] = r
+    per_round.append(rs)
+keys = sorted(set().union(*per_round))
+rows = [{"backend": b, "path": p, "size": s,
+         **{k: round(statistics.median(rs[(b, p, s)][k] for rs in per_round if (b, p, s) in rs), 1)
+            for k in ("p50_us", "p99_us", "samples_per_s")}} for (b, p, s) in keys]
+json.dump(rows, open(out, "w"), indent=1)
 by = {(r["backend"], r["path"], r["size"]): r for r in rows}
-print("transport bench: %d rows (medians of %s rounds) -> %s" % (len(rows), sys.argv[3], sys.argv[2]))
+print("transport bench: %d rows (medians of %d rounds) -> %s" % (len(rows), len(per_round), out))
 print("%-11s %9s %12s %12s %12s %12s" % ("backend", "size", "daisy p50", "raw p50", "overhead", "ddsperf p50"))
 for backend in ("fastdds", "cyclonedds"):
     for size in sorted({r["size"] for r in rows}):
@@ -100,17 +104,33 @@ for backend in ("fastdds", "cyclonedds"):
         if d and r:
             print("%-11s %9d %12.1f %12.1f %11.1f%% %12s" % (backend, size, d["p50_us"], r["p50_us"],
                   100.0 * (d["p50_us"] / r["p50_us"] - 1.0), "%.1f" % p["p50_us"] if p else "-"))
-# The goals: daisy adds at most 10% to the raw vendor p50 at every size; for >= 307,200 B the
-# better backend (through daisy) has a p50 below ddsperf's.
+
+def overheads(table, size):
+    return [100.0 * (table[(b, "daisy", size)]["p50_us"] / table[(b, "raw", size)]["p50_us"] - 1.0)
+            for b in ("fastdds", "cyclonedds") if (b, "daisy", size) in table and (b, "raw", size) in table]
+
+def beats_ddsperf(table, size):
+    p = table.get(("cyclonedds", "ddsperf", size))
+    best = min((table[(b, "daisy", size)]["p50_us"], b) for b in ("fastdds", "cyclonedds") if (b, "daisy", size) in table)
+    return p, best
+
+# The goals, on the medians: daisy adds at most 10% to the raw vendor p50 at every size; for
+# >= 307,200 B the better backend (through daisy) has a p50 below ddsperf's. How many single rounds
+# meet each goal shows how far it is from this machine's noise.
 for size in sorted({r["size"] for r in rows}):
-    over = [100.0 * (by[(b, "daisy", size)]["p50_us"] / by[(b, "raw", size)]["p50_us"] - 1.0)
-            for b in ("fastdds", "cyclonedds") if (b, "daisy", size) in by and (b, "raw", size) in by]
-    line = "goal %9d B: overhead %s (<= 10%%: %s)" % (size, " / ".join("%.1f%%" % o for o in over),
-                                                      "met" if over and max(over) <= 10.0 else "NOT met")
-    p = by.get(("cyclonedds", "ddsperf", size))
-    best = min((by[(b, "daisy", size)]["p50_us"], b) for b in ("fastdds", "cyclonedds") if (b, "daisy", size) in by)
+    over = overheads(by, size)
+    rounds_met = sum(1 for rs in per_round if overheads(rs, size) and max(overheads(rs, size)) <= 10.0)
+    line = "goal %9d B: overhead %s (<= 10%%: %s, %d of %d rounds)" % (
+        size, " / ".join("%.1f%%" % o for o in over), "met" if over and max(over) <= 10.0 else "NOT met",
+        rounds_met, len(per_round))
+    p, best = beats_ddsperf(by, size)
     if size >= 307200 and p:
-        line += "; better backend %s %.1f us vs ddsperf %.1f us: %.2fx (%s)" % (
-            best[1], best[0], p["p50_us"], p["p50_us"] / best[0], "met" if best[0] < p["p50_us"] else "NOT met")
+        wins = 0
+        for rs in per_round:
+            rp, rbest = beats_ddsperf(rs, size)
+            wins += 1 if rp and rbest[0] < rp["p50_us"] else 0
+        line += "; better backend %s %.1f us vs ddsperf %.1f us: %.2fx (%s, %d of %d rounds)" % (
+            best[1], best[0], p["p50_us"], p["p50_us"] / best[0], "met" if best[0] < p["p50_us"] else "NOT met",
+            wins, len(per_round))
     print(line)
 PY
