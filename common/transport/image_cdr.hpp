@@ -28,7 +28,8 @@ bool imageFieldsFromCdr(const unsigned char* cdr, std::size_t size, msg::Image& 
 
 /// The serialized form (XCDR1 little endian, encapsulation header included) of every field of
 /// `image` before its pixel bytes, ending with their count: the pixel bytes follow it directly.
-/// The header's options hold the padding that brings head + pixels to a multiple of 4 bytes.
+/// The header's options hold the number of zero bytes that must follow the pixels to make the
+/// serialized size a multiple of 4, as Cyclone's writer pads it.
 std::vector<unsigned char> imageCdrHead(const msg::Image& image);
 
 }  // namespace daisy::transport

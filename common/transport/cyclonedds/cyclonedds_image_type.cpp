@@ -54,7 +54,12 @@ ddsi_serdata* finishData(ImageSerdata* d) {
   return &d->c;
 }
 
+/// The bytes of the head and the pixels.
 std::size_t dataSize(const ImageSerdata* d) { return d->head.size() + d->image.pixels.size(); }
+
+/// The serialized size: the data and the zero padding to a multiple of 4 that the encapsulation
+/// options announce, as Cyclone's own writer makes it (a reader takes the padding off the size).
+std::size_t serializedSize(const ImageSerdata* d) { return (dataSize(d) + 3) / 4 * 4; }
 
 /// Reads a serialized image handed over in pieces (received fragments, an iovec): the fields from
 /// the first bytes, the pixel bytes straight into the image's vector.
@@ -120,7 +125,7 @@ ddsi_serdata* assemble(const ddsi_sertype* type, ddsi_serdata_kind kind, ForEach
 bool eqkey(const ddsi_serdata*, const ddsi_serdata*) { return true; }
 
 uint32_t getSize(const ddsi_serdata* d) {
-  return static_cast<uint32_t>(d->kind == SDK_DATA ? dataSize(of(d)) : sizeof kKeyOnlyCdr);
+  return static_cast<uint32_t>(d->kind == SDK_DATA ? serializedSize(of(d)) : sizeof kKeyOnlyCdr);
 }
 
 ddsi_serdata* fromSer(const ddsi_sertype* type, ddsi_serdata_kind kind, const nn_rdata* fragchain, size_t size) {
@@ -170,7 +175,7 @@ ddsi_serdata* fromSample(const ddsi_sertype* type, ddsi_serdata_kind kind, const
   return finishData(d);
 }
 
-/// Bytes [off, off + sz) of the serialized form; beyond its end (up to the next multiple of 4), zeros.
+/// Bytes [off, off + sz) of the serialized form; past the data, zeros (the padding).
 void toSer(const ddsi_serdata* sd, size_t off, size_t sz, void* buf) {
   auto* out = static_cast<unsigned char*>(buf);
   if (sd->kind != SDK_DATA) {

@@ -32,9 +32,17 @@ target_compile_definitions(transport_receive_validation_test PRIVATE
   DAISY_TRANSPORT_RAW_WRITER="$<TARGET_FILE:transport_raw_writer>")
 add_dependencies(transport_receive_validation_test transport_raw_writer)
 
+# A reader of the idlc type through Cyclone's C API, for what daisy's Cyclone Image type writes.
+add_executable(transport_raw_image_reader raw_cyclonedds_image_reader.cpp)
+target_include_directories(transport_raw_image_reader PRIVATE ${CMAKE_BINARY_DIR}/common/transport/generated/cyclonedds)
+target_link_libraries(transport_raw_image_reader PRIVATE daisy_transport daisy_transport_test_samples)
+target_compile_options(transport_raw_image_reader PRIVATE ${DAISY_WARNINGS})
+set_target_properties(transport_raw_image_reader PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
 daisy_test(transport_large_image_test SOURCES large_image_test.cpp LIBS daisy_transport LABELS integration TIMEOUT 400)
-target_compile_definitions(transport_large_image_test PRIVATE DAISY_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>")
-add_dependencies(transport_large_image_test transport_peer)
+target_compile_definitions(transport_large_image_test PRIVATE DAISY_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>"
+  DAISY_RAW_IMAGE_READER="$<TARGET_FILE:transport_raw_image_reader>")
+add_dependencies(transport_large_image_test transport_peer transport_raw_image_reader)
 
 # Network namespaces (root only): label netns; each case makes and deletes its own namespaces.
 daisy_test(transport_netns_test SOURCES netns_test.cpp LIBS daisy_transport LABELS "integration;netns" TIMEOUT 300)

@@ -3,7 +3,9 @@
 // damaged. The sizes that make this work (Fast DDS shared-memory segment, Cyclone message and
 // fragment size, socket buffers) come from daisy's own LargeSampleOptions; the allocator setting
 // (heap_tuning.hpp) and Cyclone's queued delivery of best-effort samples keep writer and reader
-// from falling behind and bursting.
+// from falling behind and bursting. Two more streams go from daisy's Cyclone writer (daisy's own
+// Image type) to a reader of the idlc type through Cyclone's C API, one of a size that needs
+// padding: the wire form must be Cyclone's own.
 
 #include <gtest/gtest.h>
 
@@ -25,6 +27,7 @@ struct StreamCase {
   std::uint32_t width;
   std::uint32_t height;
   std::uint32_t domain;
+  bool generated_reader = false;  ///< the reader: transport_raw_image_reader (Cyclone, idlc type)
 };
 
 class LargeImages : public ::testing::TestWithParam<StreamCase> {};
@@ -38,7 +41,10 @@ TEST_P(LargeImages, EveryFrameAt30HzArrivesIntact) {
                                     "--width", std::to_string(c.width), "--height", std::to_string(c.height),
                                     "--frames", "60", "--rate-hz", "30", "--timeout-s", "30"};
   };
-  ChildProcess reader(args("reader", c.reader), dir.path(), "reader");
+  const std::vector<std::string> raw_reader = {DAISY_RAW_IMAGE_READER, "--domain", std::to_string(c.domain),
+                                               "--width", std::to_string(c.width), "--height", std::to_string(c.height),
+                                               "--frames", "60", "--timeout-s", "30"};
+  ChildProcess reader(c.generated_reader ? raw_reader : args("reader", c.reader), dir.path(), "reader");
   ChildProcess writer(args("writer", c.writer), dir.path(), "writer");
   const auto reader_exit = reader.wait(45s);
   const auto writer_exit = writer.wait(15s);
@@ -54,11 +60,13 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(StreamCase{kFast, kFast, 640, 480, 30}, StreamCase{kCyclone, kCyclone, 640, 480, 31},
                       StreamCase{kFast, kCyclone, 640, 480, 32}, StreamCase{kCyclone, kFast, 640, 480, 33},
                       StreamCase{kFast, kFast, 1280, 720, 34}, StreamCase{kCyclone, kCyclone, 1280, 720, 35},
-                      StreamCase{kFast, kCyclone, 1280, 720, 36}, StreamCase{kCyclone, kFast, 1280, 720, 37}),
+                      StreamCase{kFast, kCyclone, 1280, 720, 36}, StreamCase{kCyclone, kFast, 1280, 720, 37},
+                      StreamCase{kCyclone, kCyclone, 640, 480, 38, true},
+                      StreamCase{kCyclone, kCyclone, 641, 479, 39, true}),  // 921,117 B: padded to 4
     [](const ::testing::TestParamInfo<StreamCase>& info) {
       const auto n = [](Backend b) { return b == Backend::kFastDds ? std::string("Fast") : std::string("Cyclone"); };
-      return n(info.param.writer) + "To" + n(info.param.reader) + "_" + std::to_string(info.param.width) + "x" +
-             std::to_string(info.param.height);
+      return n(info.param.writer) + "To" + (info.param.generated_reader ? std::string("CycloneIdlc") : n(info.param.reader)) +
+             "_" + std::to_string(info.param.width) + "x" + std::to_string(info.param.height);
     });
 
 }  // namespace

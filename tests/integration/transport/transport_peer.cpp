@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "image_frames.hpp"
 #include "test_samples.hpp"
 #include "transport/participant.hpp"
 
@@ -38,6 +39,9 @@ using namespace daisy::transport;
 using daisy::transport::testing::keyOf;
 using daisy::transport::testing::makeSample;
 using daisy::transport::testing::revisionOfStamp;
+using daisy::transport::testing::fillFrame;
+using daisy::transport::testing::frameIsIntact;
+using daisy::transport::testing::kImageTopic;
 using Clock = std::chrono::steady_clock;
 namespace msg = daisy::msg;
 
@@ -278,38 +282,6 @@ int runReader(const Args& args) {
 
 
 // ---- image stream ---------------------------------------------------------------------------------
-
-constexpr const char* kImageTopic = "daisy/test/images";
-
-/// Frame `seq`: every byte is (seq + row) mod 251, so a frame mixed from two others is caught.
-void fillFrame(msg::Image& image, std::uint64_t seq, std::uint32_t width, std::uint32_t height) {
-  image.camera_id = 1;
-  image.vehicle_id = 2;
-  image.stamp_ns = daisy::transport::testing::kStampBase + static_cast<std::int64_t>(seq);
-  image.sequence_number = seq;
-  image.width_px = width;
-  image.height_px = height;
-  image.step_bytes = width * 3;
-  image.encoding = "rgb8";
-  image.pixels.resize(std::size_t{image.step_bytes} * height);
-  for (std::uint32_t row = 0; row < height; ++row) {
-    std::memset(image.pixels.data() + std::size_t{row} * image.step_bytes, static_cast<int>((seq + row) % 251),
-                image.step_bytes);
-  }
-}
-
-bool frameIsIntact(const msg::Image& image, std::uint32_t width, std::uint32_t height) {
-  if (image.width_px != width || image.height_px != height || image.pixels.size() != std::size_t{width} * height * 3) {
-    return false;
-  }
-  const std::uint64_t seq = image.sequence_number;
-  for (std::uint32_t row = 0; row < height; ++row) {
-    const std::uint8_t* p = image.pixels.data() + std::size_t{row} * image.step_bytes;
-    const auto expected = static_cast<std::uint8_t>((seq + row) % 251);
-    if (p[0] != expected || p[image.step_bytes - 1] != expected || p[image.step_bytes / 2] != expected) return false;
-  }
-  return true;
-}
 
 int runImageWriter(const Args& args) {
   Participant participant(args.options);

@@ -94,13 +94,16 @@ TEST(CycloneImageType, WritesWhatCycloneWrites) {
     SerdataPtr d(imageSerdata(type.get(), msg::Image(image)));
     ASSERT_NE(d, nullptr);
     const std::vector<unsigned char> ours = serialized(d.get());
-    const std::vector<unsigned char> cyclone = cycloneCdr(image, 1);
-    ASSERT_EQ(ours.size(), cyclone.size()) << bytes << " pixel bytes";
-    // The encapsulation identifier matches; the options hold the padding to a multiple of 4.
+    const std::vector<unsigned char> cyclone = cycloneCdr(image, 1);  // payload without padding
+    // Padded with zeros to a multiple of 4, the options saying how many, as Cyclone's writer does.
+    ASSERT_EQ(ours.size(), (cyclone.size() + 3) / 4 * 4) << bytes << " pixel bytes";
     EXPECT_EQ(ours[0], 0);
     EXPECT_EQ(ours[1], 1);
-    EXPECT_EQ(ours[3], (4 - ours.size() % 4) % 4);
-    EXPECT_TRUE(std::equal(ours.begin() + 4, ours.end(), cyclone.begin() + 4)) << bytes << " pixel bytes";
+    EXPECT_EQ(ours[2], 0);
+    EXPECT_EQ(ours[3], ours.size() - cyclone.size());
+    EXPECT_TRUE(std::equal(cyclone.begin() + 4, cyclone.end(), ours.begin() + 4)) << bytes << " pixel bytes";
+    EXPECT_TRUE(std::all_of(ours.begin() + static_cast<std::ptrdiff_t>(cyclone.size()), ours.end(),
+                            [](unsigned char b) { return b == 0; }));
   }
 }
 
@@ -137,10 +140,11 @@ TEST(CycloneImageType, RefusesTruncatedOrForeignData) {
 
 TEST(CycloneImageType, ReferencesEveryRangeExactly) {
   TypePtr type(cyclonedds::newImageType());
-  const msg::Image image = bigImage(200003);  // not a multiple of 4: the last range has padding
+  const msg::Image image = bigImage(200003);  // head + pixels not a multiple of 4: padding at the end
   SerdataPtr d(imageSerdata(type.get(), msg::Image(image)));
   const std::vector<unsigned char> whole = serialized(d.get());
-  const std::size_t padded = (whole.size() + 3) / 4 * 4;
+  const std::size_t padded = whole.size();
+  ASSERT_EQ(padded % 4, 0u);
   for (const std::size_t fragment : {std::size_t{62000}, std::size_t{1024}, padded}) {
     for (std::size_t off = 0; off < padded; off += fragment) {
       const std::size_t sz = std::min(fragment, padded - off);
@@ -149,8 +153,7 @@ TEST(CycloneImageType, ReferencesEveryRangeExactly) {
       ASSERT_EQ(ref.iov_len, sz);
       const auto* bytes = static_cast<const unsigned char*>(ref.iov_base);
       for (std::size_t i = 0; i < sz; ++i) {
-        const unsigned char expected = off + i < whole.size() ? whole[off + i] : 0;
-        ASSERT_EQ(bytes[i], expected) << "offset " << off + i << " fragment " << fragment;
+        ASSERT_EQ(bytes[i], whole[off + i]) << "offset " << off + i << " fragment " << fragment;
       }
       ddsi_serdata_to_ser_unref(held, &ref);
     }
