@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <new>
 #include <type_traits>
 #include <utility>
@@ -46,7 +47,10 @@ ImageSerdata* newSerdata(const ddsi_sertype* type, ddsi_serdata_kind kind) {
   return d;
 }
 
-ImageSerdata* keyOnly(const ddsi_sertype* type) { return newSerdata(type, SDK_KEY); }
+ddsi_serdata* keyOnly(const ddsi_sertype* type) {
+  ImageSerdata* d = newSerdata(type, SDK_KEY);
+  return d != nullptr ? &d->c : nullptr;
+}
 
 /// Completes a data serdata whose image is filled in.
 ddsi_serdata* finishData(ImageSerdata* d) {
@@ -65,13 +69,13 @@ std::size_t serializedSize(const ImageSerdata* d) { return (dataSize(d) + 3) / 4
 /// the first bytes, the pixel bytes straight into the image's vector.
 class ImageAssembler {
  public:
-  explicit ImageAssembler(ImageSerdata* d) : d_(d) {}
+  /// `size`: the serialized size Cyclone announced, which bounds the pixel count.
+  ImageAssembler(ImageSerdata* d, std::size_t size) : d_(d), size_(size) {}
   /// The next `n` bytes of the serialized form; false if they cannot be an image.
   bool add(const unsigned char* bytes, std::size_t n) {
     if (!fields_read_ && head_.empty() && imageFieldsFromCdr(bytes, n, d_->image, pixels_)) {
       // The common case: the first piece holds every field before the pixels.
-      fields_read_ = true;
-      d_->image.pixels.reserve(pixels_.count);
+      if (!startPixels()) return false;
       appendPixels(bytes + pixels_.offset, n - pixels_.offset);
       return true;
     }
@@ -82,8 +86,7 @@ class ImageAssembler {
       bytes += take;
       n -= take;
       if (!imageFieldsFromCdr(head_.data(), head_.size(), d_->image, pixels_)) return head_.size() < kMaxHead;
-      fields_read_ = true;
-      d_->image.pixels.reserve(pixels_.count);
+      if (!startPixels()) return false;
       appendPixels(head_.data() + pixels_.offset, head_.size() - pixels_.offset);
     }
     appendPixels(bytes, n);
@@ -94,30 +97,41 @@ class ImageAssembler {
 
  private:
   static constexpr std::size_t kMaxHead = 4096;
+  /// A pixel count beyond the announced size is garbage: refused before anything is allocated.
+  bool startPixels() {
+    if (pixels_.count > size_ - std::min(size_, pixels_.offset)) return false;
+    fields_read_ = true;
+    d_->image.pixels.reserve(pixels_.count);
+    return true;
+  }
   void appendPixels(const unsigned char* bytes, std::size_t n) {
     n = std::min<std::size_t>(n, pixels_.count - d_->image.pixels.size());  // the rest is padding
     d_->image.pixels.insert(d_->image.pixels.end(), bytes, bytes + n);
   }
   ImageSerdata* d_;
+  std::size_t size_;
   std::vector<unsigned char> head_;
   ImageCdrPixels pixels_;
   bool fields_read_ = false;
 };
 
-/// A serdata of `kind` from the pieces `for_each_piece` hands to its callback in order.
+/// A serdata of `kind` and serialized `size` from the pieces `for_each_piece` hands to its
+/// callback in order. Called from Cyclone's C code: nothing may throw out of it.
 template <class ForEachPiece>
-ddsi_serdata* assemble(const ddsi_sertype* type, ddsi_serdata_kind kind, ForEachPiece&& for_each_piece) {
-  if (kind != SDK_DATA) return &keyOnly(type)->c;
+ddsi_serdata* assemble(const ddsi_sertype* type, ddsi_serdata_kind kind, std::size_t size,
+                       ForEachPiece&& for_each_piece) noexcept {
+  if (kind != SDK_DATA) return keyOnly(type);
   ImageSerdata* d = newSerdata(type, SDK_DATA);
   if (d == nullptr) return nullptr;
-  ImageAssembler assembler(d);
-  bool readable = true;
-  for_each_piece([&](const unsigned char* bytes, std::size_t n) { readable = readable && assembler.add(bytes, n); });
-  if (!readable || !assembler.done()) {
-    delete d;  // an encoding or a length this type does not read: Cyclone drops the sample
-    return nullptr;
+  try {
+    ImageAssembler assembler(d, size);
+    bool readable = true;
+    for_each_piece([&](const unsigned char* bytes, std::size_t n) { readable = readable && assembler.add(bytes, n); });
+    if (readable && assembler.done()) return finishData(d);
+  } catch (const std::exception&) {  // out of memory
   }
-  return finishData(d);
+  delete d;  // an encoding or a length this type does not read: Cyclone drops the sample
+  return nullptr;
 }
 
 // ---- serdata operations -------------------------------------------------------------------
@@ -129,7 +143,7 @@ uint32_t getSize(const ddsi_serdata* d) {
 }
 
 ddsi_serdata* fromSer(const ddsi_sertype* type, ddsi_serdata_kind kind, const nn_rdata* fragchain, size_t size) {
-  return assemble(type, kind, [&](auto&& piece) {
+  return assemble(type, kind, size, [&](auto&& piece) {
     // Fragments may overlap: each adds what lies beyond the bytes already seen (as Cyclone's own).
     std::size_t seen = 0;
     for (const nn_rdata* f = fragchain; f != nullptr && seen < size; f = f->nextfrag) {
@@ -145,7 +159,7 @@ ddsi_serdata* fromSer(const ddsi_sertype* type, ddsi_serdata_kind kind, const nn
 
 ddsi_serdata* fromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt_msg_iovlen_t niov,
                          const ddsrt_iovec_t* iov, size_t size) {
-  return assemble(type, kind, [&](auto&& piece) {
+  return assemble(type, kind, size, [&](auto&& piece) {
     std::size_t seen = 0;
     for (ddsrt_msg_iovlen_t i = 0; i < niov && seen < size; ++i) {
       const std::size_t n = std::min<std::size_t>(iov[i].iov_len, size - seen);
@@ -155,24 +169,29 @@ ddsi_serdata* fromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt
   });
 }
 
-ddsi_serdata* fromKeyhash(const ddsi_sertype* type, const ddsi_keyhash*) { return &keyOnly(type)->c; }
+ddsi_serdata* fromKeyhash(const ddsi_sertype* type, const ddsi_keyhash*) { return keyOnly(type); }
 
 /// From the C sample of dds_write/dds_dispose (daisy's writer uses dds_writecdr and imageSerdata).
-ddsi_serdata* fromSample(const ddsi_sertype* type, ddsi_serdata_kind kind, const void* sample) {
-  if (kind != SDK_DATA) return &keyOnly(type)->c;
+ddsi_serdata* fromSample(const ddsi_sertype* type, ddsi_serdata_kind kind, const void* sample) noexcept {
+  if (kind != SDK_DATA) return keyOnly(type);
   ImageSerdata* d = newSerdata(type, SDK_DATA);
   if (d == nullptr) return nullptr;
-  const auto& in = *static_cast<const daisy_Image*>(sample);
-  d->image.camera_id = in.camera_id;
-  d->image.vehicle_id = in.vehicle_id;
-  d->image.stamp_ns = in.stamp_ns;
-  d->image.sequence_number = in.sequence_number;
-  d->image.width_px = in.width_px;
-  d->image.height_px = in.height_px;
-  d->image.step_bytes = in.step_bytes;
-  d->image.encoding = in.encoding != nullptr ? in.encoding : "";
-  d->image.pixels.assign(in.pixels._buffer, in.pixels._buffer + in.pixels._length);
-  return finishData(d);
+  try {
+    const auto& in = *static_cast<const daisy_Image*>(sample);
+    d->image.camera_id = in.camera_id;
+    d->image.vehicle_id = in.vehicle_id;
+    d->image.stamp_ns = in.stamp_ns;
+    d->image.sequence_number = in.sequence_number;
+    d->image.width_px = in.width_px;
+    d->image.height_px = in.height_px;
+    d->image.step_bytes = in.step_bytes;
+    d->image.encoding = in.encoding != nullptr ? in.encoding : "";
+    d->image.pixels.assign(in.pixels._buffer, in.pixels._buffer + in.pixels._length);
+    return finishData(d);
+  } catch (const std::exception&) {  // out of memory
+    delete d;
+    return nullptr;
+  }
 }
 
 /// Bytes [off, off + sz) of the serialized form; past the data, zeros (the padding).
@@ -262,10 +281,9 @@ bool toSample(const ddsi_serdata* sd, void* sample, void** bufptr, void*) {
 }
 
 ddsi_serdata* toUntyped(const ddsi_serdata* sd) {
-  ImageSerdata* d = keyOnly(sd->type);
-  if (d == nullptr) return nullptr;
-  d->c.type = nullptr;  // untyped: the key only, shared across topics
-  return &d->c;
+  ddsi_serdata* d = keyOnly(sd->type);
+  if (d != nullptr) d->type = nullptr;  // untyped: the key only, shared across topics
+  return d;
 }
 
 bool untypedToSample(const ddsi_sertype*, const ddsi_serdata*, void* sample, void**, void*) {
@@ -384,11 +402,16 @@ dds_entity_t createImageTopic(dds_entity_t participant, const std::string& name,
   return topic;
 }
 
-ddsi_serdata* imageSerdata(const ddsi_sertype* writer_type, msg::Image&& image) {
-  ImageSerdata* d = newSerdata(writer_type, SDK_DATA);
+ddsi_serdata* imageSerdata(const ddsi_sertype* type, msg::Image&& image) {
+  ImageSerdata* d = newSerdata(type, SDK_DATA);
   if (d == nullptr) return nullptr;
   d->image = std::move(image);
-  return finishData(d);
+  try {
+    return finishData(d);
+  } catch (const std::exception&) {  // out of memory
+    delete d;
+    return nullptr;
+  }
 }
 
 bool imageFromSerdata(ddsi_serdata* serdata, msg::Image& out) {

@@ -16,6 +16,7 @@
 #include "cyclone_cdr.hpp"
 #include "test_samples.hpp"
 #include "transport/cyclonedds/cyclonedds_image_type.hpp"
+#include "transport/image_cdr.hpp"
 
 namespace daisy::transport {
 namespace {
@@ -132,6 +133,18 @@ TEST(CycloneImageType, RefusesTruncatedOrForeignData) {
   for (const std::size_t size : {std::size_t{4}, std::size_t{40}, cdr.size() - 1}) {
     FragmentChain chain(cdr, {0}, size);
     EXPECT_EQ(ddsi_serdata_from_ser(type.get(), SDK_DATA, chain.head(), size), nullptr) << "size " << size;
+  }
+  {
+    // A pixel count far beyond the announced size (garbage from the network) is refused before
+    // anything that large is allocated.
+    std::vector<unsigned char> huge = cdr;
+    msg::Image fields;
+    ImageCdrPixels pixels;
+    ASSERT_TRUE(imageFieldsFromCdr(huge.data(), huge.size(), fields, pixels));
+    const std::uint32_t count = 0xFFFFFFF0u;
+    std::memcpy(huge.data() + pixels.offset - 4, &count, 4);
+    FragmentChain chain(huge, {0}, huge.size());
+    EXPECT_EQ(ddsi_serdata_from_ser(type.get(), SDK_DATA, chain.head(), huge.size()), nullptr);
   }
   cdr[1] = 2;  // PL_CDR: not a plain encoding
   FragmentChain chain(cdr, {0}, cdr.size());
