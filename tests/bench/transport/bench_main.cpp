@@ -4,8 +4,10 @@
 //   transport_bench --role ping --path daisy|raw --dds fastdds|cyclonedds --domain N --sizes 64,4096,...
 //
 // The ping measures, per size, the round trip of one sample in flight (p50, p99 over a fixed
-// number of round trips after a warm-up, see kWarmupRoundTrips) and the echo throughput of a burst (samples per second that make
-// the full round trip, at most about 4 MB in flight), and prints one JSON row per size. The pong echoes until the ping leaves.
+// number of round trips after a warm-up, see kWarmupRoundTrips) on the latency topics, and the echo
+// throughput of a burst on the throughput topics (samples per second that make the full round trip,
+// at most about 4 MB in flight), and prints one JSON row per size. The pong echoes until the ping
+// leaves.
 
 #include <unistd.h>
 
