@@ -38,7 +38,6 @@ class RawFastLink final : public Link {
     for (const Channel channel : kChannels) {
       Endpoints& e = endpoints(channel);
       e.link = this;
-      e.channel = channel;
       auto* ping = participant_->create_topic(pingTopic(channel), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
       auto* pong = participant_->create_topic(pongTopic(channel), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
       e.writer = publisher->create_datawriter(pong_ ? pong : ping, fastdds::writerQos(benchQos(channel)));
@@ -86,7 +85,6 @@ class RawFastLink final : public Link {
   struct Endpoints final : public dds::DataReaderListener {
     void on_data_available(dds::DataReader* reader) override { link->drain(*this, reader); }
     RawFastLink* link = nullptr;
-    Channel channel = Channel::kLatency;
     dds::DataWriter* writer = nullptr;
     dds::DataReader* reader = nullptr;
     ::daisy::Image received;
