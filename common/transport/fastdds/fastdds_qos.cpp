@@ -6,6 +6,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <string>
 
 namespace daisy::transport::fastdds {
@@ -13,6 +14,10 @@ namespace daisy::transport::fastdds {
 namespace dds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
 using eprosima::fastrtps::rtps::IPLocator;
+
+namespace {
+constexpr std::uint32_t kHeartbeatPeriodNs = 100000000u;
+}  // namespace
 
 dds::DomainParticipantQos participantQos(const ParticipantOptions& options) {
   dds::DomainParticipantQos pqos = dds::PARTICIPANT_QOS_DEFAULT;
@@ -89,6 +94,12 @@ dds::DataWriterQos writerQos(const Qos& qos) {
   // An unregister is an unregister; disposing is a separate, explicit act.
   q.writer_data_lifecycle().autodispose_unregistered_instances = false;
   q.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  // No heartbeats piggybacked on samples: with them, a reliable keep-last-1 round trip of 921,600 B
+  // took 570-770 us instead of 400-430 us (2.9 appends one whenever the history drops a sample not yet
+  // acknowledged, i.e. on nearly every write, and each draws an ACKNACK). Repairs follow the periodic
+  // heartbeat instead, every 100 ms (vendor default 3 s; Cyclone's default interval is 100 ms too).
+  q.reliable_writer_qos().disable_heartbeat_piggyback = true;
+  q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, kHeartbeatPeriodNs);
   return q;
 }
 
