@@ -4,10 +4,13 @@
 // holds the bridge, addresses 10.201.<domain>.1/.2 inside them only, and a multicast route in each.
 // Nothing is configured in the root namespace; the namespaces (and with them the veths and the
 // bridge) are deleted at the end. Needs root; Fast DDS shared memory is off so data cross the bridge.
+// The lossy-link cases drop a share of the UDP datagrams each host receives (nftables inside the
+// namespaces) and check that a reliable command stream still arrives whole and soon.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -58,6 +61,18 @@ class TwoHosts {
     return argv;
   }
   const std::string& address(bool host_a) const { return host_a ? address_a_ : address_b_; }
+  /// Drops `percent` % of the UDP datagrams that each host receives, at random.
+  bool dropIncomingUdp(int percent) const {
+    for (const auto& ns : {a_, b_}) {
+      const std::string nft = "ip netns exec " + ns + " nft ";
+      if (!run(nft + "add table inet loss") ||
+          !run(nft + "'add chain inet loss in { type filter hook input priority 0; }'") ||
+          !run(nft + "add rule inet loss in meta l4proto udp numgen random mod 100 lt " + std::to_string(percent) + " drop")) {
+        return false;
+      }
+    }
+    return true;
+  }
 
  private:
   static bool setUp(const std::string& ns, const std::string& address, bool multicast) {
@@ -129,6 +144,58 @@ INSTANTIATE_TEST_SUITE_P(
       const auto n = [](Backend b) { return b == Backend::kFastDds ? std::string("Fast") : std::string("Cyclone"); };
       return n(info.param.writer) + "To" + n(info.param.reader) + "_" + info.param.scenario +
              (info.param.unicast ? "_UnicastPeers" : "_Multicast");
+    });
+
+struct LossCase {
+  Backend writer;
+  Backend reader;
+  std::uint32_t domain;
+};
+
+class LossyLink : public ::testing::TestWithParam<LossCase> {};
+
+// Reliable topics repair losses when the writer's heartbeat draws a NACK. 10% of the datagrams in
+// each direction are dropped; 150 commands at 50 Hz must all arrive, none later than 1 s after it
+// was written (daisy's Fast DDS writers send a heartbeat every 100 ms, the vendor default is 3 s;
+// Cyclone's is 100 ms).
+TEST_P(LossyLink, ReliableCommandsAllArriveWithinASecond) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns";
+  const LossCase c = GetParam();
+  TwoHosts hosts(c.domain, true);
+  ASSERT_TRUE(hosts.ok()) << "could not build the namespaces";
+  ASSERT_TRUE(hosts.dropIncomingUdp(10)) << "could not add the nftables loss rule";
+  TempDir dir;
+  auto peer = [&](const char* role, Backend b, bool host_a) {
+    return hosts.in(host_a, {DAISY_TRANSPORT_PEER, "--role", role, "--dds", std::string(backendName(b)), "--domain",
+                             std::to_string(c.domain), "--scenario", "commands", "--frames", "150", "--rate-hz", "50",
+                             "--timeout-s", "30", "--interface", hosts.address(host_a), "--no-shm", "--multicast"});
+  };
+  std::optional<int> reader_exit, writer_exit;
+  std::string reader_output;
+  {
+    ChildProcess writer(peer("writer", c.writer, true), dir.path(), "writer");
+    ChildProcess reader(peer("reader", c.reader, false), dir.path(), "reader");
+    reader_exit = reader.wait(45s);
+    writer_exit = writer.wait(15s);
+    reader_output = reader.output() + reader.errors();
+    EXPECT_EQ(writer_exit, 0) << writer.output() << writer.errors();
+  }
+  EXPECT_EQ(reader_exit, 0) << reader_output;
+  const auto at = reader_output.find("max ");
+  ASSERT_NE(at, std::string::npos) << reader_output;
+  const double max_delay_ms = std::strtod(reader_output.c_str() + at + 4, nullptr);
+  EXPECT_LT(max_delay_ms, 1000.0) << reader_output;
+  std::printf("%s", reader_output.c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    TenPercentLoss, LossyLink,
+    ::testing::Values(LossCase{Backend::kFastDds, Backend::kFastDds, 66},
+                      LossCase{Backend::kFastDds, Backend::kCycloneDds, 67},
+                      LossCase{Backend::kCycloneDds, Backend::kFastDds, 68}),
+    [](const ::testing::TestParamInfo<LossCase>& info) {
+      const auto n = [](Backend b) { return b == Backend::kFastDds ? std::string("Fast") : std::string("Cyclone"); };
+      return n(info.param.writer) + "To" + n(info.param.reader);
     });
 
 }  // namespace

@@ -12,10 +12,15 @@
 // images: the writer streams --frames RGB images of --width x --height at --rate-hz with the
 //       sensor-data QoS (best effort); the reader checks every frame's size and content and
 //       prints "RESULT images received R of N" (exit 0 only if R == N: no loss).
+// commands: the writer streams --frames VelocityCommand samples at --rate-hz with the control QoS
+//       (reliable, keep last 32), each stamped with the wall clock when written; the reader prints
+//       "RESULT commands received R of N, delay p50 A ms max B ms" (write to receipt, one clock:
+//       namespaces share it) and exits 0 only if R == N.
 // The reader prints "RESULT <type> ok|FAIL <why>" per type and exits 0 only if all are ok.
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -349,6 +354,74 @@ int runImageReader(const Args& args) {
   return seen.size() == args.frames && corrupt == 0 && stats.dropped == 0 ? 0 : 1;
 }
 
+// ---- command stream ---------------------------------------------------------------------------------
+
+const char* const kCommandTopic = "daisy/test/commands";
+
+std::int64_t wallClockNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+int runCommandWriter(const Args& args) {
+  Participant participant(args.options);
+  auto writer = participant.createWriter<msg::VelocityCommand>(kCommandTopic, qosProfile(QosProfile::kControl));
+  auto ready = participant.createReader<msg::Heartbeat>("daisy/test/ready", {}, qosProfile(QosProfile::kMap));
+  const auto deadline = Clock::now() + std::chrono::seconds(args.timeout_s);
+  if (!waitAll([&] { return writer.matchedReaders() >= 1; }, deadline) ||
+      !ready.waitForSample(std::chrono::seconds(args.timeout_s))) {
+    std::printf("TIMEOUT waiting for the reader\n");
+    return 3;
+  }
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / args.rate_hz));
+  auto next = Clock::now();
+  std::uint64_t failed = 0;
+  for (std::uint64_t seq = 1; seq <= args.frames; ++seq) {
+    msg::VelocityCommand command = makeSample<msg::VelocityCommand>(1, seq);
+    command.linear_mps[0] = static_cast<double>(seq);
+    std::this_thread::sleep_until(next);
+    command.stamp_ns = wallClockNs();
+    if (!writer.write(command)) ++failed;
+    next += period;
+  }
+  std::printf("WRITTEN %llu commands, %llu write failures\n", static_cast<unsigned long long>(args.frames),
+              static_cast<unsigned long long>(failed));
+  std::fflush(stdout);
+  waitAll([&] { return writer.matchedReaders() == 0; }, deadline);
+  return failed == 0 ? 0 : 2;
+}
+
+int runCommandReader(const Args& args) {
+  Participant participant(args.options);
+  std::mutex mutex;
+  std::map<std::uint64_t, double> delay_ms;  // by sequence number
+  auto reader = participant.createReader<msg::VelocityCommand>(
+      kCommandTopic,
+      [&](Sample<msg::VelocityCommand>&& s) {
+        if (!s.info.valid_data) return;
+        const double delay = static_cast<double>(wallClockNs() - s.data.stamp_ns) / 1e6;
+        std::lock_guard<std::mutex> lock(mutex);
+        delay_ms.emplace(static_cast<std::uint64_t>(s.data.linear_mps[0]), delay);
+      },
+      qosProfile(QosProfile::kControl));
+  auto ready = participant.createWriter<msg::Heartbeat>("daisy/test/ready", qosProfile(QosProfile::kMap));
+  const auto deadline = Clock::now() + std::chrono::seconds(args.timeout_s);
+  waitAll([&] { return reader.matchedWriters() >= 1; }, deadline);
+  ready.write(makeSample<msg::Heartbeat>(99, 1));
+  waitAll([&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return delay_ms.size() >= args.frames;
+  }, deadline);
+  std::lock_guard<std::mutex> lock(mutex);
+  std::vector<double> delays;
+  for (const auto& [seq, delay] : delay_ms) delays.push_back(delay);
+  std::sort(delays.begin(), delays.end());
+  std::printf("RESULT commands received %zu of %llu, delay p50 %.1f ms max %.1f ms\n", delay_ms.size(),
+              static_cast<unsigned long long>(args.frames), delays.empty() ? 0.0 : delays[delays.size() / 2],
+              delays.empty() ? 0.0 : delays.back());
+  std::fflush(stdout);
+  return delay_ms.size() == args.frames ? 0 : 1;
+}
+
 bool parse(int argc, char** argv, Args& args) {
   std::vector<std::string> interfaces, peers;
   bool multicast = false;
@@ -386,7 +459,8 @@ bool parse(int argc, char** argv, Args& args) {
     args.options.discovery_server = discovery_server;
   }
   args.options.name = "transport_peer-" + args.role;
-  return (args.role == "writer" || args.role == "reader") && (args.scenario == "live" || args.scenario == "late" || args.scenario == "images") &&
+  return (args.role == "writer" || args.role == "reader") && (args.scenario == "live" || args.scenario == "late" || args.scenario == "images" ||
+          args.scenario == "commands") &&
          args.instances >= 2;
 }
 
@@ -396,12 +470,13 @@ int main(int argc, char** argv) {
   Args args;
   if (!parse(argc, argv, args)) {
     std::fprintf(stderr, "usage: transport_peer --role writer|reader --dds fastdds|cyclonedds --domain N "
-                         "--scenario live|late|images [--instances K>=2] [--timeout-s S] [--width W --height H --frames N --rate-hz R]\n");
+                         "--scenario live|late|images|commands [--instances K>=2] [--timeout-s S] [--width W --height H --frames N --rate-hz R]\n");
     return 64;
   }
   alarm(static_cast<unsigned>(args.timeout_s + 20));  // never outlive a test that lost track of us
   try {
     if (args.scenario == "images") return args.role == "writer" ? runImageWriter(args) : runImageReader(args);
+    if (args.scenario == "commands") return args.role == "writer" ? runCommandWriter(args) : runCommandReader(args);
     return args.role == "writer" ? runWriter(args) : runReader(args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "transport_peer: %s\n", e.what());
