@@ -22,12 +22,17 @@ cleanup() {
 trap cleanup EXIT
 
 # Rounds interleave daisy and raw (and ddsperf) so that a noisy stretch of a shared machine hits
-# every path alike; each row of the JSON is the median over the rounds.
+# every path alike; each row of the JSON is the median over the rounds. One process pair's latency
+# stays within a few per cent while it runs, but differs by up to +-15% from the next pair's at the
+# large sizes: the rounds sample that spread.
 rounds="${DAISY_BENCH_ROUNDS:-5}"
 for round in $(seq "$rounds"); do
 domain=50
+# Odd rounds run daisy first, even rounds raw first: neither path always follows the other.
+paths="daisy raw"
+[ $((round % 2)) -eq 0 ] && paths="raw daisy"
 for backend in fastdds cyclonedds; do
-  for path in daisy raw; do
+  for path in $paths; do
     domain=$((domain + 1))
     "$bench" --role pong --path "$path" --dds "$backend" --domain "$domain" --timeout-s 240 \
       >"$work/pong.out" 2>"$work/pong.err" &
