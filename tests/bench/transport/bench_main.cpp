@@ -1,14 +1,14 @@
 // transport_bench: reliable ping-pong between two processes on loopback.
 //
-//   transport_bench --role pong --path daisy|raw --dds fastdds|cyclonedds --domain N
-//   transport_bench --role ping --path daisy|raw --dds fastdds|cyclonedds --domain N --sizes 64,4096,...
+//   transport_bench --role pong --path daisy,raw --dds fastdds|cyclonedds --domain N
+//   transport_bench --role ping --path daisy,raw --dds fastdds|cyclonedds --domain N --sizes 64,4096,...
 //
-// The ping measures, per size, the round trip of one sample in flight (p50, p99 over a fixed
-// number of round trips after a warm-up, see kWarmupRoundTrips) on the latency topics, and the echo
-// throughput of a burst on the throughput topics (samples per second that make the full round trip,
-// at most about 4 MB in flight), and prints one JSON row per size. The pong echoes until the ping
-// leaves.
-
+// Each path of --path (daisy's API, the vendor's raw API) gets its own participant in both
+// processes, path i on domain N + i. The ping measures, per size and path, the round trip of one
+// sample in flight on the latency topics (p50, p99; after a warm-up, see kWarmupRoundTrips, the
+// measured round trips alternate between the paths in blocks), and the echo throughput of a burst
+// on the throughput topics (samples per second that make the full round trip, at most about 4 MB in
+// flight), and prints one JSON row per size and path. The pong echoes until the ping leaves.
 #include <unistd.h>
 
 #include <algorithm>
@@ -36,6 +36,8 @@ using Clock = std::chrono::steady_clock;
 /// reports ddsperf's fourth second. Fast DDS settles within a few round trips.
 constexpr int kWarmupRoundTrips = 300;
 constexpr Clock::duration kWarmupTime = std::chrono::seconds(1);
+/// The measured round trips of each size are taken in this many blocks per path.
+constexpr int kBlocks = 10;
 
 /// Counts the replies of the throughput burst.
 struct Mailbox {
@@ -154,70 +156,116 @@ bool waitMatched(const Link& link, std::chrono::seconds timeout) {
   return true;
 }
 
-int runPong(const std::string& path, const LinkConfig& config, int timeout_s) {
-  auto link = makeLink(path, config, [](std::uint64_t) {});
-  if (!waitMatched(*link, std::chrono::seconds(timeout_s))) return 3;
+/// One link per path, path i on domain config.domain + i: the paths share the processes.
+std::vector<std::unique_ptr<Link>> makeLinks(const std::vector<std::string>& paths, LinkConfig config,
+                                             const OnReply& on_reply) {
+  std::vector<std::unique_ptr<Link>> links;
+  const std::uint32_t base = config.domain;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    config.domain = base + static_cast<std::uint32_t>(i);
+    links.push_back(makeLink(paths[i], config, on_reply));
+  }
+  return links;
+}
+
+bool waitAllMatched(const std::vector<std::unique_ptr<Link>>& links, std::chrono::seconds timeout) {
+  for (const auto& link : links) {
+    if (!waitMatched(*link, timeout)) return false;
+  }
+  return true;
+}
+
+int runPong(const std::vector<std::string>& paths, const LinkConfig& config, int timeout_s) {
+  const auto links = makeLinks(paths, config, [](std::uint64_t) {});
+  if (!waitAllMatched(links, std::chrono::seconds(timeout_s))) return 3;
   const auto deadline = Clock::now() + std::chrono::seconds(timeout_s);
-  while (link->matched() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  auto any_matched = [&] {
+    for (const auto& link : links) {
+      if (link->matched()) return true;
+    }
+    return false;
+  };
+  while (any_matched() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   return 0;
 }
 
-int runPing(const std::string& path, const LinkConfig& config, const std::vector<std::size_t>& sizes, int timeout_s) {
+int runPing(const std::vector<std::string>& paths, const LinkConfig& config, const std::vector<std::size_t>& sizes,
+            int timeout_s) {
   Mailbox mailbox;
   PingLoop loop;
-  auto link = makeLink(path, config, [&](std::uint64_t seq) {
+  const auto links = makeLinks(paths, config, [&](std::uint64_t seq) {
     if (!loop.onReply(seq)) mailbox.post();
   });
-  if (!waitMatched(*link, std::chrono::seconds(timeout_s))) {
+  if (!waitAllMatched(links, std::chrono::seconds(timeout_s))) {
     std::fprintf(stderr, "transport_bench: no pong\n");
     return 3;
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::uint64_t seq = 0;
-  for (const std::size_t size : sizes) {
-    const int count = size <= 4096 ? 2000 : size <= 400000 ? 400 : size <= 1000000 ? 200 : 100;
-    const int burst = size <= 4096 ? 4000 : size <= 400000 ? 200 : size <= 1000000 ? 100 : 50;
-    link->resize(size);
+  // Runs `count` round trips on `link` after the given warm-up; false (and a message) if one was lost.
+  auto roundTrips = [&](Link& link, std::size_t size, int warmup, Clock::duration warmup_time, int count) {
     std::uint64_t last = 0;
-    if (!loop.start(*link, seq + 1, kWarmupRoundTrips, kWarmupTime, count) || !loop.wait(std::chrono::seconds(5), last)) {
+    if (!loop.start(link, seq + 1, warmup, warmup_time, count) || !loop.wait(std::chrono::seconds(5), last)) {
       std::fprintf(stderr, "transport_bench: round trip %llu at size %zu lost or not sent\n",
                    static_cast<unsigned long long>(last), size);
-      return 4;
+      return false;
     }
     seq = last;
-    const std::vector<double> rtt_us = loop.rtt_us();
-    // Throughput: `burst` samples pipelined with at most `window` in flight (about 4 MB: an echo
-    // that blocks on a full writer history would otherwise stall both sides); counts samples that
-    // came all the way back. The throughput topics warm up as the latency ones do, with an
-    // untimed burst of kWarmupRoundTrips samples.
-    const std::uint64_t window = std::max<std::uint64_t>(2, std::min<std::uint64_t>(64, (4u << 20) / size));
-    auto runBurst = [&](int n) {
-      std::uint64_t base;
-      {
-        std::lock_guard<std::mutex> lock(mailbox.mutex);
-        base = mailbox.count;
-      }
-      for (int i = 0; i < n; ++i) {
-        if (static_cast<std::uint64_t>(i) >= window &&
-            !mailbox.waitCount(base + static_cast<std::uint64_t>(i) - window + 1, std::chrono::seconds(10))) {
-          return false;
-        }
-        link->send(Channel::kThroughput, ++seq);
-      }
-      return mailbox.waitCount(base + static_cast<std::uint64_t>(n), std::chrono::seconds(30));
-    };
-    const bool warmed = runBurst(kWarmupRoundTrips);
-    const auto t0 = Clock::now();
-    if (!warmed || !runBurst(burst)) {
-      std::fprintf(stderr, "transport_bench: burst incomplete at size %zu\n", size);
-      return 5;
+    return true;
+  };
+  for (const std::size_t size : sizes) {
+    const int count = size <= 4096 ? 2000 : size <= 400000 ? 600 : size <= 1000000 ? 400 : 200;
+    const int burst = size <= 4096 ? 4000 : size <= 400000 ? 200 : size <= 1000000 ? 100 : 50;
+    for (const auto& link : links) {
+      link->resize(size);
+      if (!roundTrips(*link, size, kWarmupRoundTrips, kWarmupTime, 1)) return 4;
     }
-    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::printf("{\"backend\": \"%s\", \"path\": \"%s\", \"size\": %zu, \"p50_us\": %.1f, \"p99_us\": %.1f, "
-                "\"samples_per_s\": %.1f}\n",
-                std::string(backendName(config.backend)).c_str(), path.c_str(), size, percentile(rtt_us, 0.5),
-                percentile(rtt_us, 0.99), burst / seconds);
-    std::fflush(stdout);
+    // The measured round trips alternate between the paths in blocks (order A B, B A, ...), so that
+    // every path meets the same stretches of a shared machine.
+    std::vector<std::vector<double>> rtt_us(links.size());
+    for (int block = 0; block < kBlocks; ++block) {
+      for (std::size_t j = 0; j < links.size(); ++j) {
+        const std::size_t i = block % 2 == 0 ? j : links.size() - 1 - j;
+        if (!roundTrips(*links[i], size, 0, Clock::duration::zero(), count / kBlocks)) return 4;
+        const std::vector<double> block_us = loop.rtt_us();
+        rtt_us[i].insert(rtt_us[i].end(), block_us.begin(), block_us.end());
+      }
+    }
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      Link& link = *links[i];
+      // Throughput: `burst` samples pipelined with at most `window` in flight (about 4 MB: an echo
+      // that blocks on a full writer history would otherwise stall both sides); counts samples that
+      // came all the way back. The throughput topics warm up as the latency ones do, with an
+      // untimed burst of kWarmupRoundTrips samples.
+      const std::uint64_t window = std::max<std::uint64_t>(2, std::min<std::uint64_t>(64, (4u << 20) / size));
+      auto runBurst = [&](int n) {
+        std::uint64_t base;
+        {
+          std::lock_guard<std::mutex> lock(mailbox.mutex);
+          base = mailbox.count;
+        }
+        for (int k = 0; k < n; ++k) {
+          if (static_cast<std::uint64_t>(k) >= window &&
+              !mailbox.waitCount(base + static_cast<std::uint64_t>(k) - window + 1, std::chrono::seconds(10))) {
+            return false;
+          }
+          link.send(Channel::kThroughput, ++seq);
+        }
+        return mailbox.waitCount(base + static_cast<std::uint64_t>(n), std::chrono::seconds(30));
+      };
+      const bool warmed = runBurst(kWarmupRoundTrips);
+      const auto t0 = Clock::now();
+      if (!warmed || !runBurst(burst)) {
+        std::fprintf(stderr, "transport_bench: burst incomplete at size %zu\n", size);
+        return 5;
+      }
+      const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      std::printf("{\"backend\": \"%s\", \"path\": \"%s\", \"size\": %zu, \"p50_us\": %.1f, \"p99_us\": %.1f, "
+                  "\"samples_per_s\": %.1f}\n",
+                  std::string(backendName(config.backend)).c_str(), paths[i].c_str(), size,
+                  percentile(rtt_us[i], 0.5), percentile(rtt_us[i], 0.99), burst / seconds);
+      std::fflush(stdout);
+    }
   }
   return 0;
 }
@@ -228,14 +276,14 @@ int main(int argc, char** argv) {
   // As every daisy Participant does: the raw paths get the same allocator, so the comparison is
   // of the API alone.
   daisy::transport::keepLargeBlocksInHeap();
-  std::string role, path = "daisy";
+  std::string role, path_list = "daisy";
   LinkConfig config;
   std::vector<std::size_t> sizes = {64, 4096, 307200, 921600, 2764800};
   int timeout_s = 120;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--role") role = v;
-    else if (a == "--path") path = v;
+    else if (a == "--path") path_list = v;
     else if (a == "--dds") config.backend = parseBackend(v).value_or(Backend::kFastDds);
     else if (a == "--domain") config.domain = static_cast<std::uint32_t>(std::stoul(v));
     else if (a == "--timeout-s") timeout_s = std::stoi(v);
@@ -245,14 +293,23 @@ int main(int argc, char** argv) {
       for (std::string item; std::getline(ss, item, ',');) sizes.push_back(std::stoul(item));
     }
   }
-  if ((role != "ping" && role != "pong") || (path != "daisy" && path != "raw")) {
-    std::fprintf(stderr, "usage: transport_bench --role ping|pong --path daisy|raw --dds fastdds|cyclonedds --domain N [--sizes a,b]\n");
+  std::vector<std::string> paths;
+  {
+    std::stringstream ss(path_list);
+    for (std::string item; std::getline(ss, item, ',');) paths.push_back(item);
+  }
+  const bool paths_ok = !paths.empty() && std::all_of(paths.begin(), paths.end(), [](const std::string& p) {
+    return p == "daisy" || p == "raw";
+  });
+  if ((role != "ping" && role != "pong") || !paths_ok) {
+    std::fprintf(stderr, "usage: transport_bench --role ping|pong --path daisy|raw[,daisy|raw...] "
+                         "--dds fastdds|cyclonedds --domain N [--sizes a,b]\n");
     return 64;
   }
   alarm(static_cast<unsigned>(timeout_s + 30));
   config.pong = role == "pong";
   try {
-    return config.pong ? runPong(path, config, timeout_s) : runPing(path, config, sizes, timeout_s);
+    return config.pong ? runPong(paths, config, timeout_s) : runPing(paths, config, sizes, timeout_s);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "transport_bench: %s\n", e.what());
     return 70;

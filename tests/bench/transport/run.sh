@@ -21,30 +21,28 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# Rounds interleave daisy and raw (and ddsperf) so that a noisy stretch of a shared machine hits
-# every path alike; each row of the JSON is the median over the rounds. One process pair's latency
-# stays within a few per cent while it runs, but differs by up to +-15% from the next pair's at the
-# large sizes: the rounds sample that spread.
+# Each round runs one process pair per backend that carries both paths (daisy on domain N, raw on
+# N + 1, or the reverse): their measured round trips alternate in blocks within the pair, so both
+# meet the same moments of a shared machine and the same process start-up (one pair's latency stays
+# within a few per cent while it runs, but differs by up to +-15% from the next pair's at the large
+# sizes). Rounds alternate which path comes first; each row of the JSON is the median over the rounds.
 rounds="${DAISY_BENCH_ROUNDS:-5}"
 for round in $(seq "$rounds"); do
 domain=50
-# Odd rounds run daisy first, even rounds raw first: neither path always follows the other.
-paths="daisy raw"
-[ $((round % 2)) -eq 0 ] && paths="raw daisy"
+paths="daisy,raw"
+[ $((round % 2)) -eq 0 ] && paths="raw,daisy"
 for backend in fastdds cyclonedds; do
-  for path in $paths; do
-    domain=$((domain + 1))
-    "$bench" --role pong --path "$path" --dds "$backend" --domain "$domain" --timeout-s 240 \
-      >"$work/pong.out" 2>"$work/pong.err" &
-    pong=$!
-    pids+=("$pong")
-    if ! "$bench" --role ping --path "$path" --dds "$backend" --domain "$domain" --sizes "$sizes" \
-         --timeout-s 240 >>"$work/rows.$round.jsonl" 2>"$work/ping.err"; then
-      echo "transport bench: $backend/$path failed:" >&2
-      cat "$work/ping.err" >&2
-    fi
-    wait "$pong" || true
-  done
+  domain=$((domain + 2))
+  "$bench" --role pong --path "$paths" --dds "$backend" --domain "$domain" --timeout-s 240 \
+    >"$work/pong.out" 2>"$work/pong.err" &
+  pong=$!
+  pids+=("$pong")
+  if ! "$bench" --role ping --path "$paths" --dds "$backend" --domain "$domain" --sizes "$sizes" \
+       --timeout-s 240 >>"$work/rows.$round.jsonl" 2>"$work/ping.err"; then
+    echo "transport bench: $backend failed:" >&2
+    cat "$work/ping.err" >&2
+  fi
+  wait "$pong" || true
 done
 # ddsperf, same loopback configuration as daisy's Cyclone participants (large-sample profile).
 cat >"$work/cyclone.xml" <<'XML'
