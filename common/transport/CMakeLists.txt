@@ -45,6 +45,7 @@ target_include_directories(daisy_transport_types INTERFACE ${DAISY_IDL_OUT})
 add_library(daisy_transport
   heap_tuning.cpp
   image_cdr.cpp
+  pixel_buffer_pool.cpp
   options.cpp
   participant.cpp
   qos.cpp

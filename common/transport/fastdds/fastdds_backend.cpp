@@ -14,10 +14,12 @@
 #include <algorithm>
 #include <map>
 #include <mutex>
+#include <type_traits>
 
 #include "transport/backend.hpp"
 #include "transport/fastdds/fastdds_convert.hpp"
 #include "transport/fastdds/fastdds_qos.hpp"
+#include "transport/pixel_buffer_pool.hpp"
 
 namespace daisy::transport::detail {
 namespace {
@@ -49,8 +51,9 @@ template <class T>
 class FastWriter final : public WriterBackend {
  public:
   using Fast = typename fastdds::FastTypes<T>::Type;
-  FastWriter(std::shared_ptr<FastParticipant> owner, dds::Publisher* publisher, dds::DataWriter* writer)
-      : owner_(std::move(owner)), publisher_(publisher), writer_(writer) {}
+  FastWriter(std::shared_ptr<FastParticipant> owner, dds::Publisher* publisher, dds::DataWriter* writer,
+             std::shared_ptr<PixelBufferPool> pixel_pool)
+      : owner_(std::move(owner)), publisher_(publisher), writer_(writer), pixel_pool_(std::move(pixel_pool)) {}
   ~FastWriter() override { publisher_->delete_datawriter(writer_); }
 
   bool write(void* message, bool may_move) override {
@@ -62,7 +65,12 @@ class FastWriter final : public WriterBackend {
       } else {
         fastdds::toFast(static_cast<const T&>(m), sample_);
       }
-      return writer_->write(&sample_);
+      const bool written = writer_->write(&sample_);
+      // Serialized by now: the pixels of an image moved in go back to the pool for a reader.
+      if constexpr (std::is_same_v<T, msg::Image>) {
+        if (may_move) pixel_pool_->give(std::move(sample_.pixels()));
+      }
+      return written;
     } catch (...) {
       return false;
     }
@@ -92,6 +100,7 @@ class FastWriter final : public WriterBackend {
   std::shared_ptr<FastParticipant> owner_;
   dds::Publisher* publisher_;
   dds::DataWriter* writer_;
+  std::shared_ptr<PixelBufferPool> pixel_pool_;
   std::mutex mutex_;
   Fast sample_;
 };
@@ -100,8 +109,9 @@ template <class T>
 class FastReader final : public ReaderBackend, public dds::DataReaderListener {
  public:
   using Fast = typename fastdds::FastTypes<T>::Type;
-  FastReader(std::shared_ptr<FastParticipant> owner, dds::Subscriber* subscriber, SampleSink sink)
-      : owner_(std::move(owner)), subscriber_(subscriber), sink_(std::move(sink)) {}
+  FastReader(std::shared_ptr<FastParticipant> owner, dds::Subscriber* subscriber, SampleSink sink,
+             std::shared_ptr<PixelBufferPool> pixel_pool)
+      : owner_(std::move(owner)), subscriber_(subscriber), sink_(std::move(sink)), pixel_pool_(std::move(pixel_pool)) {}
   ~FastReader() override {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -135,6 +145,9 @@ class FastReader final : public ReaderBackend, public dds::DataReaderListener {
         MessageTraits<T>::setKey(message, keyFromHandle(info.instance_handle));
       }
       sink_(&message, out);
+      // Pixels the callback left in place (it read the image, or validation dropped it) decode
+      // the next image.
+      if constexpr (std::is_same_v<T, msg::Image>) pixel_pool_->give(std::move(message.pixels));
     }
   }
 
@@ -150,6 +163,7 @@ class FastReader final : public ReaderBackend, public dds::DataReaderListener {
   dds::Subscriber* subscriber_;
   dds::DataReader* reader_ = nullptr;
   SampleSink sink_;
+  std::shared_ptr<PixelBufferPool> pixel_pool_;
   std::mutex mutex_;
   bool closing_ = false;
   Fast sample_;
@@ -203,7 +217,7 @@ class FastParticipant final : public ParticipantBackend,
     std::lock_guard<std::mutex> lock(mutex_);
     const std::string type_name = MessageTraits<T>::kTypeName;
     if (types_.count(type_name) == 0) {
-      dds::TypeSupport support(new typename fastdds::FastTypes<T>::PubSubType());
+      dds::TypeSupport support(makeTopicType<T>(pixel_pool_));
       if (support.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         throw TransportError("fastdds: register_type failed for " + type_name);
       }
@@ -223,17 +237,26 @@ class FastParticipant final : public ParticipantBackend,
   }
 
   template <class T>
+  static eprosima::fastdds::dds::TopicDataType* makeTopicType(std::shared_ptr<PixelBufferPool> pixel_pool) {
+    if constexpr (std::is_same_v<T, msg::Image>) {
+      return new fastdds::ImageTopicType(std::move(pixel_pool));
+    } else {
+      return new typename fastdds::FastTypes<T>::PubSubType();
+    }
+  }
+
+  template <class T>
   std::unique_ptr<WriterBackend> makeWriter(const std::string& name, const Qos& qos) {
     dds::Topic* topic = topicFor<T>(name);
     dds::DataWriter* writer = publisher_->create_datawriter(topic, fastdds::writerQos(qos));
     if (writer == nullptr) throw TransportError("fastdds: create_datawriter failed for " + name);
-    return std::make_unique<FastWriter<T>>(shared_from_this(), publisher_, writer);
+    return std::make_unique<FastWriter<T>>(shared_from_this(), publisher_, writer, pixel_pool_);
   }
 
   template <class T>
   std::unique_ptr<ReaderBackend> makeReader(const std::string& name, const Qos& qos, SampleSink sink) {
     dds::Topic* topic = topicFor<T>(name);
-    auto reader = std::make_unique<FastReader<T>>(shared_from_this(), subscriber_, std::move(sink));
+    auto reader = std::make_unique<FastReader<T>>(shared_from_this(), subscriber_, std::move(sink), pixel_pool_);
     dds::DataReader* dr = subscriber_->create_datareader(topic, fastdds::readerQos(qos), reader.get(),
                                                          dds::StatusMask::data_available());
     if (dr == nullptr) throw TransportError("fastdds: create_datareader failed for " + name);
@@ -241,6 +264,7 @@ class FastParticipant final : public ParticipantBackend,
     return reader;
   }
 
+  std::shared_ptr<PixelBufferPool> pixel_pool_ = std::make_shared<PixelBufferPool>();
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;

@@ -67,7 +67,7 @@ TEST(FastDdsConversion, ImageTopicTypeReadsWhatTheGeneratedTypeWrites) {
   eprosima::fastrtps::rtps::SerializedPayload_t payload(generated.getSerializedSizeProvider(&fast)());
   ASSERT_TRUE(generated.serialize(&fast, &payload));
 
-  fastdds::ImageTopicType ours;
+  fastdds::ImageTopicType ours(std::make_shared<PixelBufferPool>());
   ::daisy::Image decoded;
   ASSERT_TRUE(ours.deserialize(&payload, &decoded));
   msg::Image back;
@@ -77,6 +77,36 @@ TEST(FastDdsConversion, ImageTopicTypeReadsWhatTheGeneratedTypeWrites) {
   payload.length = 20;  // ends inside the header fields: imageFromCdr refuses, Fast-CDR's reader refuses too
   ::daisy::Image truncated;
   EXPECT_FALSE(ours.deserialize(&payload, &truncated));
+}
+
+TEST(FastDdsConversion, ImageTopicTypeDecodesIntoASpareBufferOfThePool) {
+  const msg::Image original = makeSample<msg::Image>(2, 3);
+  ::daisy::Image fast;
+  fastdds::toFast(original, fast);
+  ::daisy::ImagePubSubType generated;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(generated.getSerializedSizeProvider(&fast)());
+  ASSERT_TRUE(generated.serialize(&fast, &payload));
+
+  auto pool = std::make_shared<PixelBufferPool>();
+  std::vector<unsigned char> spare(original.pixels.size(), 0xee);
+  const unsigned char* spare_data = spare.data();
+  pool->give(std::move(spare));
+  fastdds::ImageTopicType ours(pool);
+  ::daisy::Image decoded;
+  ASSERT_TRUE(ours.deserialize(&payload, &decoded));
+  EXPECT_EQ(decoded.pixels().data(), spare_data);
+  EXPECT_EQ(pool->size(), 0u);
+  msg::Image back;
+  fastdds::fromFast(decoded, back);
+  EXPECT_EQ(back, original);
+
+  // Without a spare large enough, a fresh buffer; the small spare stays.
+  pool->give(std::vector<unsigned char>(original.pixels.size() - 1));
+  ::daisy::Image again;
+  ASSERT_TRUE(ours.deserialize(&payload, &again));
+  EXPECT_EQ(pool->size(), 1u);
+  fastdds::fromFast(again, back);
+  EXPECT_EQ(back, original);
 }
 
 TEST(FastDdsConversion, MovingWriteHandsPixelsOverWithoutCopy) {
