@@ -3,7 +3,7 @@
 # through daisy's API and the raw vendor API (same configuration), plus Cyclone's ddsperf as the
 # outside baseline. Writes BUILD_DIR/bench/transport.json: an array of rows
 #   {"backend", "path": "daisy"|"raw"|"ddsperf", "size", "p50_us", "p99_us", "samples_per_s"}
-# (medians over DAISY_BENCH_ROUNDS rounds, default 5) with round-trip figures (ddsperf prints
+# (medians over DAISY_BENCH_ROUNDS rounds, default 6) with round-trip figures (ddsperf prints
 # half round trips: doubled here). For ddsperf, samples_per_s is its ping-pong rate (round trips
 # per second); for daisy/raw it is the echo throughput of a pipelined burst.
 set -euo pipefail
@@ -25,8 +25,10 @@ trap cleanup EXIT
 # N + 1, or the reverse): their measured round trips alternate in blocks within the pair, so both
 # meet the same moments of a shared machine and the same process start-up (one pair's latency stays
 # within a few per cent while it runs, but differs by up to +-15% from the next pair's at the large
-# sizes). Rounds alternate which path comes first; each row of the JSON is the median over the rounds.
-rounds="${DAISY_BENCH_ROUNDS:-5}"
+# sizes). Rounds alternate which path comes first (the first participant of a pair was up to 10%
+# slower at 2.7 MB), so an even number of rounds treats both alike; each row of the JSON is the
+# median over the rounds.
+rounds="${DAISY_BENCH_ROUNDS:-6}"
 for round in $(seq "$rounds"); do
 domain=50
 paths="daisy,raw"
