@@ -68,9 +68,10 @@ bool imageFieldsFromCdr(const unsigned char* cdr, std::size_t size, msg::Image& 
   return true;
 }
 
-bool imageFromCdr(const unsigned char* cdr, std::size_t size, msg::Image& out) {
+bool imageFromCdr(const unsigned char* cdr, std::size_t size, msg::Image& out, PixelBufferPool* pool) {
   ImageCdrPixels pixels;
   if (!imageFieldsFromCdr(cdr, size, out, pixels) || size - pixels.offset < pixels.count) return false;
+  if (pool != nullptr) out.pixels = pool->take(pixels.count);
   out.pixels.assign(cdr + pixels.offset, cdr + pixels.offset + pixels.count);
   return true;
 }

@@ -8,13 +8,15 @@
 #include <vector>
 
 #include "transport/messages.hpp"
+#include "transport/pixel_buffer_pool.hpp"
 
 namespace daisy::transport {
 
 /// `cdr`: the 4-byte encapsulation header, then the payload. Plain XCDR1 and XCDR2, either byte
 /// order; false (nothing promised about `out`) for any other encoding or a buffer that ends early:
-/// the caller then falls back to the vendor's own deserializer.
-bool imageFromCdr(const unsigned char* cdr, std::size_t size, msg::Image& out);
+/// the caller then falls back to the vendor's own deserializer. With a `pool`, the pixels go into
+/// a spare buffer of it where one is large enough.
+bool imageFromCdr(const unsigned char* cdr, std::size_t size, msg::Image& out, PixelBufferPool* pool = nullptr);
 
 /// Where the pixel bytes of a serialized Image are: they are its last member.
 struct ImageCdrPixels {

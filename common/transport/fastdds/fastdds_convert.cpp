@@ -91,14 +91,9 @@ void toFast(msg::Image&& in, ::daisy::Image& out) {
 
 bool ImageTopicType::deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) {
   msg::Image image;
-  ImageCdrPixels pixels;
-  if (!imageFieldsFromCdr(payload->data, payload->length, image, pixels) ||
-      payload->length - pixels.offset < pixels.count) {
+  if (!imageFromCdr(payload->data, payload->length, image, pool_.get())) {
     return ::daisy::ImagePubSubType::deserialize(payload, data);
   }
-  image.pixels = pool_->take(pixels.count);
-  const unsigned char* first = payload->data + pixels.offset;
-  image.pixels.assign(first, first + pixels.count);
   toFast(std::move(image), *static_cast<::daisy::Image*>(data));
   return true;
 }

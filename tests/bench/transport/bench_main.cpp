@@ -9,6 +9,7 @@
 // measured round trips alternate between the paths in blocks), and the echo throughput of a burst
 // on the throughput topics (samples per second that make the full round trip, at most about 4 MB in
 // flight), and prints one JSON row per size and path. The pong echoes until the ping leaves.
+
 #include <unistd.h>
 
 #include <algorithm>
