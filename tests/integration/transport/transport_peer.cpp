@@ -418,6 +418,11 @@ int runCommandReader(const Args& args) {
   std::printf("RESULT commands received %zu of %llu, delay p50 %.1f ms max %.1f ms\n", delay_ms.size(),
               static_cast<unsigned long long>(args.frames), delays.empty() ? 0.0 : delays[delays.size() / 2],
               delays.empty() ? 0.0 : delays.back());
+  std::string missing;
+  for (std::uint64_t seq = 1; seq <= args.frames; ++seq) {
+    if (delay_ms.count(seq) == 0) missing += " " + std::to_string(seq);
+  }
+  if (!missing.empty()) std::printf("MISSING%s\n", missing.c_str());
   std::fflush(stdout);
   return delay_ms.size() == args.frames ? 0 : 1;
 }
