@@ -13,9 +13,8 @@ std::vector<unsigned char> PixelBufferPool::take(std::size_t bytes) {
     if (it->capacity() >= bytes && (best == spare_.end() || it->capacity() < best->capacity())) best = it;
   }
   if (best == spare_.end()) return {};
-  std::vector<unsigned char> out = std::move(*best);
+  std::vector<unsigned char> out = std::move(*best);  // emptied by give()
   spare_.erase(best);
-  out.clear();
   return out;
 }
 

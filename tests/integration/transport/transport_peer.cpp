@@ -288,9 +288,12 @@ int runReader(const Args& args) {
 
 // ---- image stream ---------------------------------------------------------------------------------
 
-int runImageWriter(const Args& args) {
-  Participant participant(args.options);
-  auto writer = participant.createWriter<msg::Image>(kImageTopic, defaultQos<msg::Image>());
+/// The writer side of a paced stream: waits until the reader matched and announced it is ready,
+/// calls write_one(seq) for seq 1..--frames at --rate-hz (false counts as a write failure), reports
+/// "WRITTEN <frames> <what>, <failures> write failures", and stays until the reader left.
+template <class T, class WriteOne>
+int writePacedStream(Participant& participant, const Writer<T>& writer, const Args& args, const char* what,
+                     WriteOne write_one) {
   auto ready = participant.createReader<msg::Heartbeat>("daisy/test/ready", {}, qosProfile(QosProfile::kMap));
   const auto deadline = Clock::now() + std::chrono::seconds(args.timeout_s);
   if (!waitAll([&] { return writer.matchedReaders() >= 1; }, deadline) ||
@@ -303,17 +306,45 @@ int runImageWriter(const Args& args) {
   auto next = Clock::now();
   std::uint64_t failed = 0;
   for (std::uint64_t seq = 1; seq <= args.frames; ++seq) {
-    msg::Image image;
-    fillFrame(image, seq, args.width, args.height);
     std::this_thread::sleep_until(next);
-    if (!writer.write(std::move(image))) ++failed;
+    if (!write_one(seq)) ++failed;
     next += period;
   }
-  std::printf("WRITTEN %llu frames, %llu write failures\n", static_cast<unsigned long long>(args.frames),
+  std::printf("WRITTEN %llu %s, %llu write failures\n", static_cast<unsigned long long>(args.frames), what,
               static_cast<unsigned long long>(failed));
   std::fflush(stdout);
   waitAll([&] { return writer.matchedReaders() == 0; }, deadline);
   return failed == 0 ? 0 : 2;
+}
+
+/// The reader side's announcement that it is ready, once `reader` matched a writer; the returned
+/// writer must live as long as the stream.
+template <class T>
+Writer<msg::Heartbeat> announceReady(Participant& participant, const Reader<T>& reader, Clock::time_point deadline) {
+  auto ready = participant.createWriter<msg::Heartbeat>("daisy/test/ready", qosProfile(QosProfile::kMap));
+  waitAll([&] { return reader.matchedWriters() >= 1; }, deadline);
+  ready.write(makeSample<msg::Heartbeat>(99, 1));
+  return ready;
+}
+
+/// Prints "MISSING s1 s2 ..." for the sequence numbers 1..frames that `received` does not hold.
+template <class Container>
+void printMissing(std::uint64_t frames, const Container& received) {
+  std::string missing;
+  for (std::uint64_t seq = 1; seq <= frames; ++seq) {
+    if (received.count(seq) == 0) missing += " " + std::to_string(seq);
+  }
+  if (!missing.empty()) std::printf("MISSING%s\n", missing.c_str());
+}
+
+int runImageWriter(const Args& args) {
+  Participant participant(args.options);
+  auto writer = participant.createWriter<msg::Image>(kImageTopic, defaultQos<msg::Image>());
+  return writePacedStream(participant, writer, args, "frames", [&](std::uint64_t seq) {
+    msg::Image image;
+    fillFrame(image, seq, args.width, args.height);
+    return writer.write(std::move(image));
+  });
 }
 
 int runImageReader(const Args& args) {
@@ -330,26 +361,19 @@ int runImageReader(const Args& args) {
         if (intact) seen.insert(s.data.sequence_number); else ++corrupt;
       },
       defaultQos<msg::Image>());
-  auto ready = participant.createWriter<msg::Heartbeat>("daisy/test/ready", qosProfile(QosProfile::kMap));
   const auto deadline = Clock::now() + std::chrono::seconds(args.timeout_s);
-  waitAll([&] { return reader.matchedWriters() >= 1; }, deadline);
-  ready.write(makeSample<msg::Heartbeat>(99, 1));
-  const auto stream_end = deadline;
+  const auto ready = announceReady(participant, reader, deadline);
   waitAll([&] {
     std::lock_guard<std::mutex> lock(mutex);
     return seen.size() >= args.frames;
-  }, stream_end);
+  }, deadline);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   std::lock_guard<std::mutex> lock(mutex);
   const ReaderStats stats = reader.stats();
   std::printf("RESULT images received %zu of %llu, corrupt %llu, dropped by validation %llu\n", seen.size(),
               static_cast<unsigned long long>(args.frames), static_cast<unsigned long long>(corrupt),
               static_cast<unsigned long long>(stats.dropped));
-  std::string missing;
-  for (std::uint64_t seq = 1; seq <= args.frames; ++seq) {
-    if (seen.count(seq) == 0) missing += " " + std::to_string(seq);
-  }
-  if (!missing.empty()) std::printf("MISSING%s\n", missing.c_str());
+  printMissing(args.frames, seen);
   std::fflush(stdout);
   return seen.size() == args.frames && corrupt == 0 && stats.dropped == 0 ? 0 : 1;
 }
@@ -365,29 +389,12 @@ std::int64_t wallClockNs() {
 int runCommandWriter(const Args& args) {
   Participant participant(args.options);
   auto writer = participant.createWriter<msg::VelocityCommand>(kCommandTopic, qosProfile(QosProfile::kControl));
-  auto ready = participant.createReader<msg::Heartbeat>("daisy/test/ready", {}, qosProfile(QosProfile::kMap));
-  const auto deadline = Clock::now() + std::chrono::seconds(args.timeout_s);
-  if (!waitAll([&] { return writer.matchedReaders() >= 1; }, deadline) ||
-      !ready.waitForSample(std::chrono::seconds(args.timeout_s))) {
-    std::printf("TIMEOUT waiting for the reader\n");
-    return 3;
-  }
-  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / args.rate_hz));
-  auto next = Clock::now();
-  std::uint64_t failed = 0;
-  for (std::uint64_t seq = 1; seq <= args.frames; ++seq) {
+  return writePacedStream(participant, writer, args, "commands", [&](std::uint64_t seq) {
     msg::VelocityCommand command = makeSample<msg::VelocityCommand>(1, seq);
     command.linear_mps[0] = static_cast<double>(seq);
-    std::this_thread::sleep_until(next);
     command.stamp_ns = wallClockNs();
-    if (!writer.write(command)) ++failed;
-    next += period;
-  }
-  std::printf("WRITTEN %llu commands, %llu write failures\n", static_cast<unsigned long long>(args.frames),
-              static_cast<unsigned long long>(failed));
-  std::fflush(stdout);
-  waitAll([&] { return writer.matchedReaders() == 0; }, deadline);
-  return failed == 0 ? 0 : 2;
+    return writer.write(command);
+  });
 }
 
 int runCommandReader(const Args& args) {
@@ -403,10 +410,8 @@ int runCommandReader(const Args& args) {
         delay_ms.emplace(static_cast<std::uint64_t>(s.data.linear_mps[0]), delay);
       },
       qosProfile(QosProfile::kControl));
-  auto ready = participant.createWriter<msg::Heartbeat>("daisy/test/ready", qosProfile(QosProfile::kMap));
   const auto deadline = Clock::now() + std::chrono::seconds(args.timeout_s);
-  waitAll([&] { return reader.matchedWriters() >= 1; }, deadline);
-  ready.write(makeSample<msg::Heartbeat>(99, 1));
+  const auto ready = announceReady(participant, reader, deadline);
   waitAll([&] {
     std::lock_guard<std::mutex> lock(mutex);
     return delay_ms.size() >= args.frames;
@@ -418,11 +423,7 @@ int runCommandReader(const Args& args) {
   std::printf("RESULT commands received %zu of %llu, delay p50 %.1f ms max %.1f ms\n", delay_ms.size(),
               static_cast<unsigned long long>(args.frames), delays.empty() ? 0.0 : delays[delays.size() / 2],
               delays.empty() ? 0.0 : delays.back());
-  std::string missing;
-  for (std::uint64_t seq = 1; seq <= args.frames; ++seq) {
-    if (delay_ms.count(seq) == 0) missing += " " + std::to_string(seq);
-  }
-  if (!missing.empty()) std::printf("MISSING%s\n", missing.c_str());
+  printMissing(args.frames, delay_ms);
   std::fflush(stdout);
   return delay_ms.size() == args.frames ? 0 : 1;
 }

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "test_samples.hpp"
 
 #ifdef DAISY_HAVE_FASTDDS
@@ -59,13 +61,21 @@ TYPED_TEST(Conversion, FastDdsRoundTripThroughCdrIsExact) {
   }
 }
 
+/// `image` as the generated Image type serializes it; null if that failed.
+std::unique_ptr<eprosima::fastrtps::rtps::SerializedPayload_t> serializedByGeneratedType(const msg::Image& image) {
+  ::daisy::Image fast;
+  fastdds::toFast(image, fast);
+  ::daisy::ImagePubSubType generated;
+  auto payload = std::make_unique<eprosima::fastrtps::rtps::SerializedPayload_t>(generated.getSerializedSizeProvider(&fast)());
+  if (!generated.serialize(&fast, payload.get())) return nullptr;
+  return payload;
+}
+
 TEST(FastDdsConversion, ImageTopicTypeReadsWhatTheGeneratedTypeWrites) {
   const msg::Image original = makeSample<msg::Image>(4, 9);
-  ::daisy::Image fast;
-  fastdds::toFast(original, fast);
-  ::daisy::ImagePubSubType generated;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(generated.getSerializedSizeProvider(&fast)());
-  ASSERT_TRUE(generated.serialize(&fast, &payload));
+  const auto serialized = serializedByGeneratedType(original);
+  ASSERT_TRUE(serialized);
+  eprosima::fastrtps::rtps::SerializedPayload_t& payload = *serialized;
 
   fastdds::ImageTopicType ours(std::make_shared<PixelBufferPool>());
   ::daisy::Image decoded;
@@ -81,11 +91,9 @@ TEST(FastDdsConversion, ImageTopicTypeReadsWhatTheGeneratedTypeWrites) {
 
 TEST(FastDdsConversion, ImageTopicTypeDecodesIntoASpareBufferOfThePool) {
   const msg::Image original = makeSample<msg::Image>(2, 3);
-  ::daisy::Image fast;
-  fastdds::toFast(original, fast);
-  ::daisy::ImagePubSubType generated;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(generated.getSerializedSizeProvider(&fast)());
-  ASSERT_TRUE(generated.serialize(&fast, &payload));
+  const auto serialized = serializedByGeneratedType(original);
+  ASSERT_TRUE(serialized);
+  eprosima::fastrtps::rtps::SerializedPayload_t& payload = *serialized;
 
   auto pool = std::make_shared<PixelBufferPool>();
   std::vector<unsigned char> spare(original.pixels.size(), 0xee);
