@@ -4,6 +4,7 @@
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -18,6 +19,8 @@ namespace daisy::transport::detail {
 namespace {
 
 /// Cyclone allows one domain object per domain id and process: participants of one process share it.
+/// A domain that other code of the process created with the Cyclone API (another DDS user in the
+/// same process) is shared as it is: its configuration holds, and only its creator deletes it.
 class DomainRegistry {
  public:
   static DomainRegistry& instance() {
@@ -36,6 +39,14 @@ class DomainRegistry {
       return;
     }
     const dds_entity_t domain = dds_create_domain(domain_id, config.c_str());
+    if (domain == DDS_RETCODE_PRECONDITION_NOT_MET) {
+      std::fprintf(stderr,
+                   "daisy transport: cyclonedds domain %u was created outside daisy in this process: "
+                   "its configuration applies, not this participant's options\n",
+                   static_cast<unsigned>(domain_id));
+      domains_.emplace(domain_id, Entry{kForeignDomain, config, 1});
+      return;
+    }
     if (domain < 0) {
       throw TransportError("cyclonedds: dds_create_domain(" + std::to_string(domain_id) +
                            ") failed: " + dds_strretcode(domain));
@@ -47,12 +58,13 @@ class DomainRegistry {
     auto it = domains_.find(domain_id);
     if (it == domains_.end()) return;
     if (--it->second.users == 0) {
-      dds_delete(it->second.domain);
+      if (it->second.domain != kForeignDomain) dds_delete(it->second.domain);
       domains_.erase(it);
     }
   }
 
  private:
+  static constexpr dds_entity_t kForeignDomain = 0;
   struct Entry {
     dds_entity_t domain;
     std::string config;

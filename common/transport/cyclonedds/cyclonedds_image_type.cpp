@@ -7,6 +7,7 @@
 #include <dds/ddsrt/md5.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -345,8 +346,16 @@ void freeSamples(const ddsi_sertype*, void** ptrs, size_t count, dds_free_op_t o
   if ((op & DDS_FREE_ALL_BIT) != 0) dds_free(ptrs[0]);
 }
 
-bool equalTypes(const ddsi_sertype*, const ddsi_sertype*) { return true; }  // name and ops compared by Cyclone
-uint32_t hashType(const ddsi_sertype*) { return 0; }
+/// Every topic keeps its own type object (Cyclone matches endpoints by type name, not by this).
+/// Cyclone makes one serdata of a sample per reader type (from the received fragments, or converted
+/// from a local writer's), so with types of their own no two readers and no writer share one, and
+/// a reader may take its pixels (imageFromSerdata). The price: a local writer's images are copied
+/// twice per local reader (Cyclone's conversion), against once before.
+bool equalTypes(const ddsi_sertype* a, const ddsi_sertype* b) { return a == b; }
+uint32_t hashType(const ddsi_sertype* type) {
+  const auto bits = reinterpret_cast<std::uintptr_t>(type);
+  return static_cast<uint32_t>(bits ^ (bits >> 32));
+}
 size_t noSerializedSize(const ddsi_sertype*, const void*) { return SIZE_MAX; }
 bool noSerializeInto(const ddsi_sertype*, const void*, void*, size_t) { return false; }
 
@@ -384,7 +393,7 @@ dds_entity_t createImageTopic(dds_entity_t participant, const std::string& name,
     freeType(made);  // ownership passes to Cyclone only on success
     return topic;
   }
-  *type = used;  // an equal type already known in the domain may stand in for `made`
+  *type = used;  // `made`: no other type is equal to it (equalTypes)
   return topic;
 }
 
@@ -403,8 +412,10 @@ ddsi_serdata* imageSerdata(const ddsi_sertype* type, msg::Image&& image) {
 bool imageFromSerdata(ddsi_serdata* serdata, msg::Image& out) {
   if (serdata->ops != &kSerdataOps || serdata->kind != SDK_DATA) return false;
   ImageSerdata* d = of(serdata);
-  // With one reference (the caller's) nobody else can see the serdata: its pixels can move.
-  if (ddsrt_atomic_ld32(&serdata->refc) == 1) {
+  // A received serdata belongs to one reader (equalTypes). Besides the caller's reference, at most
+  // the delivery in progress holds one (a take in the reader's listener), and it only drops it.
+  // More references are not expected; then the pixels are copied.
+  if (ddsrt_atomic_ld32(&serdata->refc) <= 2) {
     out = std::move(d->image);
   } else {
     out = d->image;

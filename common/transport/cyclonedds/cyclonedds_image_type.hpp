@@ -33,8 +33,9 @@ dds_entity_t createImageTopic(dds_entity_t participant, const std::string& name,
 /// (moved from `image`); nullptr when out of memory.
 ddsi_serdata* imageSerdata(const ddsi_sertype* type, msg::Image&& image);
 
-/// Fills `out` from a received serialized image of this type: the pixels are moved when the caller
-/// holds the only reference, else copied. False if `serdata` is of another type or a key only.
+/// Fills `out` from a received serialized image of this type, taken from a reader's history: the
+/// pixels are moved (no other reader shares it), or copied if more than the caller and the delivery
+/// in progress hold it. False if `serdata` is of another type or a key only.
 bool imageFromSerdata(ddsi_serdata* serdata, msg::Image& out);
 
 }  // namespace daisy::transport::cyclonedds

@@ -4,12 +4,12 @@
 
 namespace daisy::transport::bench {
 
-const char* pingTopic(Channel channel) {
-  return channel == Channel::kLatency ? "daisy/bench/ping" : "daisy/bench/burst_ping";
+std::string pingTopic(const LinkConfig& config, Channel channel) {
+  return "daisy/bench/" + config.path + (channel == Channel::kLatency ? "/ping" : "/burst_ping");
 }
 
-const char* pongTopic(Channel channel) {
-  return channel == Channel::kLatency ? "daisy/bench/pong" : "daisy/bench/burst_pong";
+std::string pongTopic(const LinkConfig& config, Channel channel) {
+  return "daisy/bench/" + config.path + (channel == Channel::kLatency ? "/pong" : "/burst_pong");
 }
 
 Qos benchQos(Channel channel) {

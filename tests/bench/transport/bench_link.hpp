@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "transport/options.hpp"
 #include "transport/qos.hpp"
@@ -18,6 +19,8 @@ struct LinkConfig {
   Backend backend = Backend::kFastDds;
   std::uint32_t domain = 50;
   bool pong = false;
+  /// "daisy" or "raw": the paths of one process pair share the domain, each on its own topics.
+  std::string path = "daisy";
 };
 
 /// Each link has two topic pairs. Latency: one sample in flight, keep last 1, as ddsperf's
@@ -39,9 +42,9 @@ class Link {
   virtual bool send(Channel channel, std::uint64_t sequence) = 0;
 };
 
-/// The ping's topic and the pong's topic of a channel.
-const char* pingTopic(Channel channel);
-const char* pongTopic(Channel channel);
+/// The ping's topic and the pong's topic of a path's channel.
+std::string pingTopic(const LinkConfig& config, Channel channel);
+std::string pongTopic(const LinkConfig& config, Channel channel);
 
 std::unique_ptr<Link> makeDaisyLink(const LinkConfig& config, OnReply on_reply);
 std::unique_ptr<Link> makeRawFastDdsLink(const LinkConfig& config, OnReply on_reply);

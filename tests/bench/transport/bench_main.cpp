@@ -4,7 +4,8 @@
 //   transport_bench --role ping --path daisy,raw --dds fastdds|cyclonedds --domain N --sizes 64,4096,...
 //
 // Each path of --path (daisy's API, the vendor's raw API) gets its own participant in both
-// processes, path i on domain N + i. The ping measures, per size and path, the round trip of one
+// processes, all on domain N and each path on its own topics (so that Cyclone's paths share one
+// domain object per process, as a process of one participant has it). The ping measures, per size and path, the round trip of one
 // sample in flight on the latency topics (p50, p99; after a warm-up, see kWarmupRoundTrips, the
 // measured round trips alternate between the paths in blocks), and the echo throughput of a burst
 // on the throughput topics (samples per second that make the full round trip, at most about 4 MB in
@@ -157,36 +158,40 @@ bool waitMatched(const Link& link, std::chrono::seconds timeout) {
   return true;
 }
 
-/// One link per path, path i on domain config.domain + i: the paths share the processes.
-std::vector<std::unique_ptr<Link>> makeLinks(const std::vector<std::string>& paths, LinkConfig config,
-                                             const OnReply& on_reply) {
-  std::vector<std::unique_ptr<Link>> links;
-  const std::uint32_t base = config.domain;
-  for (std::size_t i = 0; i < paths.size(); ++i) {
-    config.domain = base + static_cast<std::uint32_t>(i);
-    links.push_back(makeLink(paths[i], config, on_reply));
+/// The links of a process, one per path, closed in the reverse order of their making: with Cyclone
+/// the first one made the domain object, and deleting it deletes every participant in it.
+class Links {
+ public:
+  Links(const std::vector<std::string>& paths, LinkConfig config, const OnReply& on_reply) {
+    for (const std::string& path : paths) {
+      config.path = path;
+      links_.push_back(makeLink(path, config, on_reply));
+    }
   }
-  return links;
-}
+  ~Links() {
+    while (!links_.empty()) links_.pop_back();
+  }
+  Links(const Links&) = delete;
+  Links& operator=(const Links&) = delete;
 
-bool waitAllMatched(const std::vector<std::unique_ptr<Link>>& links, std::chrono::seconds timeout) {
-  for (const auto& link : links) {
-    if (!waitMatched(*link, timeout)) return false;
+  std::size_t size() const { return links_.size(); }
+  Link& operator[](std::size_t i) const { return *links_[i]; }
+  bool anyMatched() const {
+    return std::any_of(links_.begin(), links_.end(), [](const auto& link) { return link->matched(); });
   }
-  return true;
-}
+  bool waitAllMatched(std::chrono::seconds timeout) const {
+    return std::all_of(links_.begin(), links_.end(), [&](const auto& link) { return waitMatched(*link, timeout); });
+  }
+
+ private:
+  std::vector<std::unique_ptr<Link>> links_;
+};
 
 int runPong(const std::vector<std::string>& paths, const LinkConfig& config, int timeout_s) {
-  const auto links = makeLinks(paths, config, [](std::uint64_t) {});
-  if (!waitAllMatched(links, std::chrono::seconds(timeout_s))) return 3;
+  const Links links(paths, config, [](std::uint64_t) {});
+  if (!links.waitAllMatched(std::chrono::seconds(timeout_s))) return 3;
   const auto deadline = Clock::now() + std::chrono::seconds(timeout_s);
-  auto any_matched = [&] {
-    for (const auto& link : links) {
-      if (link->matched()) return true;
-    }
-    return false;
-  };
-  while (any_matched() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  while (links.anyMatched() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   return 0;
 }
 
@@ -194,10 +199,10 @@ int runPing(const std::vector<std::string>& paths, const LinkConfig& config, con
             int timeout_s) {
   Mailbox mailbox;
   PingLoop loop;
-  const auto links = makeLinks(paths, config, [&](std::uint64_t seq) {
+  const Links links(paths, config, [&](std::uint64_t seq) {
     if (!loop.onReply(seq)) mailbox.post();
   });
-  if (!waitAllMatched(links, std::chrono::seconds(timeout_s))) {
+  if (!links.waitAllMatched(std::chrono::seconds(timeout_s))) {
     std::fprintf(stderr, "transport_bench: no pong\n");
     return 3;
   }
@@ -217,9 +222,9 @@ int runPing(const std::vector<std::string>& paths, const LinkConfig& config, con
   for (const std::size_t size : sizes) {
     const int count = size <= 4096 ? 2000 : size <= 400000 ? 600 : size <= 1000000 ? 400 : 200;
     const int burst = size <= 4096 ? 4000 : size <= 400000 ? 200 : size <= 1000000 ? 100 : 50;
-    for (const auto& link : links) {
-      link->resize(size);
-      if (!roundTrips(*link, size, kWarmupRoundTrips, kWarmupTime, 1)) return 4;
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      links[i].resize(size);
+      if (!roundTrips(links[i], size, kWarmupRoundTrips, kWarmupTime, 1)) return 4;
     }
     // The measured round trips alternate between the paths in blocks (order A B, B A, ...), so that
     // every path meets the same stretches of a shared machine.
@@ -227,13 +232,13 @@ int runPing(const std::vector<std::string>& paths, const LinkConfig& config, con
     for (int block = 0; block < kBlocks; ++block) {
       for (std::size_t j = 0; j < links.size(); ++j) {
         const std::size_t i = block % 2 == 0 ? j : links.size() - 1 - j;
-        if (!roundTrips(*links[i], size, 0, Clock::duration::zero(), count / kBlocks)) return 4;
+        if (!roundTrips(links[i], size, 0, Clock::duration::zero(), count / kBlocks)) return 4;
         const std::vector<double> block_us = loop.rtt_us();
         rtt_us[i].insert(rtt_us[i].end(), block_us.begin(), block_us.end());
       }
     }
     for (std::size_t i = 0; i < links.size(); ++i) {
-      Link& link = *links[i];
+      Link& link = links[i];
       // Throughput: `burst` samples pipelined with at most `window` in flight (about 4 MB: an echo
       // that blocks on a full writer history would otherwise stall both sides); counts samples that
       // came all the way back. The throughput topics warm up as the latency ones do, with an
@@ -299,8 +304,8 @@ int main(int argc, char** argv) {
     std::stringstream ss(path_list);
     for (std::string item; std::getline(ss, item, ',');) paths.push_back(item);
   }
-  const bool paths_ok = !paths.empty() && std::all_of(paths.begin(), paths.end(), [](const std::string& p) {
-    return p == "daisy" || p == "raw";
+  const bool paths_ok = !paths.empty() && std::all_of(paths.begin(), paths.end(), [&](const std::string& p) {
+    return (p == "daisy" || p == "raw") && std::count(paths.begin(), paths.end(), p) == 1;
   });
   if ((role != "ping" && role != "pong") || !paths_ok) {
     std::fprintf(stderr, "usage: transport_bench --role ping|pong --path daisy|raw[,daisy|raw...] "

@@ -24,8 +24,8 @@ class DaisyLink final : public Link {
       : pong_(config.pong),
         on_reply_(std::move(on_reply)),
         participant_(ParticipantOptions::loopback(config.backend, config.domain)),
-        latency_(participant_, config.pong, Channel::kLatency, *this),
-        throughput_(participant_, config.pong, Channel::kThroughput, *this) {}
+        latency_(participant_, config, Channel::kLatency, *this),
+        throughput_(participant_, config, Channel::kThroughput, *this) {}
 
   bool matched() const override { return latency_.matched() && throughput_.matched(); }
   void resize(std::size_t bytes) override {
@@ -50,11 +50,11 @@ class DaisyLink final : public Link {
  private:
   /// One channel: the pong echoes on it, the ping hands the latency reply's buffer back to send.
   struct Endpoints {
-    Endpoints(Participant& participant, bool pong, Channel channel, DaisyLink& link)
-        : writer(participant.createWriter<msg::Image>(pong ? pongTopic(channel) : pingTopic(channel),
-                                                      benchQos(channel))),
+    Endpoints(Participant& participant, const LinkConfig& config, Channel channel, DaisyLink& link)
+        : writer(participant.createWriter<msg::Image>(
+              config.pong ? pongTopic(config, channel) : pingTopic(config, channel), benchQos(channel))),
           reader(participant.createReader<msg::Image>(
-              pong ? pingTopic(channel) : pongTopic(channel),
+              config.pong ? pingTopic(config, channel) : pongTopic(config, channel),
               [this, &link, channel](Sample<msg::Image>&& s) { link.onSample(channel, *this, std::move(s)); },
               benchQos(channel))) {}
     bool matched() const { return writer.matchedReaders() > 0 && reader.matchedWriters() > 0; }

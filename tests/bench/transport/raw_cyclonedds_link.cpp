@@ -18,13 +18,16 @@ class RawCycloneLink final : public Link {
  public:
   RawCycloneLink(const LinkConfig& config, OnReply on_reply) : pong_(config.pong), on_reply_(std::move(on_reply)) {
     const std::string xml = cyclonedds::configXml(ParticipantOptions::loopback(config.backend, config.domain));
+    // The other path of the process pair may have made the domain (the same configuration): then
+    // this path joins it, as its second participant, and leaves its deletion to the creator.
     domain_ = dds_create_domain(config.domain, xml.c_str());
+    if (domain_ == DDS_RETCODE_PRECONDITION_NOT_MET) domain_ = 0;
     participant_ = dds_create_participant(config.domain, nullptr, nullptr);
     for (const Channel channel : kChannels) {
       Endpoints& e = endpoints(channel);
       e.link = this;
-      const dds_entity_t ping = dds_create_topic(participant_, &daisy_Image_desc, pingTopic(channel), nullptr, nullptr);
-      const dds_entity_t pong = dds_create_topic(participant_, &daisy_Image_desc, pongTopic(channel), nullptr, nullptr);
+      const dds_entity_t ping = dds_create_topic(participant_, &daisy_Image_desc, pingTopic(config, channel).c_str(), nullptr, nullptr);
+      const dds_entity_t pong = dds_create_topic(participant_, &daisy_Image_desc, pongTopic(config, channel).c_str(), nullptr, nullptr);
       dds_qos_t* wq = dds_create_qos();
       cyclonedds::applyQos(benchQos(channel), wq, true);
       dds_qos_t* rq = dds_create_qos();
@@ -40,7 +43,7 @@ class RawCycloneLink final : public Link {
     }
     if (domain_ < 0 || participant_ < 0) throw std::runtime_error("raw cyclonedds: setup failed");
   }
-  ~RawCycloneLink() override { dds_delete(domain_); }
+  ~RawCycloneLink() override { dds_delete(domain_ != 0 ? domain_ : participant_); }
 
   bool matched() const override {
     for (const Endpoints* e : {&latency_, &throughput_}) {
@@ -118,7 +121,7 @@ class RawCycloneLink final : public Link {
 
   bool pong_;
   OnReply on_reply_;
-  dds_entity_t domain_ = 0;
+  dds_entity_t domain_ = 0;  // 0: the domain is the other path's
   dds_entity_t participant_ = 0;
   std::mutex mutex_;
   std::vector<std::uint8_t> prepared_;

@@ -38,8 +38,8 @@ class RawFastLink final : public Link {
     for (const Channel channel : kChannels) {
       Endpoints& e = endpoints(channel);
       e.link = this;
-      auto* ping = participant_->create_topic(pingTopic(channel), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-      auto* pong = participant_->create_topic(pongTopic(channel), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+      auto* ping = participant_->create_topic(pingTopic(config, channel), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+      auto* pong = participant_->create_topic(pongTopic(config, channel), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
       e.writer = publisher->create_datawriter(pong_ ? pong : ping, fastdds::writerQos(benchQos(channel)));
       e.reader = subscriber->create_datareader(pong_ ? ping : pong, fastdds::readerQos(benchQos(channel)), &e,
                                                dds::StatusMask::data_available());

@@ -21,13 +21,15 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# Each round runs one process pair per backend that carries both paths (daisy on domain N, raw on
-# N + 1, or the reverse): their measured round trips alternate in blocks within the pair, so both
-# meet the same moments of a shared machine and the same process start-up (one pair's latency stays
-# within a few per cent while it runs, but differs by up to +-15% from the next pair's at the large
-# sizes). Rounds alternate which path comes first (the first participant of a pair was up to 10%
-# slower at 2.7 MB), so an even number of rounds treats both alike; each row of the JSON is the
-# median over the rounds.
+# Each round runs one process pair per backend that carries both paths (a participant each, on one
+# domain, each path on its own topics): their measured round trips alternate in blocks within the
+# pair, so both meet the same moments of a shared machine and the same process start-up (one pair's
+# latency stays within a few per cent while it runs, but differs by up to +-15% from the next pair's
+# at the large sizes). On one domain, Cyclone's two participants share the process's one domain
+# object, as ddsperf's single participant has it (a second domain object cost about 6% at 307,200 B).
+# Rounds alternate which path comes first (the first participant of a pair was up to 10% slower at
+# 2.7 MB), so an even number of rounds treats both alike; each row of the JSON is the median over
+# the rounds.
 rounds="${DAISY_BENCH_ROUNDS:-6}"
 for round in $(seq "$rounds"); do
 domain=50

@@ -1,6 +1,7 @@
 # Multi-process transport tests: real DDS traffic on loopback (label integration) and between
-# network namespaces the test creates (label netns). Domain ids: interop 10-17,
-# large samples 30-39, netns 60-69, discovery 70-79; the benchmark uses 50-59.
+# network namespaces the test creates (label netns). Domain ids: interop 10-17, large samples
+# 30-41, netns 60-69, discovery 70-79, shared Cyclone domain 80-81, local image readers 82-83;
+# the benchmark uses 50-59.
 # (validation uses 100-119.) Interop needs both vendors.
 if(NOT DAISY_WITH_FASTDDS OR NOT DAISY_WITH_CYCLONEDDS)
   return()
@@ -56,3 +57,8 @@ target_compile_definitions(transport_discovery_server_test PRIVATE DAISY_TRANSPO
 add_dependencies(transport_discovery_server_test transport_peer)
 # Best-effort 83 MB/s streams lose frames when other tests compete for the 2 cores: run alone.
 set_tests_properties(transport_large_image_test PROPERTIES RUN_SERIAL TRUE)
+
+daisy_test(transport_cyclonedds_shared_domain_test SOURCES cyclonedds_shared_domain_test.cpp LIBS daisy_transport
+  LABELS integration TIMEOUT 60)
+daisy_test(transport_local_image_readers_test SOURCES local_image_readers_test.cpp
+  LIBS daisy_transport daisy_transport_test_samples LABELS integration TIMEOUT 60)

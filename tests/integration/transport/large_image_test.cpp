@@ -5,7 +5,9 @@
 // (heap_tuning.hpp) and Cyclone's queued delivery of best-effort samples keep writer and reader
 // from falling behind and bursting. Two more streams go from daisy's Cyclone writer (daisy's own
 // Image type) to a reader of the idlc type through Cyclone's C API, one of a size that needs
-// padding: the wire form must be Cyclone's own.
+// padding: the wire form must be Cyclone's own. Two more go to three readers in one process (two
+// on one participant): every reader must get every frame intact, although daisy's Cyclone reader
+// takes the received pixels instead of copying them.
 
 #include <gtest/gtest.h>
 
@@ -28,6 +30,7 @@ struct StreamCase {
   std::uint32_t height;
   std::uint32_t domain;
   bool generated_reader = false;  ///< the reader: transport_raw_image_reader (Cyclone, idlc type)
+  int readers = 1;                ///< daisy readers in the reader process
 };
 
 class LargeImages : public ::testing::TestWithParam<StreamCase> {};
@@ -39,7 +42,8 @@ TEST_P(LargeImages, EveryFrameAt30HzArrivesIntact) {
     return std::vector<std::string>{DAISY_TRANSPORT_PEER, "--role", role, "--dds", std::string(backendName(b)),
                                     "--domain", std::to_string(c.domain), "--scenario", "images",
                                     "--width", std::to_string(c.width), "--height", std::to_string(c.height),
-                                    "--frames", "60", "--rate-hz", "30", "--timeout-s", "30"};
+                                    "--frames", "60", "--rate-hz", "30", "--timeout-s", "30",
+                                    "--readers", std::to_string(c.readers)};
   };
   const std::vector<std::string> raw_reader = {DAISY_RAW_IMAGE_READER, "--domain", std::to_string(c.domain),
                                                "--width", std::to_string(c.width), "--height", std::to_string(c.height),
@@ -62,11 +66,14 @@ INSTANTIATE_TEST_SUITE_P(
                       StreamCase{kFast, kFast, 1280, 720, 34}, StreamCase{kCyclone, kCyclone, 1280, 720, 35},
                       StreamCase{kFast, kCyclone, 1280, 720, 36}, StreamCase{kCyclone, kFast, 1280, 720, 37},
                       StreamCase{kCyclone, kCyclone, 640, 480, 38, true},
-                      StreamCase{kCyclone, kCyclone, 641, 479, 39, true}),  // 921,117 B: padded to 4
+                      StreamCase{kCyclone, kCyclone, 641, 479, 39, true},  // 921,117 B: padded to 4
+                      StreamCase{kCyclone, kCyclone, 640, 480, 40, false, 3},
+                      StreamCase{kFast, kFast, 640, 480, 41, false, 3}),
     [](const ::testing::TestParamInfo<StreamCase>& info) {
       const auto n = [](Backend b) { return b == Backend::kFastDds ? std::string("Fast") : std::string("Cyclone"); };
       return n(info.param.writer) + "To" + (info.param.generated_reader ? std::string("CycloneIdlc") : n(info.param.reader)) +
-             "_" + std::to_string(info.param.width) + "x" + std::to_string(info.param.height);
+             "_" + std::to_string(info.param.width) + "x" + std::to_string(info.param.height) +
+             (info.param.readers > 1 ? "_" + std::to_string(info.param.readers) + "Readers" : std::string());
     });
 
 }  // namespace

@@ -2,7 +2,7 @@
 //
 //   transport_peer --role writer|reader --dds fastdds|cyclonedds --domain N --scenario live|late
 //                  [--instances K] [--timeout-s S] [--interface IP] [--peer IP] [--multicast]
-//                  [--discovery-server IP:PORT] [--no-shm]
+//                  [--discovery-server IP:PORT] [--no-shm] [--readers K]
 //
 // live: the reader announces itself on daisy/test/ready once every reader matched; the writer then
 //       writes K keyed instances of every type, disposes instance 0 and unregisters instance 1.
@@ -11,7 +11,9 @@
 //       prints READY; a reader started afterwards must get exactly revision 3 of every instance.
 // images: the writer streams --frames RGB images of --width x --height at --rate-hz with the
 //       sensor-data QoS (best effort); the reader checks every frame's size and content and
-//       prints "RESULT images received R of N" (exit 0 only if R == N: no loss).
+//       prints "RESULT images received R of N" (exit 0 only if R == N: no loss). With --readers K
+//       the reader process holds K readers of the stream, on two participants; R is the fewest
+//       any of them received intact.
 // commands: the writer streams --frames VelocityCommand samples at --rate-hz with the control QoS
 //       (reliable, keep last 32), each stamped with the wall clock when written; the reader prints
 //       "RESULT commands received R of N, delay p50 A ms max B ms" (write to receipt, one clock:
@@ -61,6 +63,7 @@ struct Args {
   std::uint32_t height = 480;
   std::uint64_t frames = 60;
   double rate_hz = 30.0;
+  int readers = 1;
   ParticipantOptions options;
 };
 
@@ -348,34 +351,55 @@ int runImageWriter(const Args& args) {
 }
 
 int runImageReader(const Args& args) {
-  Participant participant(args.options);
+  // Readers alternate between two participants, so that some share one and some do not.
+  Participant first(args.options);
+  std::unique_ptr<Participant> second;
+  if (args.readers > 1) second = std::make_unique<Participant>(args.options);
+  struct Tally {
+    std::set<std::uint64_t> seen;
+    std::uint64_t corrupt = 0;
+  };
   std::mutex mutex;
-  std::set<std::uint64_t> seen;
-  std::uint64_t corrupt = 0;
-  auto reader = participant.createReader<msg::Image>(
-      kImageTopic,
-      [&](Sample<msg::Image>&& s) {
-        if (!s.info.valid_data) return;
-        const bool intact = frameIsIntact(s.data, args.width, args.height);
-        std::lock_guard<std::mutex> lock(mutex);
-        if (intact) seen.insert(s.data.sequence_number); else ++corrupt;
-      },
-      defaultQos<msg::Image>());
+  std::vector<Tally> tallies(static_cast<std::size_t>(args.readers));
+  std::vector<Reader<msg::Image>> readers;
+  for (int i = 0; i < args.readers; ++i) {
+    Participant& participant = i % 2 == 0 ? first : *second;
+    readers.push_back(participant.createReader<msg::Image>(
+        kImageTopic,
+        [&, i](Sample<msg::Image>&& s) {
+          if (!s.info.valid_data) return;
+          const bool intact = frameIsIntact(s.data, args.width, args.height);
+          std::lock_guard<std::mutex> lock(mutex);
+          Tally& t = tallies[static_cast<std::size_t>(i)];
+          if (intact) t.seen.insert(s.data.sequence_number); else ++t.corrupt;
+        },
+        defaultQos<msg::Image>()));
+  }
   const auto deadline = Clock::now() + std::chrono::seconds(args.timeout_s);
-  const auto ready = announceReady(participant, reader, deadline);
+  for (const auto& reader : readers) waitAll([&] { return reader.matchedWriters() >= 1; }, deadline);
+  const auto ready = announceReady(first, readers.front(), deadline);
+  auto fewest = [&] {
+    std::size_t n = tallies.front().seen.size();
+    for (const Tally& t : tallies) n = std::min(n, t.seen.size());
+    return n;
+  };
   waitAll([&] {
     std::lock_guard<std::mutex> lock(mutex);
-    return seen.size() >= args.frames;
+    return fewest() >= args.frames;
   }, deadline);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   std::lock_guard<std::mutex> lock(mutex);
-  const ReaderStats stats = reader.stats();
-  std::printf("RESULT images received %zu of %llu, corrupt %llu, dropped by validation %llu\n", seen.size(),
+  std::uint64_t corrupt = 0, dropped = 0;
+  for (std::size_t i = 0; i < readers.size(); ++i) {
+    corrupt += tallies[i].corrupt;
+    dropped += readers[i].stats().dropped;
+  }
+  std::printf("RESULT images received %zu of %llu, corrupt %llu, dropped by validation %llu\n", fewest(),
               static_cast<unsigned long long>(args.frames), static_cast<unsigned long long>(corrupt),
-              static_cast<unsigned long long>(stats.dropped));
-  printMissing(args.frames, seen);
+              static_cast<unsigned long long>(dropped));
+  for (const Tally& t : tallies) printMissing(args.frames, t.seen);
   std::fflush(stdout);
-  return seen.size() == args.frames && corrupt == 0 && stats.dropped == 0 ? 0 : 1;
+  return fewest() == args.frames && corrupt == 0 && dropped == 0 ? 0 : 1;
 }
 
 // ---- command stream ---------------------------------------------------------------------------------
@@ -448,6 +472,7 @@ bool parse(int argc, char** argv, Args& args) {
     else if (a == "--height") args.height = static_cast<std::uint32_t>(std::stoul(next()));
     else if (a == "--frames") args.frames = std::stoull(next());
     else if (a == "--rate-hz") args.rate_hz = std::stod(next());
+    else if (a == "--readers") args.readers = std::stoi(next());
     else if (a == "--interface") interfaces.push_back(next());
     else if (a == "--peer") peers.push_back(next());
     else if (a == "--multicast") multicast = true;
@@ -467,7 +492,7 @@ bool parse(int argc, char** argv, Args& args) {
   args.options.name = "transport_peer-" + args.role;
   return (args.role == "writer" || args.role == "reader") && (args.scenario == "live" || args.scenario == "late" || args.scenario == "images" ||
           args.scenario == "commands") &&
-         args.instances >= 2;
+         args.instances >= 2 && args.readers >= 1;
 }
 
 }  // namespace
@@ -476,7 +501,8 @@ int main(int argc, char** argv) {
   Args args;
   if (!parse(argc, argv, args)) {
     std::fprintf(stderr, "usage: transport_peer --role writer|reader --dds fastdds|cyclonedds --domain N "
-                         "--scenario live|late|images|commands [--instances K>=2] [--timeout-s S] [--width W --height H --frames N --rate-hz R]\n");
+                         "--scenario live|late|images|commands [--instances K>=2] [--timeout-s S] [--width W --height H --frames N --rate-hz R] "
+                         "[--readers K]\n");
     return 64;
   }
   alarm(static_cast<unsigned>(args.timeout_s + 20));  // never outlive a test that lost track of us

@@ -173,18 +173,34 @@ TEST(CycloneImageType, ReferencesEveryRangeExactly) {
   }
 }
 
-TEST(CycloneImageType, PixelsMoveOnlyToASoleOwner) {
+TEST(CycloneImageType, PixelsMoveUnlessMoreThanTheDeliveryHoldsTheSample) {
   TypePtr type(cyclonedds::newImageType());
   const msg::Image image = bigImage(1000);
   SerdataPtr d(imageSerdata(type.get(), msg::Image(image)));
-  ddsi_serdata* second = ddsi_serdata_ref(d.get());
-  msg::Image copy;
-  ASSERT_TRUE(imageFromSerdata(d.get(), copy));
-  EXPECT_EQ(copy, image);
-  ddsi_serdata_unref(second);
+  ddsi_serdata* delivery = ddsi_serdata_ref(d.get());
+  ddsi_serdata* third = ddsi_serdata_ref(d.get());
+  for (int i = 0; i < 2; ++i) {  // three holders: copied, so the second take sees the pixels too
+    msg::Image copy;
+    ASSERT_TRUE(imageFromSerdata(d.get(), copy));
+    EXPECT_EQ(copy, image);
+  }
+  ddsi_serdata_unref(third);
   msg::Image moved;
-  ASSERT_TRUE(imageFromSerdata(d.get(), moved));
+  ASSERT_TRUE(imageFromSerdata(d.get(), moved));  // the taker and the delivery: moved
   EXPECT_EQ(moved, image);
+  msg::Image after;
+  ASSERT_TRUE(imageFromSerdata(d.get(), after));
+  EXPECT_TRUE(after.pixels.empty());
+  ddsi_serdata_unref(delivery);
+}
+
+TEST(CycloneImageType, EveryTypeObjectIsItsOwn) {
+  // Cyclone makes one serdata of a sample per reader type: types of their own keep readers from
+  // sharing one whose pixels a taker moves.
+  TypePtr a(cyclonedds::newImageType());
+  TypePtr b(cyclonedds::newImageType());
+  EXPECT_TRUE(a->ops->equal(a.get(), a.get()));
+  EXPECT_FALSE(a->ops->equal(a.get(), b.get()));
 }
 
 TEST(CycloneImageType, ConvertsTheGeneratedCSample) {

@@ -23,7 +23,7 @@ using namespace std::chrono_literals;
 using transport::testing::ChildProcess;
 using transport::testing::TempDir;
 
-constexpr std::uint32_t kDomain = 140;  // helper B2's range is 140-159
+constexpr std::uint32_t kDomain = 140;  // the fusion node tests use 140-159
 
 std::vector<std::string> fusionArgs(const std::string& map_file) {
   return {DAISY_FUSION, "--scenario", testing::scenarioPath("greenhouse-aisle.json"), "--vehicle", "wmr1",

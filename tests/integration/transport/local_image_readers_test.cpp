@@ -1,0 +1,102 @@
+// Images written and read in one process: a writer and three readers of its topic, two on the
+// writer's participant and one on another. Every reader must get every frame intact. With Cyclone
+// DDS this is local delivery, where a written sample reaches the readers without the network and
+// daisy's reader takes the pixels of what it receives instead of copying them.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <vector>
+
+#include "image_frames.hpp"
+#include "transport/participant.hpp"
+
+namespace daisy::transport {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::fillFrame;
+using testing::frameIsIntact;
+using testing::kImageTopic;
+
+constexpr std::uint32_t kWidth = 640, kHeight = 480;
+constexpr std::uint64_t kFrames = 30;
+
+struct LocalCase {
+  Backend backend;
+  std::uint32_t domain;
+  QosProfile profile;  ///< best effort (sensor data) or reliable (state)
+};
+
+class LocalImageReaders : public ::testing::TestWithParam<LocalCase> {};
+
+TEST_P(LocalImageReaders, EveryReaderGetsEveryFrameIntact) {
+  const LocalCase c = GetParam();
+  Participant writer_side(ParticipantOptions::loopback(c.backend, c.domain));
+  Participant other(ParticipantOptions::loopback(c.backend, c.domain));
+  Qos qos = qosProfile(c.profile);
+  qos.depth = static_cast<int>(kFrames);  // deep enough that nothing is replaced
+
+  struct Tally {
+    std::set<std::uint64_t> intact;
+    int corrupt = 0;
+  };
+  std::mutex mutex;
+  std::vector<Tally> tallies(3);
+  std::vector<Reader<msg::Image>> readers;
+  for (std::size_t i = 0; i < tallies.size(); ++i) {
+    Participant& p = i == 2 ? other : writer_side;
+    readers.push_back(p.createReader<msg::Image>(
+        kImageTopic,
+        [&, i](Sample<msg::Image>&& s) {
+          if (!s.info.valid_data) return;
+          const bool ok = frameIsIntact(s.data, kWidth, kHeight);
+          std::lock_guard<std::mutex> lock(mutex);
+          if (ok) tallies[i].intact.insert(s.data.sequence_number); else ++tallies[i].corrupt;
+        },
+        qos));
+  }
+  auto writer = writer_side.createWriter<msg::Image>(kImageTopic, qos);
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (writer.matchedReaders() < 3 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  ASSERT_EQ(writer.matchedReaders(), 3);
+
+  for (std::uint64_t seq = 1; seq <= kFrames; ++seq) {
+    msg::Image image;
+    fillFrame(image, seq, kWidth, kHeight);
+    ASSERT_TRUE(writer.write(std::move(image)));
+    std::this_thread::sleep_for(5ms);
+  }
+  auto all_arrived = [&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const Tally& t : tallies) {
+      if (t.intact.size() + static_cast<std::size_t>(t.corrupt) < kFrames) return false;
+    }
+    return true;
+  };
+  while (!all_arrived() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+
+  std::lock_guard<std::mutex> lock(mutex);
+  for (std::size_t i = 0; i < tallies.size(); ++i) {
+    EXPECT_EQ(tallies[i].intact.size(), kFrames) << "reader " << i;
+    EXPECT_EQ(tallies[i].corrupt, 0) << "reader " << i;
+    EXPECT_EQ(readers[i].stats().dropped, 0u) << "reader " << i;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Backends, LocalImageReaders,
+    ::testing::Values(LocalCase{Backend::kFastDds, 82, QosProfile::kSensorData},
+                      LocalCase{Backend::kFastDds, 82, QosProfile::kState},
+                      LocalCase{Backend::kCycloneDds, 83, QosProfile::kSensorData},
+                      LocalCase{Backend::kCycloneDds, 83, QosProfile::kState}),
+    [](const ::testing::TestParamInfo<LocalCase>& info) {
+      return std::string(info.param.backend == Backend::kFastDds ? "Fast" : "Cyclone") +
+             (info.param.profile == QosProfile::kSensorData ? "BestEffort" : "Reliable");
+    });
+
+}  // namespace
+}  // namespace daisy::transport
