@@ -5,11 +5,12 @@
 //
 // Each path of --path (daisy's API, the vendor's raw API) gets its own participant in both
 // processes, all on domain N and each path on its own topics (so that Cyclone's paths share one
-// domain object per process, as a process of one participant has it). The ping measures, per size and path, the round trip of one
-// sample in flight on the latency topics (p50, p99; after a warm-up, see kWarmupRoundTrips, the
-// measured round trips alternate between the paths in blocks), and the echo throughput of a burst
-// on the throughput topics (samples per second that make the full round trip, at most about 4 MB in
-// flight), and prints one JSON row per size and path. The pong echoes until the ping leaves.
+// domain object per process, as a process of one participant has it). The ping measures, per size
+// and path, the round trip of one sample in flight on the latency topics (p50, p99; after a
+// warm-up, see kWarmupRoundTrips, the measured round trips alternate between the paths in blocks),
+// and the echo throughput of a burst on the throughput topics (samples per second that make the
+// full round trip, at most about 4 MB in flight), and prints one JSON row per size and path. The
+// pong echoes until the ping leaves.
 
 #include <unistd.h>
 

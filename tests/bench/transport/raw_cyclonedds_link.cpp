@@ -26,8 +26,10 @@ class RawCycloneLink final : public Link {
     for (const Channel channel : kChannels) {
       Endpoints& e = endpoints(channel);
       e.link = this;
-      const dds_entity_t ping = dds_create_topic(participant_, &daisy_Image_desc, pingTopic(config, channel).c_str(), nullptr, nullptr);
-      const dds_entity_t pong = dds_create_topic(participant_, &daisy_Image_desc, pongTopic(config, channel).c_str(), nullptr, nullptr);
+      const dds_entity_t ping =
+          dds_create_topic(participant_, &daisy_Image_desc, pingTopic(config, channel).c_str(), nullptr, nullptr);
+      const dds_entity_t pong =
+          dds_create_topic(participant_, &daisy_Image_desc, pongTopic(config, channel).c_str(), nullptr, nullptr);
       dds_qos_t* wq = dds_create_qos();
       cyclonedds::applyQos(benchQos(channel), wq, true);
       dds_qos_t* rq = dds_create_qos();

@@ -501,8 +501,8 @@ int main(int argc, char** argv) {
   Args args;
   if (!parse(argc, argv, args)) {
     std::fprintf(stderr, "usage: transport_peer --role writer|reader --dds fastdds|cyclonedds --domain N "
-                         "--scenario live|late|images|commands [--instances K>=2] [--timeout-s S] [--width W --height H --frames N --rate-hz R] "
-                         "[--readers K]\n");
+                         "--scenario live|late|images|commands [--instances K>=2] [--timeout-s S] "
+                         "[--width W --height H --frames N --rate-hz R] [--readers K]\n");
     return 64;
   }
   alarm(static_cast<unsigned>(args.timeout_s + 20));  // never outlive a test that lost track of us
