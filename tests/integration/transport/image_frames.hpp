@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <set>
 
 #include "test_samples.hpp"
 #include "transport/messages.hpp"
@@ -40,5 +41,19 @@ inline bool frameIsIntact(const msg::Image& image, std::uint32_t width, std::uin
   }
   return true;
 }
+
+/// What one reader of a frame stream received: the sequence numbers of intact frames, and how many
+/// were damaged.
+struct FrameTally {
+  std::set<std::uint64_t> intact;
+  std::uint64_t corrupt = 0;
+  void record(const msg::Image& image, std::uint32_t width, std::uint32_t height) {
+    if (frameIsIntact(image, width, height)) {
+      intact.insert(image.sequence_number);
+    } else {
+      ++corrupt;
+    }
+  }
+};
 
 }  // namespace daisy::transport::testing

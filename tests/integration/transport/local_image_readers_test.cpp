@@ -10,7 +10,6 @@
 
 #include <chrono>
 #include <mutex>
-#include <set>
 #include <thread>
 #include <vector>
 
@@ -22,7 +21,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using testing::fillFrame;
-using testing::frameIsIntact;
+using testing::FrameTally;
 using testing::kImageTopic;
 
 constexpr std::uint32_t kWidth = 640, kHeight = 480;
@@ -44,12 +43,8 @@ TEST_P(LocalImageReaders, NoReaderGetsADamagedFrame) {
   Qos qos = qosProfile(c.profile);
   qos.depth = static_cast<int>(kFrames);  // deep enough that nothing is replaced
 
-  struct Tally {
-    std::set<std::uint64_t> intact;
-    int corrupt = 0;
-  };
   std::mutex mutex;
-  std::vector<Tally> tallies(3);
+  std::vector<FrameTally> tallies(3);
   std::vector<Reader<msg::Image>> readers;
   for (std::size_t i = 0; i < tallies.size(); ++i) {
     Participant& p = i == 2 ? other : writer_side;
@@ -57,12 +52,8 @@ TEST_P(LocalImageReaders, NoReaderGetsADamagedFrame) {
         kImageTopic,
         [&, i](Sample<msg::Image>&& s) {
           if (!s.info.valid_data) return;
-          const bool ok = frameIsIntact(s.data, kWidth, kHeight);
           std::lock_guard<std::mutex> lock(mutex);
-          if (ok)
-            tallies[i].intact.insert(s.data.sequence_number);
-          else
-            ++tallies[i].corrupt;
+          tallies[i].record(s.data, kWidth, kHeight);
         },
         qos));
   }
@@ -81,7 +72,7 @@ TEST_P(LocalImageReaders, NoReaderGetsADamagedFrame) {
   const auto quiet = std::chrono::steady_clock::now() + (c.reliable() ? 10s : 2s);
   auto all_arrived = [&] {
     std::lock_guard<std::mutex> lock(mutex);
-    for (const Tally& t : tallies) {
+    for (const FrameTally& t : tallies) {
       if (t.intact.size() + static_cast<std::size_t>(t.corrupt) < kFrames) return false;
     }
     return true;
@@ -95,7 +86,7 @@ TEST_P(LocalImageReaders, NoReaderGetsADamagedFrame) {
     } else {
       EXPECT_GT(tallies[i].intact.size(), 0u) << "reader " << i;
     }
-    EXPECT_EQ(tallies[i].corrupt, 0) << "reader " << i;
+    EXPECT_EQ(tallies[i].corrupt, 0u) << "reader " << i;
     EXPECT_EQ(readers[i].stats().dropped, 0u) << "reader " << i;
   }
 }

@@ -11,7 +11,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <set>
 #include <string>
 #include <thread>
 
@@ -61,9 +60,8 @@ int main(int argc, char** argv) {
   }
   ready.write(testing::makeSample<daisy::msg::Heartbeat>(99, 1));
 
-  std::set<std::uint64_t> seen;
-  std::uint64_t corrupt = 0;
-  while (seen.size() < frames && Clock::now() < deadline) {
+  testing::FrameTally tally;
+  while (tally.intact.size() < frames && Clock::now() < deadline) {
     void* samples[4] = {nullptr};
     dds_sample_info_t infos[4];
     const dds_return_t n = dds_take(reader, samples, infos, 4, 4);
@@ -71,14 +69,14 @@ int main(int argc, char** argv) {
       if (!infos[i].valid_data) continue;
       daisy::msg::Image image;
       cyclonedds::fromCyclone(*static_cast<const daisy_Image*>(samples[i]), image);
-      if (testing::frameIsIntact(image, width, height)) seen.insert(image.sequence_number); else ++corrupt;
+      tally.record(image, width, height);
     }
     if (n > 0) dds_return_loan(reader, samples, n);
     else std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   dds_delete(participant);
-  std::printf("RESULT images received %zu of %llu, corrupt %llu\n", seen.size(),
-              static_cast<unsigned long long>(frames), static_cast<unsigned long long>(corrupt));
+  std::printf("RESULT images received %zu of %llu, corrupt %llu\n", tally.intact.size(),
+              static_cast<unsigned long long>(frames), static_cast<unsigned long long>(tally.corrupt));
   std::fflush(stdout);
-  return seen.size() == frames && corrupt == 0 ? 0 : 1;
+  return tally.intact.size() == frames && tally.corrupt == 0 ? 0 : 1;
 }

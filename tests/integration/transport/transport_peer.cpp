@@ -47,7 +47,7 @@ using daisy::transport::testing::keyOf;
 using daisy::transport::testing::makeSample;
 using daisy::transport::testing::revisionOfStamp;
 using daisy::transport::testing::fillFrame;
-using daisy::transport::testing::frameIsIntact;
+using daisy::transport::testing::FrameTally;
 using daisy::transport::testing::kImageTopic;
 using Clock = std::chrono::steady_clock;
 namespace msg = daisy::msg;
@@ -355,12 +355,8 @@ int runImageReader(const Args& args) {
   Participant first(args.options);
   std::unique_ptr<Participant> second;
   if (args.readers > 1) second = std::make_unique<Participant>(args.options);
-  struct Tally {
-    std::set<std::uint64_t> seen;
-    std::uint64_t corrupt = 0;
-  };
   std::mutex mutex;
-  std::vector<Tally> tallies(static_cast<std::size_t>(args.readers));
+  std::vector<FrameTally> tallies(static_cast<std::size_t>(args.readers));
   std::vector<Reader<msg::Image>> readers;
   for (int i = 0; i < args.readers; ++i) {
     Participant& participant = i % 2 == 0 ? first : *second;
@@ -368,10 +364,8 @@ int runImageReader(const Args& args) {
         kImageTopic,
         [&, i](Sample<msg::Image>&& s) {
           if (!s.info.valid_data) return;
-          const bool intact = frameIsIntact(s.data, args.width, args.height);
           std::lock_guard<std::mutex> lock(mutex);
-          Tally& t = tallies[static_cast<std::size_t>(i)];
-          if (intact) t.seen.insert(s.data.sequence_number); else ++t.corrupt;
+          tallies[static_cast<std::size_t>(i)].record(s.data, args.width, args.height);
         },
         defaultQos<msg::Image>()));
   }
@@ -379,8 +373,8 @@ int runImageReader(const Args& args) {
   for (const auto& reader : readers) waitAll([&] { return reader.matchedWriters() >= 1; }, deadline);
   const auto ready = announceReady(first, readers.front(), deadline);
   auto fewest = [&] {
-    std::size_t n = tallies.front().seen.size();
-    for (const Tally& t : tallies) n = std::min(n, t.seen.size());
+    std::size_t n = tallies.front().intact.size();
+    for (const FrameTally& t : tallies) n = std::min(n, t.intact.size());
     return n;
   };
   waitAll([&] {
@@ -397,7 +391,7 @@ int runImageReader(const Args& args) {
   std::printf("RESULT images received %zu of %llu, corrupt %llu, dropped by validation %llu\n", fewest(),
               static_cast<unsigned long long>(args.frames), static_cast<unsigned long long>(corrupt),
               static_cast<unsigned long long>(dropped));
-  for (const Tally& t : tallies) printMissing(args.frames, t.seen);
+  for (const FrameTally& t : tallies) printMissing(args.frames, t.intact);
   std::fflush(stdout);
   return fewest() == args.frames && corrupt == 0 && dropped == 0 ? 0 : 1;
 }
