@@ -15,3 +15,4 @@ target_compile_options(daisy_geometry PRIVATE ${DAISY_WARNINGS})
 # The estimators' small fixed-size loops gain about 7% at -O3 over RelWithDebInfo's -O2
 # (bench_geometry's BM_PlanarPose_Daisy).
 target_compile_options(daisy_geometry PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
+daisy_forbid_dds(daisy_geometry)

@@ -5,5 +5,6 @@ add_library(daisy_mapping
   map_file.cpp
 )
 target_include_directories(daisy_mapping PUBLIC ${PROJECT_SOURCE_DIR}/common)
-target_link_libraries(daisy_mapping PUBLIC daisy_geometry Eigen3::Eigen PRIVATE daisy_atomic_file nlohmann_json::nlohmann_json)
+target_link_libraries(daisy_mapping PUBLIC daisy_geometry Eigen3::Eigen PRIVATE daisy_runtime_base nlohmann_json::nlohmann_json)
 target_compile_options(daisy_mapping PRIVATE ${DAISY_WARNINGS})
+daisy_forbid_dds(daisy_mapping)

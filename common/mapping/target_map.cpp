@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "geometry/target_corners.hpp"
 #include "geometry/rotation.hpp"
 
 namespace daisy::mapping {
@@ -52,9 +53,8 @@ const char* toString(ObserveResult result) {
   return "?";
 }
 
-std::vector<Eigen::Vector3d> targetCorners(const TargetInfo& info) {
-  const double w = info.width_m / 2, h = info.height_m / 2;
-  return {{-w, h, 0}, {w, h, 0}, {w, -h, 0}, {-w, -h, 0}};
+std::array<Eigen::Vector3d, 4> targetCorners(const TargetInfo& info) {
+  return geometry::targetCorners(info.width_m, info.height_m);
 }
 
 double MapEntry::positionSigma() const { return std::sqrt(largestEigenvalue(covariance.topLeftCorner<3, 3>())); }

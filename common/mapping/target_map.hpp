@@ -29,6 +29,7 @@
 /// of another source, the one of smallest position variance.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -62,7 +63,7 @@ struct TargetInfo {
 };
 
 /// Corners s_i in the target frame, DESIGN.md order: (-w/2, h/2), (w/2, h/2), (w/2, -h/2), (-w/2, -h/2).
-std::vector<Eigen::Vector3d> targetCorners(const TargetInfo& info);
+std::array<Eigen::Vector3d, 4> targetCorners(const TargetInfo& info);
 
 struct PromotionRule {
   int min_observations = 5;

@@ -16,3 +16,4 @@ add_library(daisy_scenario
 target_include_directories(daisy_scenario PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(daisy_scenario PUBLIC daisy_geometry Eigen3::Eigen PRIVATE daisy_scenario_proto nlohmann_json::nlohmann_json)
 target_compile_options(daisy_scenario PRIVATE ${DAISY_WARNINGS})
+daisy_forbid_dds(daisy_scenario)

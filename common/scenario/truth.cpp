@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "geometry/target_corners.hpp"
+
 namespace daisy::scenario {
 namespace {
 
@@ -48,9 +50,7 @@ Pose cameraPoseAt(const Vehicle& vehicle, const Camera& camera, double t_s) {
 }
 
 std::array<Eigen::Vector3d, 4> targetCornersInTarget(const Target& target) {
-  const double x = target.width_m / 2, y = target.height_m / 2;
-  return {Eigen::Vector3d(-x, y, 0), Eigen::Vector3d(x, y, 0), Eigen::Vector3d(x, -y, 0),
-          Eigen::Vector3d(-x, -y, 0)};
+  return geometry::targetCorners(target.width_m, target.height_m);
 }
 
 std::array<Eigen::Vector3d, 4> targetCornersInG(const Target& target) {

@@ -3,6 +3,10 @@
 set(DAISY_IDL ${PROJECT_SOURCE_DIR}/idl/daisy.idl)
 set(DAISY_IDL_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
+# The plain message structs (messages.hpp includes no DDS header): what cores that produce wire data use.
+add_library(daisy_messages INTERFACE)
+target_include_directories(daisy_messages INTERFACE ${PROJECT_SOURCE_DIR}/common)
+
 add_library(daisy_transport_types STATIC)
 set_target_properties(daisy_transport_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

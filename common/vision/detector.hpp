@@ -11,14 +11,13 @@
 #include <vector>
 
 #include "geometry/camera.hpp"
+#include "scenario/scenario.hpp"
 
 namespace daisy::vision {
 
-/// Kinds of planar target daisy detects.
-enum class TargetFamily {
-  kAprilTag36h11,      ///< AprilTag 36h11; id is the tag code.
-  kColouredRectangle,  ///< the greenhouse paper's coloured rectangles; id from the colour.
-};
+/// Kinds of planar target daisy detects: the scenario's (AprilTag 36h11, id the tag code; the greenhouse
+/// paper's coloured rectangles, id from the colour).
+using TargetFamily = scenario::TargetFamily;
 
 /// Why a detector call produced no detections (kOk when it ran; an image without targets is kOk).
 enum class DetectionStatus {

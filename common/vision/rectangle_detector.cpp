@@ -137,7 +137,7 @@ DetectionResult RectangleDetector::detect(const cv::Mat& image, const geometry::
       if (area < params_.min_fill * cv::contourArea(quad)) continue;
 
       TargetDetection d;
-      d.family = TargetFamily::kColouredRectangle;
+      d.family = TargetFamily::kRectangle;
       d.id = params_.palette[c].id;
       d.rotation_ambiguous = true;
       std::array<Eigen::Vector2d, 4> corners;

@@ -13,7 +13,7 @@
 
 #include "runtime/ids.hpp"
 #include "runtime/pose_message.hpp"
-#include "runtime/site_cameras.hpp"
+#include "runtime/localization_messages.hpp"
 
 namespace daisy::camera {
 
@@ -199,8 +199,9 @@ std::optional<CameraSetup> findCamera(const scenario::Scenario& scenario, const 
 }
 
 msg::CameraInfo cameraInfoFrom(const CameraSetup& camera, std::int64_t stamp_ns) {
-  return runtime::cameraInfoOf(camera.camera_id, camera.vehicle_id, camera.camera_name, camera.model, camera.T_V_C,
-                               stamp_ns);
+  return runtime::toMessage(
+      localization::calibrationOf(camera.camera_id, camera.vehicle_id, camera.camera_name, camera.model, camera.T_V_C),
+      stamp_ns);
 }
 
 msg::Image toImageMessage(const cv::Mat& image, Encoding encoding, const CameraSetup& camera, std::int64_t stamp_ns,

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "runtime/detection_message.hpp"
 #include "runtime/ids.hpp"
 
 namespace daisy::feature {
@@ -46,52 +47,15 @@ const char* reasonName(InputStatus status) {
   return "unknown";
 }
 
-CameraInfoCheck cameraModelFrom(const msg::CameraInfo& info) {
-  CameraInfoCheck out;
-  if (info.width_px == 0 || info.height_px == 0 || !(info.fx_px > 0) || !(info.fy_px > 0) ||
-      !allFinite({info.fx_px, info.fy_px, info.cx_px, info.cy_px, info.skew_px}) ||
-      info.width_px > 1u << 16 || info.height_px > 1u << 16) {
-    out.reason = "invalid_intrinsics";
-    return out;
-  }
-  const bool extra_distortion =
-      std::any_of(info.distortion.begin() + std::min<std::size_t>(5, info.distortion.size()), info.distortion.end(),
-                  [](double d) { return d != 0.0; });
-  if (info.skew_px != 0.0 || extra_distortion ||
-      !std::all_of(info.distortion.begin(), info.distortion.end(), [](double d) { return std::isfinite(d); })) {
-    out.reason = "unsupported_distortion";
-    return out;
-  }
-  geometry::CameraModel model;
-  model.width_px = static_cast<int>(info.width_px);
-  model.height_px = static_cast<int>(info.height_px);
-  model.fx = info.fx_px;
-  model.fy = info.fy_px;
-  model.cx = info.cx_px;
-  model.cy = info.cy_px;
-  for (std::size_t i = 0; i < 5 && i < info.distortion.size(); ++i) model.distortion[i] = info.distortion[i];
-  if (!model.isValid()) {
-    out.reason = "invalid_intrinsics";
-    return out;
-  }
-  out.model = model;
-  return out;
-}
-
 FeatureCore::FeatureCore(std::uint64_t camera_id, DetectorKind kind, vision::AprilTagDetectorParams apriltag,
                          vision::RectangleDetectorParams rectangle)
     : camera_id_(camera_id), kind_(kind), apriltag_(std::move(apriltag)), rectangle_(std::move(rectangle)) {}
 
-bool FeatureCore::offerCameraInfo(const msg::CameraInfo& info, std::string* reason) {
-  if (reason) reason->clear();
-  if (info.camera_id != camera_id_) return false;
-  CameraInfoCheck check = cameraModelFrom(info);
-  if (!check.model) {
-    if (reason) *reason = check.reason;
-    return false;
-  }
-  model_ = check.model;
-  return true;
+localization::CameraDecision FeatureCore::offerCameraInfo(const localization::CameraCalibration& calibration) {
+  if (calibration.camera_id != camera_id_) return localization::CameraDecision::kOtherCamera;
+  const localization::CameraIntake intake = localization::checkCamera(calibration);
+  if (intake.camera) model_ = intake.camera->model;
+  return intake.decision;
 }
 
 InputStatus FeatureCore::checkImage(const msg::Image& image, std::string* detail) const {
@@ -159,29 +123,8 @@ FrameOutcome FeatureCore::process(const msg::Image& image) {
   out.features.sequence_number = image.sequence_number;
   out.features.targets.reserve(result.detections.size());
   for (const vision::TargetDetection& d : result.detections)
-    if (auto obs = observationOf(d)) out.features.targets.push_back(std::move(*obs));
+    if (auto obs = runtime::observationOf(d)) out.features.targets.push_back(std::move(*obs));
   return out;
-}
-
-std::optional<msg::TargetObservation> observationOf(const vision::TargetDetection& d) {
-  if (d.id < 0) return std::nullopt;
-  msg::TargetObservation obs;
-  const bool tag = d.family == vision::TargetFamily::kAprilTag36h11;
-  obs.family = std::string(tag ? runtime::kAprilTagFamily : runtime::kColourFamily);
-  obs.code = static_cast<std::uint32_t>(d.id);
-  obs.target_id = runtime::targetKey(obs.family, obs.code);
-  for (int i = 0; i < 4; ++i) {
-    obs.corners_px[2 * i] = d.undistorted_corners_px[i].x();
-    obs.corners_px[2 * i + 1] = d.undistorted_corners_px[i].y();
-    const Eigen::Matrix2d& C = d.undistorted_covariances_px2[i];
-    obs.corner_covariance_px2[4 * i + 0] = C(0, 0);
-    // Symmetric to the last bit (the propagation J C J^T leaves rounding asymmetry).
-    const double xy = 0.5 * (C(0, 1) + C(1, 0));
-    obs.corner_covariance_px2[4 * i + 1] = xy;
-    obs.corner_covariance_px2[4 * i + 2] = xy;
-    obs.corner_covariance_px2[4 * i + 3] = C(1, 1);
-  }
-  return obs;
 }
 
 }  // namespace daisy::feature

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "geometry/camera.hpp"
+#include "localization/camera_intake.hpp"
 #include "scenario/scenario.hpp"
 #include "transport/messages.hpp"
 #include "vision/apriltag_detector.hpp"
@@ -38,15 +39,6 @@ enum class InputStatus {
 /// "byte_count", "size_mismatch", "detector_rejected"; "ok" for kOk.
 const char* reasonName(InputStatus status);
 
-/// A CameraInfo turned into a camera model, or why it cannot be used.
-struct CameraInfoCheck {
-  std::optional<geometry::CameraModel> model;
-  /// "invalid_intrinsics" (size or focal lengths not positive, non-finite values), "unsupported_distortion"
-  /// (more than OpenCV's five coefficients non-zero, or non-zero skew); empty when usable.
-  std::string reason;
-};
-CameraInfoCheck cameraModelFrom(const msg::CameraInfo& info);
-
 /// Result of one frame.
 struct FrameOutcome {
   InputStatus status = InputStatus::kOk;
@@ -55,20 +47,15 @@ struct FrameOutcome {
   double detect_us = 0.0;          ///< time spent in the detector
 };
 
-/// The observation of one detection (undistorted corners and their covariance, id from family and code),
-/// or nullopt for a detection without an id.
-std::optional<msg::TargetObservation> observationOf(const vision::TargetDetection& detection);
-
 /// Detects targets in one camera's images.
 class FeatureCore {
  public:
   FeatureCore(std::uint64_t camera_id, DetectorKind kind, vision::AprilTagDetectorParams apriltag = {},
               vision::RectangleDetectorParams rectangle = {});
 
-  /// Offers a CameraInfo from the topic. Returns true when it is this camera's and usable (it then replaces
-  /// the previous one); other cameras' infos are ignored (false, empty reason); an unusable one of this
-  /// camera gives false and `reason` (see CameraInfoCheck).
-  bool offerCameraInfo(const msg::CameraInfo& info, std::string* reason = nullptr);
+  /// Offers a camera's calibration (daisy/camera/info or the site): this camera's, when
+  /// localization::checkCamera accepts it, replaces the previous one; another camera's is kOtherCamera.
+  localization::CameraDecision offerCameraInfo(const localization::CameraCalibration& calibration);
   bool hasCameraInfo() const { return model_.has_value(); }
 
   /// Checks an image's header against the camera (no detection).

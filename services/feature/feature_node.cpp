@@ -8,7 +8,8 @@
 #include "runtime/ids.hpp"
 #include "runtime/latest_slot.hpp"
 #include "runtime/rate_limited_log.hpp"
-#include "runtime/site_cameras.hpp"
+#include "localization/site.hpp"
+#include "runtime/localization_messages.hpp"
 
 namespace daisy::feature {
 
@@ -25,10 +26,8 @@ int runFeature(runtime::Service& service, const FeatureOptions& options) {
   std::mutex core_mutex;  // CameraInfo arrives on a DDS thread, frames are processed on the worker
   if (const auto* site = service.scenario()) {
     // The site's camera serves until the live CameraInfo arrives (a restarted service detects at once).
-    for (const auto& info : runtime::siteCameras(*site, runtime::vehicleOfCamera(*site, options.camera))) {
-      std::string reason;
-      if (info.camera_id == camera_id) core.offerCameraInfo(info, &reason);
-    }
+    for (const auto& calibration : localization::siteCameras(*site, localization::vehicleOfCamera(*site, options.camera)))
+      core.offerCameraInfo(calibration);
   }
   runtime::LatestSlot<msg::Image> mailbox;
   RateLimitedLog bad_input_log, info_log;
@@ -43,21 +42,19 @@ int runFeature(runtime::Service& service, const FeatureOptions& options) {
   auto info_reader = participant.createReader<msg::CameraInfo>(
       transport::topics::kCameraInfo, [&](transport::Sample<msg::CameraInfo>&& sample) {
         if (!sample.info.valid_data) return;
-        std::string reason;
-        bool accepted = false;
+        localization::CameraDecision decision;
         {
           std::lock_guard<std::mutex> lock(core_mutex);
-          accepted = core.offerCameraInfo(sample.data, &reason);
+          decision = core.offerCameraInfo(runtime::toCalibration(sample.data));
         }
-        if (accepted) {
-          health.count("received.camera_info");
+        health.count(runtime::counterName(decision));
+        if (decision == localization::CameraDecision::kAccepted) {
           if (info_log.allow()) {
             log.info("camera info of {}: {}x{}, fx {:.1f}", sample.data.camera_name, sample.data.width_px,
                      sample.data.height_px, sample.data.fx_px);
           }
-        } else if (!reason.empty()) {
-          health.drop("camera_info." + reason);
-          if (info_log.allow()) log.warn("unusable camera info of {}: {}", sample.data.camera_name, reason);
+        } else if (runtime::isDropped(decision) && info_log.allow()) {
+          log.warn("unusable camera info of {}: {}", sample.data.camera_name, localization::toString(decision));
         }
       });
   service.watchReader("camera_info", info_reader);

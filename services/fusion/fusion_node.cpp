@@ -8,9 +8,9 @@
 #include <thread>
 
 #include "mapping/map_file.hpp"
-#include "runtime/rate_limited_log.hpp"
-#include "runtime/site_cameras.hpp"
 #include "runtime/ids.hpp"
+#include "runtime/localization_messages.hpp"
+#include "runtime/rate_limited_log.hpp"
 
 namespace daisy::services::fusion {
 using runtime::RateLimitedLog;
@@ -20,7 +20,7 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
   const Estimator primary = options.estimator == "seed" ? Estimator::kSeed : Estimator::kRig;
   FusionOptions core_options = fusionOptionsFor(site, options.vehicle, primary);
   core_options.reference_distance_m = options.reference_distance_m;
-  core_options.wait_timeout_ns = static_cast<std::int64_t>(options.wait_ms * 1e6);
+  core_options.sync.wait_timeout_ns = static_cast<std::int64_t>(options.wait_ms * 1e6);
   auto& log = service.log();
   auto& health = service.health();
 
@@ -35,33 +35,32 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
       log.info("map {}: not there yet, starting from the site", options.map_file);
     }
   }
-  FusionCore core(core_options, siteTargets(site), loaded);
+  FusionCore core(core_options, localization::siteTargets(site), loaded);
   // The site's cameras serve until their live CameraInfo arrives (a restarted service fuses at once).
-  for (const auto& info : runtime::siteCameras(site, options.vehicle)) core.onCameraInfo(info);
+  for (const auto& calibration : localization::siteCameras(site, options.vehicle)) core.onCameraInfo(calibration);
   std::mutex mutex;  // the core: DDS callbacks feed it, the worker estimates
   std::condition_variable wake;
   bool input_arrived = false;
   RateLimitedLog drop_log;
 
-  auto countInput = [&](const std::string& topic, const InputResult& r) {
-    switch (r.kind) {
-      case InputResult::Kind::kAccepted: health.count("accepted." + topic); break;
-      case InputResult::Kind::kIgnored: health.count("ignored." + r.reason); break;
-      case InputResult::Kind::kDropped:
-        health.drop(r.reason);
-        if (drop_log.allow()) log.warn("dropped a {} sample: {}", topic, r.reason);
-        break;
-    }
-  };
+  // Every input's decision is counted under the name its enum gives ("accepted.<topic>",
+  // "ignored.<reason>", "dropped.<reason>"); drops are logged at a limited rate.
   auto offer = [&](const std::string& topic, auto&& apply) {
-    InputResult r;
+    std::string counter;
+    bool accepted = false;
     {
       std::lock_guard<std::mutex> lock(mutex);
-      r = apply();
-      if (r.kind == InputResult::Kind::kAccepted) input_arrived = true;
+      const auto decision = apply();
+      counter = runtime::counterName(decision, topic);
+      accepted = runtime::isAccepted(decision);
+      if (accepted) input_arrived = true;
     }
-    countInput(topic, r);
-    if (r.kind == InputResult::Kind::kAccepted) wake.notify_one();
+    health.count(counter);
+    if (accepted) {
+      wake.notify_one();
+    } else if (counter.rfind("dropped.", 0) == 0 && drop_log.allow()) {
+      log.warn("a {} sample: {}", topic, counter);
+    }
   };
 
   auto participant = service.makeParticipant();
@@ -76,25 +75,25 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
   auto info_reader = participant.createReader<msg::CameraInfo>(
       transport::topics::kCameraInfo, [&](transport::Sample<msg::CameraInfo>&& s) {
         if (!s.info.valid_data) return;
-        offer("camera_info", [&] { return core.onCameraInfo(s.data); });
+        offer("camera_info", [&] { return core.onCameraInfo(runtime::toCalibration(s.data)); });
       });
   service.watchReader("camera_info", info_reader);
   auto features_reader = participant.createReader<msg::FrameFeatures>(
       transport::topics::kFeatures, [&](transport::Sample<msg::FrameFeatures>&& s) {
         if (!s.info.valid_data) return;
-        offer("features", [&] { return core.onFeatures(s.data, runtime::nowNs()); });
+        offer("features", [&] { return core.onFeatures(runtime::toFrameObservations(s.data), runtime::nowNs()); });
       });
   service.watchReader("features", features_reader);
   auto homography_reader = participant.createReader<msg::HomographyEstimate>(
       transport::topics::kHomography, [&](transport::Sample<msg::HomographyEstimate>&& s) {
         if (!s.info.valid_data) return;
-        offer("homography", [&] { return core.onHomography(s.data, runtime::nowNs()); });
+        offer("homography", [&] { return core.onHomography(runtime::toStampedHomography(s.data), runtime::nowNs()); });
       });
   service.watchReader("homography", homography_reader);
   auto map_reader = participant.createReader<msg::TargetEstimate>(
       transport::topics::kMapTargets, [&](transport::Sample<msg::TargetEstimate>&& s) {
         if (!s.info.valid_data) return;
-        offer("map_targets", [&] { return core.onMapTarget(s.data); });
+        offer("map_targets", [&] { return core.onMapTarget(s.data.target_id, runtime::toExternalEstimate(s.data)); });
       });
   service.watchReader("map_targets", map_reader);
 
@@ -151,8 +150,8 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
             ++it;
             continue;
           }
-          if (auto e = core.targetEstimate(*it, after)) {
-            estimates.push_back(*e);
+          if (entry && entry->status != mapping::TargetStatus::kUnknown) {
+            estimates.push_back(runtime::toMessage(*entry, core.options().source_id, after));
             published[*it] = {after, entry->status};
           }
           it = dirty.erase(it);
@@ -166,8 +165,9 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
       if (!results.empty()) health.count("time_us.fusion_total", static_cast<std::uint64_t>(fusion_us));
       for (auto& r : results) {
         for (const auto& c : r.counters) health.count(c);
-        for (auto& pose : r.poses) {
-          if (!pose_writer.write(pose)) health.drop("write_failed");
+        for (const auto& pose : r.poses) {
+          if (!pose_writer.write(runtime::toMessage(pose.estimate, core_options.vehicle_id, pose.source_id, r.stamp_ns)))
+            health.drop("write_failed");
         }
         if (!r.poses.empty()) {
           const std::int64_t latency_ns = runtime::nowNs() - r.stamp_ns;

@@ -1,7 +1,7 @@
 // daisy-fusion: localizes one vehicle from the targets its cameras see and daisy-chains new targets; for a
 // mothership, the regulation errors of the drones it sees against their desired poses.
 #include "fusion/fusion_node.hpp"
-#include "homography/uav_site.hpp"
+#include "localization/uav_site.hpp"
 #include "fusion/uav_node.hpp"
 #include "runtime/service.hpp"
 
@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
                "mothership: estimate each drone's tilt from its image instead of taking it level (the paper's assumption)");
   if (auto exit_code = service.parse(argc, argv)) return *exit_code;
   return service.run([&](daisy::runtime::Service& s) {
-    if (daisy::services::homography::isMothership(s.requireScenario(), options.vehicle)) {
+    if (daisy::localization::isMothership(s.requireScenario(), options.vehicle)) {
       uav.vehicle = options.vehicle;
       return runUavFusion(s, uav);
     }

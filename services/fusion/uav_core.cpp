@@ -6,8 +6,9 @@
 
 #include "geometry/plane_pose.hpp"
 #include "geometry/uav_regulation.hpp"
-#include "homography/uav_homography_core.hpp"
+#include "geometry/target_corners.hpp"
 #include "runtime/ids.hpp"
+#include "runtime/localization_messages.hpp"
 #include "runtime/matrix_message.hpp"
 #include "runtime/pose_message.hpp"
 
@@ -16,8 +17,8 @@ namespace {
 
 using geometry::Points2;
 using geometry::Pose;
-using homography::cornersOf;
-using homography::meanCornerSigma;
+using runtime::cornersOf;
+using runtime::meanCornerSigma;
 using runtime::rowMajor;
 using runtime::toMessage;
 
@@ -42,12 +43,12 @@ std::optional<Eigen::Matrix<double, 6, 6>> errorCovariance(const msg::UavHomogra
                                                            const geometry::uav::RegulationError& e,
                                                            const Eigen::Matrix3d& A, const Eigen::Matrix3d& R_star_r,
                                                            bool level) {
-  geometry::uav::UavImagePoints points = homography::imagePointsOf(h);
+  geometry::uav::UavImagePoints points = runtime::imagePointsOf(h);
   const std::array<const msg::TargetObservation*, 4> sources{&h.drone, &h.reference, &h.desired, &h.reference_apriori};
   std::array<Points2*, 4> sets{&points.uav_px, &points.reference_px, &points.desired_px, &points.reference_apriori_px};
   using namespace geometry::uav;
   const std::array<unsigned, 4> set_bits{kUavPoints, kReferencePoints, kDesiredPoints, kReferenceAprioriPoints};
-  const UavHomographies base = homography::homographiesOf(h);
+  const UavHomographies base = runtime::homographiesOf(h);
   const Eigen::Matrix<double, 6, 1> e0 = errorVector(e);
   Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
   constexpr double kStep_px = 1e-3;
@@ -80,11 +81,11 @@ UavCore::UavCore(UavSite site, UavOptions options)
 
 UavOutcome UavCore::onHomography(const msg::UavHomography& h) {
   UavOutcome out;
-  const homography::UavDrone* drone = site_.drone(h.uav_id);
+  const localization::UavDrone* drone = site_.drone(h.uav_id);
   if (h.camera_id != site_.camera_id || drone == nullptr) return out;
   const Eigen::Matrix3d A = site_.camera.K();
-  const Eigen::Matrix3d flip = homography::paperFrameFlip();
-  const Points2 plane = homography::planeCorners(site_.target_width_m, site_.target_height_m);
+  const Eigen::Matrix3d flip = localization::paperFrameFlip();
+  const Points2 plane = geometry::planeCorners(site_.target_width_m, site_.target_height_m);
   const bool reference_seen = h.reference.target_id == site_.reference_id;
 
   // The camera in G from the reference object; every drone's pose hangs on it.
@@ -119,9 +120,9 @@ UavOutcome UavCore::onHomography(const msg::UavHomography& h) {
     out.errors.push_back(std::move(error));
     return out;
   }
-  const Eigen::Matrix3d R_star_r = homography::referenceRotationOf(h);
+  const Eigen::Matrix3d R_star_r = runtime::referenceRotationOf(h);
   const geometry::uav::RegulationError e = geometry::uav::regulationErrorFromHomographies(
-      homography::homographiesOf(h), homography::imagePointsOf(h), A, R_star_r, options_.level);
+      runtime::homographiesOf(h), runtime::imagePointsOf(h), A, R_star_r, options_.level);
   const auto finite = [](const auto& m) { return m.allFinite(); };
   if (!e.ok() || !finite(e.e_v) || !finite(e.e_w) || !(e.depth_ratio_1 > 0) || !(e.alpha_1 > 0)) {
     error.status = msg::UavStatus::kAmbiguous;

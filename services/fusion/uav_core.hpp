@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "geometry/camera.hpp"
-#include "homography/uav_site.hpp"
+#include "localization/uav_site.hpp"
 #include "transport/messages.hpp"
 
 namespace daisy::services::fusion {
 
-using homography::UavSite;
+using localization::UavSite;
 
 struct UavOptions {
   /// A drone whose e_v or e_ω has a standard deviation above this (any component) is ambiguous.

@@ -14,7 +14,7 @@ int runUavFusion(runtime::Service& service, const UavNodeOptions& options) {
   const scenario::Scenario& scenario = service.requireScenario();
   auto& log = service.log();
   auto& health = service.health();
-  const homography::UavSiteResult site = homography::uavSiteFrom(scenario, options.vehicle, nullptr);
+  const localization::UavSiteResult site = localization::uavSiteFrom(scenario, options.vehicle, nullptr);
   if (!site.site) throw std::runtime_error(site.error);
   UavOptions core_options;
   core_options.max_sigma = options.max_sigma;

@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "runtime/localization_messages.hpp"
+
 namespace daisy::services::homography {
 
 HomographyNode::HomographyNode(runtime::Service& service, transport::Participant& participant,
@@ -40,15 +42,22 @@ void HomographyNode::count(const std::string& counter, const std::string& detail
 
 void HomographyNode::onFeatures(const msg::FrameFeatures& frame) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const FrameResult result = core_.processFrame(frame, runtime::nowNs());
+  const FrameResult result = core_.processFrame(runtime::toFrameObservations(frame), runtime::nowNs());
   const std::string detail =
       "camera " + std::to_string(frame.camera_id) + ", stamp " + std::to_string(frame.stamp_ns);
-  for (const auto& counter : result.counters) count(counter, detail);
+  if (!runtime::isAccepted(result.decision)) {
+    count(runtime::counterName(result.decision), detail);
+    return;
+  }
+  if (result.decision == FrameDecision::kRestarted) count("restarted.camera_stream", detail);
+  count("processed.frames", detail);
+  for (const TargetDecision skipped : result.skipped) count(runtime::counterName(skipped), detail);
   if (!result.estimates.empty() && first_frame_logged_.insert(frame.camera_id).second)
     service_.log().info("first homographies from camera {} (stamp {:.1f} ms ago)", frame.camera_id,
                         static_cast<double>(runtime::nowNs() - frame.stamp_ns) * 1e-6);
   for (const auto& estimate : result.estimates) {
-    if (writer_.write(estimate)) {
+    count(std::string("estimates.") + localization::toString(estimate.homography.choice), detail);
+    if (writer_.write(runtime::toMessage(estimate))) {
       service_.health().count("published.homographies");
     } else {
       count("dropped.write_failed", detail);
@@ -58,46 +67,24 @@ void HomographyNode::onFeatures(const msg::FrameFeatures& frame) {
 
 void HomographyNode::onCameraInfo(const msg::CameraInfo& info) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const UpdateStatus status = core_.setCamera(info);
-  switch (status) {
-    case UpdateStatus::kAccepted:
-      service_.health().count("accepted.camera_info");
-      service_.log().info("camera '{}' ({}): fx {} fy {} cx {} cy {}", info.camera_name, info.camera_id,
-                          info.fx_px, info.fy_px, info.cx_px, info.cy_px);
-      break;
-    case UpdateStatus::kOtherVehicle:
-      service_.health().count("ignored.camera_info_other_vehicle");
-      break;
-    default:
-      count("dropped.camera_info_invalid", "camera '" + info.camera_name + "': " + toString(status));
-      break;
-  }
+  const localization::CameraDecision decision = core_.setCamera(runtime::toCalibration(info));
+  count(runtime::counterName(decision), "camera '" + info.camera_name + "'");
+  if (decision == localization::CameraDecision::kAccepted)
+    service_.log().info("camera '{}' ({}): fx {} fy {} cx {} cy {}", info.camera_name, info.camera_id,
+                        info.fx_px, info.fy_px, info.cx_px, info.cy_px);
 }
 
 void HomographyNode::onTarget(const msg::TargetEstimate& estimate) {
   std::lock_guard<std::mutex> lock(mutex_);
   const bool was_calibrated = core_.calibratedPose(estimate.target_id).has_value();
-  const UpdateStatus status = core_.setTarget(estimate);
+  const MapRecordDecision decision = core_.setTarget(estimate.target_id, runtime::toExternalEstimate(estimate));
   const std::string detail =
       "target '" + estimate.target_name + "' from source " + std::to_string(estimate.source_id);
-  switch (status) {
-    case UpdateStatus::kAccepted: {
-      service_.health().count("accepted.map_targets");
-      const bool calibrated = core_.calibratedPose(estimate.target_id).has_value();
-      if (calibrated != was_calibrated)
-        service_.log().info("{}: {}", detail, calibrated ? "calibrated" : "no longer calibrated");
-      break;
-    }
-    case UpdateStatus::kNotNewer:
-      service_.health().count("ignored.map_target_not_newer");
-      break;
-    case UpdateStatus::kUnknownTarget:
-      count("dropped.map_target_unknown", detail);
-      break;
-    default:
-      count("dropped.map_target_invalid", detail + ": " + toString(status));
-      break;
-  }
+  count(runtime::counterName(decision), detail);
+  if (decision != MapRecordDecision::kAccepted) return;
+  const bool calibrated = core_.calibratedPose(estimate.target_id).has_value();
+  if (calibrated != was_calibrated)
+    service_.log().info("{}: {}", detail, calibrated ? "calibrated" : "no longer calibrated");
 }
 
 }  // namespace daisy::services::homography

@@ -12,7 +12,9 @@
 #include "homography/homography_core.hpp"
 #include "homography/homography_node.hpp"
 #include "homography/uav_homography_node.hpp"
-#include "homography/uav_site.hpp"
+#include "localization/site.hpp"
+#include "localization/uav_site.hpp"
+#include "runtime/localization_messages.hpp"
 #include "runtime/service.hpp"
 
 namespace {
@@ -41,7 +43,8 @@ int writeGoal(daisy::runtime::Service& service, const std::string& vehicle, cons
     if (!result.goal) throw std::runtime_error("--goal-image: " + result.error);
     goal = std::move(*result.goal);
   }
-  const UavSiteResult site = uavSiteFrom(scenario, vehicle, &goal);
+  const daisy::localization::GoalContents contents = contentsOf(goal);
+  const daisy::localization::UavSiteResult site = daisy::localization::uavSiteFrom(scenario, vehicle, &contents);
   if (!site.site) throw std::runtime_error("goal: " + site.error);
   if (const std::string error = saveGoalFile(goal, out); !error.empty()) throw std::runtime_error(error);
   service.log().info("goal with {} targets written to {} ({})", goal.targets.size(), out, goal.source);
@@ -93,7 +96,7 @@ int main(int argc, char** argv) {
   }
   if (!write_goal.empty())
     return service.run([&](runtime::Service& s) { return writeGoal(s, vehicle, goal_images, write_goal); });
-  if (isMothership(*service.scenario(), vehicle)) {
+  if (localization::isMothership(*service.scenario(), vehicle)) {
     uav.vehicle = vehicle;
     return service.run([&](runtime::Service& s) { return runUavHomography(s, uav); });
   }
@@ -109,9 +112,9 @@ int main(int argc, char** argv) {
   std::optional<transport::Participant> participant;
   std::optional<services::homography::HomographyNode> node;
   return service.run([&](runtime::Service& s) {
-    services::homography::HomographyCore core(options, services::homography::siteTargets(*s.scenario()));
+    services::homography::HomographyCore core(options, localization::siteTargets(*s.scenario()));
     // The site's cameras serve until their CameraInfo arrives (discovery takes a while after a restart).
-    for (const auto& info : services::homography::siteCameras(*s.scenario(), vehicle)) core.setCamera(info);
+    for (const auto& calibration : localization::siteCameras(*s.scenario(), vehicle)) core.setCamera(calibration);
     s.log().info("vehicle '{}' ({}, {}), d* = {} m, {} site targets", vehicle, options.vehicle_id,
                  options.ground_vehicle ? "ground" : "air", options.reference_distance_m,
                  s.scenario()->targets.size());

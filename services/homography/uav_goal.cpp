@@ -5,8 +5,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "feature/feature_core.hpp"
 #include "runtime/atomic_file.hpp"
+#include "runtime/detection_message.hpp"
+#include "localization/site.hpp"
 #include "runtime/ids.hpp"
 #include "vision/apriltag_detector.hpp"
 #include "vision/renderer.hpp"
@@ -37,7 +38,7 @@ UavGoalResult goalFromImages(const std::vector<cv::Mat>& images, const geometry:
       return out;
     }
     for (const auto& d : detected.detections)
-      if (auto obs = feature::observationOf(d)) seen[obs->target_id].push_back(std::move(*obs));
+      if (auto obs = runtime::observationOf(d)) seen[obs->target_id].push_back(std::move(*obs));
   }
   UavGoal goal;
   goal.camera = camera;
@@ -105,7 +106,7 @@ UavGoalResult goalFromScenario(const scenario::Scenario& scenario, const std::st
   const scenario::Target* reference = nullptr;
   for (const auto& t : scenario.targets)
     if (t.surveyed && !t.mounted() && goal.goal &&
-        goal.goal->find(runtime::targetKey(runtime::kAprilTagFamily, static_cast<std::uint32_t>(t.code))))
+        goal.goal->find(localization::targetId(t)))
       reference = &t;
   if (goal.goal && reference)
     goal.goal->reference_rotation =
@@ -194,6 +195,13 @@ UavGoalResult loadGoalFile(const std::string& path) {
 
 std::string saveGoalFile(const UavGoal& goal, const std::string& path) {
   return runtime::writeFileAtomically(path, goalToJson(goal));
+}
+
+localization::GoalContents contentsOf(const UavGoal& goal) {
+  localization::GoalContents contents;
+  contents.camera = goal.camera;
+  for (const auto& t : goal.targets) contents.target_ids.insert(t.target_id);
+  return contents;
 }
 
 }  // namespace daisy::services::homography

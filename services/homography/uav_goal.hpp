@@ -13,6 +13,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "geometry/camera.hpp"
+#include "localization/uav_site.hpp"
 #include "scenario/scenario.hpp"
 #include "transport/messages.hpp"
 
@@ -48,6 +49,9 @@ UavGoalResult goalFromImages(const std::vector<cv::Mat>& images, const geometry:
 /// target where its vehicle's desired_pose puts it; then as goalFromImages. Fails without
 /// reference_camera_pose or when the camera is not found.
 UavGoalResult goalFromScenario(const scenario::Scenario& scenario, const std::string& camera_name, int images = 30);
+
+/// What the mothership's site needs to know of a goal: its camera and the targets in it.
+localization::GoalContents contentsOf(const UavGoal& goal);
 
 std::string goalToJson(const UavGoal& goal);
 UavGoalResult goalFromJson(const std::string& text, const std::string& source_name);

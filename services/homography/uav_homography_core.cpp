@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "geometry/plane_pose.hpp"
+#include "geometry/target_corners.hpp"
+#include "runtime/localization_messages.hpp"
 #include "runtime/matrix_message.hpp"
 
 namespace daisy::services::homography {
@@ -73,33 +75,17 @@ msg::UavPlaneHomography planeOf(const Eigen::Matrix3d& G, const HomographyDecomp
   return out;
 }
 
-HomographyDecomposition decompositionOf(const msg::UavPlaneHomography& p) {
-  HomographyDecomposition d;
-  HomographySolution s;
-  s.R = matrixFromRowMajor(p.known_normal.R);
-  s.t = asVector(p.known_normal.x_h);
-  s.n = asVector(p.known_normal.n);
-  s.positive_depth = p.known_normal.visible;
-  d.solutions = {s};
-  d.chosen = 0;
-  d.H = matrixFromRowMajor(p.H);
-  d.depth_ratios.assign(p.alpha.begin(), p.alpha.end());
-  d.margin_rad = std::numeric_limits<double>::infinity();
-  d.status = geometry::DecompositionStatus::kOk;
-  return d;
-}
-
 }  // namespace
 
 UavHomographyCore::UavHomographyCore(UavSite site, UavGoal goal) : site_(std::move(site)), goal_(std::move(goal)) {
   const msg::TargetObservation* ref = goal_.find(site_.reference_id);
   if (ref == nullptr) throw std::invalid_argument("the goal image has no reference object");
   const geometry::PlanePoseResult pose = geometry::estimatePlanePose(
-      planeCorners(site_.target_width_m, site_.target_height_m), cornersOf(*ref), goal_.camera.K(), meanCornerSigma(*ref));
+      geometry::planeCorners(site_.target_width_m, site_.target_height_m), runtime::cornersOf(*ref), goal_.camera.K(), runtime::meanCornerSigma(*ref));
   if (!pose.ok()) throw std::invalid_argument("the reference object's pose in the goal image: not found");
   T_IR_Fstar_ = pose.T_C_T;
   if (goal_.reference_rotation) T_IR_Fstar_.linear() = goal_.reference_rotation->toRotationMatrix();
-  R_star_r_ = T_IR_Fstar_.linear() * paperFrameFlip();
+  R_star_r_ = T_IR_Fstar_.linear() * localization::paperFrameFlip();
   z_star_r1_ = (T_IR_Fstar_ * Eigen::Vector3d(-site_.target_width_m / 2, site_.target_height_m / 2, 0)).z();
 }
 
@@ -129,7 +115,7 @@ std::vector<msg::UavHomography> UavHomographyCore::onFeatures(const msg::FrameFe
       out.push_back(std::move(h));
       continue;
     }
-    const geometry::uav::UavImagePoints points = imagePointsOf(h);
+    const geometry::uav::UavImagePoints points = runtime::imagePointsOf(h);
     const geometry::uav::UavHomographies homographies = geometry::uav::uavHomographies(points, A, R_star_r_);
     if (!homographies.ok()) {
       h.status = msg::UavStatus::kAmbiguous;
@@ -145,28 +131,5 @@ std::vector<msg::UavHomography> UavHomographyCore::onFeatures(const msg::FrameFe
   }
   return out;
 }
-
-geometry::uav::UavImagePoints imagePointsOf(const msg::UavHomography& h) {
-  return {cornersOf(h.drone), cornersOf(h.reference), cornersOf(h.desired), cornersOf(h.reference_apriori)};
-}
-
-geometry::uav::UavHomographies homographiesOf(const msg::UavHomography& h) {
-  geometry::uav::UavHomographies out;
-  if (h.status != msg::UavStatus::kTracked) {
-    out.status = geometry::uav::RegulationStatus::kBadHomography;
-    out.detail = h.detail;
-    return out;
-  }
-  out.G = matrixFromRowMajor(h.G.G);
-  out.G_rd = matrixFromRowMajor(h.G_rd.G);
-  out.G_r = matrixFromRowMajor(h.G_r.G);
-  out.H = decompositionOf(h.G);
-  out.H_rd = decompositionOf(h.G_rd);
-  out.H_r = decompositionOf(h.G_r);
-  out.status = geometry::uav::RegulationStatus::kOk;
-  return out;
-}
-
-Eigen::Matrix3d referenceRotationOf(const msg::UavHomography& h) { return matrixFromRowMajor(h.R_star_r); }
 
 }  // namespace daisy::services::homography

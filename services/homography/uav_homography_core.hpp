@@ -15,10 +15,13 @@
 
 #include "geometry/uav_regulation.hpp"
 #include "homography/uav_goal.hpp"
-#include "homography/uav_site.hpp"
+#include "localization/uav_site.hpp"
 #include "transport/messages.hpp"
 
 namespace daisy::services::homography {
+
+using localization::UavDrone;
+using localization::UavSite;
 
 class UavHomographyCore {
  public:
@@ -41,10 +44,5 @@ class UavHomographyCore {
   Eigen::Matrix3d R_star_r_ = Eigen::Matrix3d::Identity();  ///< the paper's frames
   double z_star_r1_ = 0;
 };
-
-/// A UavHomography's pieces as geometry::uav takes them (the reverse of what onFeatures fills in).
-geometry::uav::UavImagePoints imagePointsOf(const msg::UavHomography& h);
-geometry::uav::UavHomographies homographiesOf(const msg::UavHomography& h);
-Eigen::Matrix3d referenceRotationOf(const msg::UavHomography& h);  ///< R*_r, the paper's frames
 
 }  // namespace daisy::services::homography

@@ -29,7 +29,8 @@ int runUavHomography(runtime::Service& service, const UavHomographyNodeOptions& 
   auto& log = service.log();
   auto& health = service.health();
   UavGoal goal = loadOrRenderGoal(scenario, options.vehicle, options.goal_file);
-  const UavSiteResult site = uavSiteFrom(scenario, options.vehicle, &goal);
+  const localization::GoalContents contents = contentsOf(goal);
+  const localization::UavSiteResult site = localization::uavSiteFrom(scenario, options.vehicle, &contents);
   if (!site.site) throw std::runtime_error(site.error);
   log.info("goal: {} ({} targets)", goal.source, goal.targets.size());
   const UavHomographyCore core(*site.site, std::move(goal));

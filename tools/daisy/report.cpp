@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "localization/site.hpp"
 #include "metrics.hpp"
 #include "runtime/ids.hpp"
 #include "runtime/pose_message.hpp"
@@ -37,12 +38,6 @@ json optionalNumber(const std::optional<double>& value) { return value ? json(*v
 
 bool isChained(msg::TargetStatus status) {
   return status == msg::TargetStatus::kChained || status == msg::TargetStatus::kCalibrated;
-}
-
-std::uint64_t scenarioTargetKey(const scenario::Target& target) {
-  if (target.family == scenario::TargetFamily::kAprilTag36h11)
-    return runtime::targetKey(runtime::kAprilTagFamily, static_cast<std::uint32_t>(target.code));
-  return runtime::targetKey(runtime::kColourFamily, static_cast<std::uint32_t>(target.colour));
 }
 
 std::string fixed(const json& value, double scale, int digits, const char* unit) {
@@ -83,7 +78,7 @@ RunRecorder::RunRecorder(const scenario::Scenario& scenario, RunInfo info) : sce
     sources_[runtime::stableId("fusion/" + vehicle.id + "/" + info_.estimator)] = {vehicle.id, info_.estimator, false};
     sources_[runtime::stableId("fusion/" + vehicle.id + "/" + other)] = {vehicle.id, other, false};
   }
-  for (const scenario::Target& target : scenario_.targets) targets_by_key_[scenarioTargetKey(target)] = &target;
+  for (const scenario::Target& target : scenario_.targets) targets_by_key_[localization::targetId(target)] = &target;
 }
 
 std::optional<RunRecorder::Source> RunRecorder::sourceOf(std::uint64_t source_id) const {
@@ -225,7 +220,7 @@ std::vector<VehicleFigures> RunRecorder::vehicleFigures(const VehicleTruthFn& tr
     std::vector<double> errors;
     for (const scenario::Target& target : scenario_.targets) {
       if (target.surveyed || target.mounted()) continue;  // a target riding on a drone is no map target
-      const std::uint64_t key = scenarioTargetKey(target);
+      const std::uint64_t key = localization::targetId(target);
       const auto seen_it = sightings_.find({vehicle_id, key});
       const std::uint64_t seen = seen_it == sightings_.end() ? 0 : seen_it->second;
       const auto estimate_it = targets_.find({key, map_source});

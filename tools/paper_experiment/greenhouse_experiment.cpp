@@ -1,12 +1,20 @@
 #include "greenhouse_experiment.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
+#include <string>
 
 #include "geometry/greenhouse_cases.hpp"
 #include "geometry/plane_pose.hpp"
 #include "geometry/rotation.hpp"
+#include "geometry/target_corners.hpp"
+#include "localization/seed_estimator.hpp"
+#include "localization/target_chaining.hpp"
+#include "localization/target_homography.hpp"
 
 namespace daisy::paper {
 namespace {
@@ -41,6 +49,27 @@ Eigen::Matrix3d matrix(std::initializer_list<double> rows) {
 }
 
 double angleDeg(const Eigen::Matrix3d& R) { return geometry::rotationAngle(R) * 180 / M_PI; }
+
+/// A camera with the paper's intrinsics mounted at T_V_C, through the services' camera intake.
+localization::RigCamera paperCamera(const Eigen::Matrix3d& A, const Pose& T_V_C) {
+  geometry::CameraModel model;
+  model.width_px = 640;
+  model.height_px = 480;
+  model.fx = A(0, 0);
+  model.fy = A(1, 1);
+  model.cx = A(0, 2);
+  model.cy = A(1, 2);
+  return *localization::checkCamera(localization::calibrationOf(0, 0, "paper", model, T_V_C)).camera;
+}
+
+localization::TargetView paperView(const Points2& pixels) {
+  localization::TargetView view;
+  for (int k = 0; k < 4; ++k) {
+    view.corners_px[k] = pixels[static_cast<std::size_t>(k)];
+    view.covariances_px2[k] = kSigmaPx * kSigmaPx * Eigen::Matrix2d::Identity();
+  }
+  return view;
+}
 
 }  // namespace
 
@@ -81,9 +110,31 @@ ExperimentResult runGreenhouseExperiment() {
   };
 
   // The reference view, eqs. (17), (1), (18)-(19) with R*_RF = I: the seed method's reference for II-IV.
-  const Points3 m_RF = gh::reconstructReferencePoints(p_RF, A, d_star);
-  const Pose T_RF_Fstar = gh::referenceCameraFromTarget(m_RF, s, Eigen::Matrix3d::Identity());
+  const localization::ReferenceView reference =
+      localization::measuredReferenceView(p_RF, A, d_star, s, Eigen::Matrix3d::Identity());
+  const Points3& m_RF = reference.m_ref;
+  const Pose T_RF_Fstar = reference.T_T_Cref.inverse();
   const Pose T_G_RF = T_G_Fstar * T_RF_Fstar.inverse();
+  std::array<Eigen::Vector3d, 4> corners_T;
+  std::copy(s.begin(), s.end(), corners_T.begin());
+  // The decomposition pipeline runs the services' functions: the homography service's
+  // estimateTargetHomography against this reference view (no planar constraint), the fusion service's
+  // seed estimate (cases II and III) and case IV chaining.
+  const localization::RigCamera forward_camera = paperCamera(A, T_V_F), reverse_camera = paperCamera(A, T_V_R);
+  const auto seedOf = [&](const localization::RigCamera& camera, const Points2& p_cur,
+                          std::optional<localization::VehicleEstimate>& estimate, std::string& failure) {
+    localization::Sighting sighting;
+    sighting.camera = &camera;
+    sighting.view = paperView(p_cur);
+    sighting.corners_T = corners_T;
+    sighting.localizer = mapping::Localizer{T_G_Fstar, mapping::Matrix6::Zero(), 0, 0};
+    sighting.reference = &reference;
+    const localization::TargetHomography h =
+        localization::estimateTargetHomography(sighting.view, camera, corners_T, T_G_Fstar, reference, false);
+    sighting.homography = &h;
+    estimate = localization::seedEstimate({&sighting}, false, d_star).estimate;
+    if (!estimate) failure = h.detail;
+  };
   Points3 m_RF_in_G;
   for (const auto& m : m_RF) m_RF_in_G.push_back(T_G_RF * m);
 
@@ -116,6 +167,7 @@ ExperimentResult runGreenhouseExperiment() {
 
   // Cases II and III: the surveyed target seen again by the forward, then the reverse camera.
   Pose T_R_RF_decomposition = Pose::Identity(), T_R_RF_planar = Pose::Identity();
+  localization::VehicleEstimate case_iii_seed;
   for (int k = 0; k < 2; ++k) {
     const bool forward = k == 0;
     CaseResult& c = forward ? addCase("II", "vehicle", {297.6723, 264.8610, 4.3637},
@@ -126,12 +178,14 @@ ExperimentResult runGreenhouseExperiment() {
                                       {493, 262, 0});
     const Points2& p_cur = forward ? p_F_star : p_R_star;
     const Pose& T_V_C = forward ? T_V_F : T_V_R;
-    const gh::CameraMotion motion = gh::cameraMotionFromReference(p_RF, p_cur, A, A, d_star);
-    const auto planar = gh::planarCameraMotionFromReference(m_RF, p_cur, A, kSigmaPx,
-                                                            motion.ok() ? motion.T_cur_ref.inverse() : Pose::Identity());
-    c.ok = motion.ok() && planar.ok();
-    if (!c.ok) c.failure = motion.ok() ? geometry::toString(planar.status) : geometry::toString(motion.decomposition.status);
-    const Pose T_G_C_decomposition = T_G_RF * motion.T_cur_ref.inverse();
+    std::optional<localization::VehicleEstimate> seed;
+    std::string failure;
+    seedOf(forward ? forward_camera : reverse_camera, p_cur, seed, failure);
+    const Pose T_G_C_decomposition = seed ? seed->T_G_V * T_V_C : Pose::Identity();
+    const Pose T_ref_cur = T_G_RF.inverse() * T_G_C_decomposition;
+    const auto planar = gh::planarCameraMotionFromReference(m_RF, p_cur, A, kSigmaPx, seed ? T_ref_cur : Pose::Identity());
+    c.ok = seed && planar.ok();
+    if (!c.ok) c.failure = seed ? geometry::toString(planar.status) : failure;
     const Pose T_G_C_planar = T_G_RF * planar.T_G_B;
     // The paper reports the vehicle for case II and, in (64) and (66), the reverse camera for case III.
     const Pose compared_decomposition = forward ? gh::vehicleFromCamera(T_G_C_decomposition, T_V_C) : T_G_C_decomposition;
@@ -141,7 +195,8 @@ ExperimentResult runGreenhouseExperiment() {
     c.planar = compared_planar.translation();
     c.R_planar = compared_planar.linear();
     if (!forward) {
-      T_R_RF_decomposition = motion.T_cur_ref;
+      T_R_RF_decomposition = T_ref_cur.inverse();
+      if (seed) case_iii_seed = *seed;
       T_R_RF_planar = planar.T_G_B.inverse();
       result.case_iii_vehicle_planar = gh::vehicleFromCamera(T_G_C_planar, T_V_C).translation();
     }
@@ -158,21 +213,26 @@ ExperimentResult runGreenhouseExperiment() {
       virtual_points = gh::virtualCoordinates(m_R, T_F_R);   // eq. (39)
       T_Fcam_Fstar = T_F_R * T_R_RF * T_RF_Fstar;
     };
-    Points3 virtual_decomposition, virtual_planar;
-    Pose T_Fcam_Fstar_decomposition, T_Fcam_Fstar_planar;
-    chainFrom(T_R_RF_decomposition, virtual_decomposition, T_Fcam_Fstar_decomposition);
+    Points3 virtual_planar;
+    Pose T_Fcam_Fstar_planar;
     chainFrom(T_R_RF_planar, virtual_planar, T_Fcam_Fstar_planar);
-    const gh::ChainedTarget chained =
-        gh::chainTargetFromVirtualPoints(virtual_decomposition, p_F, A, T_G_Fstar, T_Fcam_Fstar_decomposition);
+    // Case IV as the fusion service chains it, from case III's vehicle pose.
+    localization::Sighting new_target;
+    new_target.camera = &forward_camera;
+    new_target.view = paperView(p_F);
+    new_target.corners_T = corners_T;
+    const localization::TargetPose chained =
+        localization::caseIVTargetPose(new_target, case_iii_seed.T_G_V, T_G_Fstar, reference);
     Pose initial = T_G_Fstar;
-    initial.translation() = chained.ok() ? chained.T_G_F.translation() : T_G_Fstar.translation();
+    initial.translation() = chained.T_G_T ? chained.T_G_T->translation() : T_G_Fstar.translation();
     const Pose T_G_Fcam_planar = T_G_Fstar * T_Fcam_Fstar_planar.inverse();
     const auto planar =
         gh::planarChainTarget(virtual_planar, p_F, A, T_G_Fcam_planar, T_Fcam_Fstar_planar, initial, kSigmaPx);
-    c.ok = chained.ok() && planar.ok();
-    if (!c.ok) c.failure = chained.ok() ? geometry::toString(planar.status) : geometry::toString(chained.decomposition.status);
-    c.decomposition = chained.T_G_F.translation();
-    c.R_decomposition = chained.T_G_F.linear();
+    c.ok = chained.T_G_T && planar.ok();
+    if (!c.ok) c.failure = chained.T_G_T ? geometry::toString(planar.status) : localization::toString(*chained.failure);
+    const Pose T_G_F = chained.T_G_T.value_or(Pose::Identity());
+    c.decomposition = T_G_F.translation();
+    c.R_decomposition = T_G_F.linear();
     c.planar = planar.T_G_B.translation();
     c.R_planar = planar.T_G_B.linear();
   }

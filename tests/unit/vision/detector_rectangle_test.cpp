@@ -69,7 +69,7 @@ TEST(RectangleDetector, FindsEveryRectangleWithItsColourAndCorners) {
     const DetectionResult result = detector.detect(frame.image, camera);
     ASSERT_TRUE(result.ok()) << result.reason;
     for (const TargetDetection& d : result.detections) {
-      EXPECT_EQ(d.family, TargetFamily::kColouredRectangle);
+      EXPECT_EQ(d.family, TargetFamily::kRectangle);
       EXPECT_TRUE(d.rotation_ambiguous);
       EXPECT_TRUE(d.refined);
       // Edge 0 -> 1 is a long edge (the target's x, its 2:1 width).

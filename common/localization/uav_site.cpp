@@ -1,19 +1,13 @@
-#include "homography/uav_site.hpp"
+#include "localization/uav_site.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
+#include "localization/site.hpp"
 #include "runtime/ids.hpp"
 
-namespace daisy::services::homography {
-namespace {
-
-std::uint64_t tagKey(const scenario::Target& t) {
-  return runtime::targetKey(runtime::kAprilTagFamily, static_cast<std::uint32_t>(t.code));
-}
-
-}  // namespace
+namespace daisy::localization {
 
 const UavDrone* UavSite::droneWithTarget(std::uint64_t target_id) const {
   for (const auto& d : drones)
@@ -37,7 +31,7 @@ bool isMothership(const scenario::Scenario& scenario, const std::string& vehicle
   return false;
 }
 
-UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string& vehicle, const UavGoal* goal) {
+UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string& vehicle, const GoalContents* goal) {
   UavSiteResult out;
   auto fail = [&](const std::string& problem) {
     out.error = problem;
@@ -67,7 +61,7 @@ UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string&
   const scenario::Target* reference = nullptr;
   for (const auto& t : scenario.targets)
     if (t.surveyed && !t.mounted() && t.family == scenario::TargetFamily::kAprilTag36h11 &&
-        (goal == nullptr || goal->find(tagKey(t)))) {
+        (goal == nullptr || goal->target_ids.count(targetId(t)))) {
       reference = &t;
       break;
     }
@@ -75,7 +69,7 @@ UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string&
     return fail(goal == nullptr ? "no surveyed fixed AprilTag in the scenario (the reference object)"
                                 : "no surveyed AprilTag of the scenario is in the goal image (the reference object)");
   site.reference_name = reference->id;
-  site.reference_id = tagKey(*reference);
+  site.reference_id = targetId(*reference);
   site.T_G_Fstar = reference->T_G_T;
   site.target_width_m = reference->width_m;
   site.target_height_m = reference->height_m;
@@ -87,9 +81,9 @@ UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string&
     if (std::abs(t.width_m - site.target_width_m) > 1e-9 || std::abs(t.height_m - site.target_height_m) > 1e-9)
       return fail("target " + t.id + " on " + t.mounted_on + " differs in size from the reference object " +
                   reference->id + " (the UAV paper takes the same shape for both)");
-    if (goal != nullptr && !goal->find(tagKey(t)))
+    if (goal != nullptr && !goal->target_ids.count(targetId(t)))
       return fail("target " + t.id + " of drone " + t.mounted_on + " is not in the goal image: no desired pose");
-    site.drones.push_back({t.mounted_on, runtime::stableId(t.mounted_on), tagKey(t), t.T_V_T});
+    site.drones.push_back({t.mounted_on, runtime::stableId(t.mounted_on), targetId(t), t.T_V_T});
   }
   if (site.drones.empty()) return fail("no drone: no other vehicle carries a target");
   out.site = std::move(site);
@@ -98,22 +92,4 @@ UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string&
 
 Eigen::Matrix3d paperFrameFlip() { return Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
 
-geometry::Points2 planeCorners(double w, double h) {
-  return {{-w / 2, h / 2}, {w / 2, h / 2}, {w / 2, -h / 2}, {-w / 2, -h / 2}};
-}
-
-geometry::Points2 cornersOf(const msg::TargetObservation& obs) {
-  geometry::Points2 out(4);
-  for (int i = 0; i < 4; ++i)
-    out[static_cast<std::size_t>(i)] = {obs.corners_px[static_cast<std::size_t>(2 * i)],
-                                        obs.corners_px[static_cast<std::size_t>(2 * i + 1)]};
-  return out;
-}
-
-double meanCornerSigma(const msg::TargetObservation& obs) {
-  double s = 0;
-  for (std::size_t i = 0; i < 4; ++i) s += obs.corner_covariance_px2[4 * i] + obs.corner_covariance_px2[4 * i + 3];
-  return std::sqrt(std::max(s / 8.0, 1e-6));
-}
-
-}  // namespace daisy::services::homography
+}  // namespace daisy::localization

@@ -6,21 +6,19 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "geometry/camera.hpp"
-#include "geometry/homography.hpp"
-#include "homography/uav_goal.hpp"
 #include "scenario/scenario.hpp"
-#include "transport/messages.hpp"
 
-namespace daisy::services::homography {
+namespace daisy::localization {
 
 struct UavDrone {
   std::string name;
   std::uint64_t uav_id = 0;     ///< stableId(name)
-  std::uint64_t target_id = 0;  ///< targetKey of the target it carries
+  std::uint64_t target_id = 0;  ///< targetId of the target it carries
   geometry::Pose T_V_F = geometry::Pose::Identity();
 };
 
@@ -41,6 +39,13 @@ struct UavSite {
   const UavDrone* drone(std::uint64_t uav_id) const;
 };
 
+/// What the site needs to know of a goal (the a-priori image I_R): the camera that took it and the
+/// targets found in it.
+struct GoalContents {
+  geometry::CameraModel camera;
+  std::set<std::uint64_t> target_ids;
+};
+
 struct UavSiteResult {
   std::optional<UavSite> site;
   std::string error;
@@ -54,17 +59,10 @@ bool isMothership(const scenario::Scenario& scenario, const std::string& vehicle
 /// which must be in the goal image when a goal is given) and every other vehicle carrying an AprilTag as a
 /// drone. Fails, naming the problem, when the shapes differ, or with a goal when a drone's target or the
 /// reference object is not in it or it was taken with other intrinsics than the camera's.
-UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string& vehicle, const UavGoal* goal);
+UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string& vehicle, const GoalContents* goal);
 
 /// Rx(π): daisy's face-up target frame to the paper's (z into the target). The relations take the paper's
 /// frames (DESIGN.md, "Where daisy reads the papers differently"); rotations go out in daisy's again.
 Eigen::Matrix3d paperFrameFlip();
 
-/// The corners of a w x h target in its frame (x, y on the plane), DESIGN.md's order.
-geometry::Points2 planeCorners(double width_m, double height_m);
-/// The four corners of an observation (pixels).
-geometry::Points2 cornersOf(const msg::TargetObservation& observation);
-/// The mean corner sigma of an observation (px), at least 1e-3.
-double meanCornerSigma(const msg::TargetObservation& observation);
-
-}  // namespace daisy::services::homography
+}  // namespace daisy::localization

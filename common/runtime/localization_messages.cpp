@@ -1,0 +1,274 @@
+#include "runtime/localization_messages.hpp"
+
+#include <limits>
+
+#include "runtime/matrix_message.hpp"
+#include "runtime/pose_message.hpp"
+
+namespace daisy::runtime {
+namespace {
+
+std::array<double, 36> rowMajorSymmetric(const mapping::Matrix6& M) { return rowMajor(localization::symmetric(M)); }
+
+mapping::Matrix6 matrix6FromRowMajor(const std::array<double, 36>& a) {
+  mapping::Matrix6 M;
+  for (int k = 0; k < 36; ++k) M(k / 6, k % 6) = a[static_cast<std::size_t>(k)];
+  return M;
+}
+
+std::array<double, 9> rowMajorOr0(const std::optional<Eigen::Matrix3d>& M) {
+  return M ? rowMajor(*M) : std::array<double, 9>{};
+}
+
+/// A wire matrix left all zero means "not computed".
+std::optional<Eigen::Matrix3d> optionalMatrix(const std::array<double, 9>& a) {
+  const Eigen::Matrix3d M = matrixFromRowMajor(a);
+  if (M.isZero(0)) return std::nullopt;
+  return M;
+}
+
+geometry::HomographyDecomposition decompositionOf(const msg::UavPlaneHomography& p) {
+  geometry::HomographyDecomposition d;
+  geometry::HomographySolution s;
+  s.R = matrixFromRowMajor(p.known_normal.R);
+  s.t = asVector(p.known_normal.x_h);
+  s.n = asVector(p.known_normal.n);
+  s.positive_depth = p.known_normal.visible;
+  d.solutions = {s};
+  d.chosen = 0;
+  d.H = matrixFromRowMajor(p.H);
+  d.depth_ratios.assign(p.alpha.begin(), p.alpha.end());
+  d.margin_rad = std::numeric_limits<double>::infinity();
+  d.status = geometry::DecompositionStatus::kOk;
+  return d;
+}
+
+}  // namespace
+
+msg::TargetStatus toMessage(mapping::TargetStatus status) {
+  switch (status) {
+    case mapping::TargetStatus::kSurveyed:
+      return msg::TargetStatus::kSurveyed;
+    case mapping::TargetStatus::kChained:
+      return msg::TargetStatus::kChained;
+    case mapping::TargetStatus::kCalibrated:
+      return msg::TargetStatus::kCalibrated;
+    case mapping::TargetStatus::kUnknown:
+      break;
+  }
+  return msg::TargetStatus::kUnknown;
+}
+
+mapping::TargetStatus toTargetStatus(msg::TargetStatus status) {
+  switch (status) {
+    case msg::TargetStatus::kSurveyed:
+      return mapping::TargetStatus::kSurveyed;
+    case msg::TargetStatus::kChained:
+      return mapping::TargetStatus::kChained;
+    case msg::TargetStatus::kCalibrated:
+      return mapping::TargetStatus::kCalibrated;
+    default:
+      return mapping::TargetStatus::kUnknown;
+  }
+}
+
+localization::CameraCalibration toCalibration(const msg::CameraInfo& info) {
+  localization::CameraCalibration c;
+  c.camera_id = info.camera_id;
+  c.vehicle_id = info.vehicle_id;
+  c.name = info.camera_name;
+  c.width_px = info.width_px;
+  c.height_px = info.height_px;
+  c.fx_px = info.fx_px;
+  c.fy_px = info.fy_px;
+  c.cx_px = info.cx_px;
+  c.cy_px = info.cy_px;
+  c.skew_px = info.skew_px;
+  c.distortion = info.distortion;
+  c.position_V_C_m = asVector(info.T_V_C.position_m);
+  const auto& q = info.T_V_C.quaternion_wxyz;
+  c.quaternion_V_C_wxyz = Eigen::Vector4d(q[0], q[1], q[2], q[3]);
+  return c;
+}
+
+msg::CameraInfo toMessage(const localization::CameraCalibration& c, std::int64_t stamp_ns) {
+  msg::CameraInfo info;
+  info.camera_id = c.camera_id;
+  info.vehicle_id = c.vehicle_id;
+  info.camera_name = c.name;
+  info.stamp_ns = stamp_ns;
+  info.width_px = c.width_px;
+  info.height_px = c.height_px;
+  info.fx_px = c.fx_px;
+  info.fy_px = c.fy_px;
+  info.cx_px = c.cx_px;
+  info.cy_px = c.cy_px;
+  info.skew_px = c.skew_px;
+  info.distortion = c.distortion;
+  info.T_V_C.position_m = asArray(c.position_V_C_m);
+  const Eigen::Vector4d& q = c.quaternion_V_C_wxyz;
+  info.T_V_C.quaternion_wxyz = {q[0], q[1], q[2], q[3]};
+  return info;
+}
+
+localization::TargetView toTargetView(const msg::TargetObservation& o) {
+  localization::TargetView v;
+  v.target_id = o.target_id;
+  for (std::size_t k = 0; k < 4; ++k) {
+    v.corners_px[k] = Eigen::Vector2d(o.corners_px[2 * k], o.corners_px[2 * k + 1]);
+    const double* c = &o.corner_covariance_px2[4 * k];
+    v.covariances_px2[k] << c[0], c[1], c[2], c[3];
+  }
+  return v;
+}
+
+geometry::Points2 cornersOf(const msg::TargetObservation& observation) {
+  const localization::TargetView view = toTargetView(observation);
+  return {view.corners_px.begin(), view.corners_px.end()};
+}
+
+double meanCornerSigma(const msg::TargetObservation& observation) {
+  return localization::meanCornerSigma(toTargetView(observation));
+}
+
+localization::FrameObservations toFrameObservations(const msg::FrameFeatures& f) {
+  localization::FrameObservations out;
+  out.camera_id = f.camera_id;
+  out.vehicle_id = f.vehicle_id;
+  out.stamp_ns = f.stamp_ns;
+  out.sequence_number = f.sequence_number;
+  out.targets.reserve(f.targets.size());
+  for (const auto& t : f.targets) out.targets.push_back(toTargetView(t));
+  return out;
+}
+
+localization::StampedHomography toStampedHomography(const msg::HomographyEstimate& e) {
+  localization::StampedHomography out;
+  out.camera_id = e.camera_id;
+  out.vehicle_id = e.vehicle_id;
+  out.reference_camera_id = e.reference_camera_id;
+  out.stamp_ns = e.stamp_ns;
+  out.sequence_number = e.sequence_number;
+  localization::TargetHomography& h = out.homography;
+  h.target_id = e.target_id;
+  h.detail = e.choice_reason;
+  h.G_plane = optionalMatrix(e.G_plane);
+  h.G = optionalMatrix(e.G);
+  // The wire carries the choice only as its reason for people: what it implies.
+  using localization::HomographyChoice;
+  h.choice = e.chosen_index >= 0 ? HomographyChoice::kChosen
+             : h.G               ? HomographyChoice::kNoPositiveDepth
+             : h.G_plane         ? HomographyChoice::kNotCalibrated
+                                 : HomographyChoice::kDegenerateCorners;
+  h.H = optionalMatrix(e.H);
+  h.alpha = e.alpha;
+  h.reference_distance_m = e.reference_distance_m;
+  for (const auto& c : e.candidates) {
+    localization::DecompositionCandidate candidate;
+    candidate.R = matrixFromRowMajor(c.R);
+    candidate.x_h = asVector(c.x_h);
+    candidate.n = asVector(c.n);
+    candidate.reprojection_error_px = c.reprojection_error_px;
+    candidate.visible = c.visible;
+    h.candidates.push_back(candidate);
+  }
+  h.chosen_index = e.chosen_index;
+  h.margin = e.margin;
+  return out;
+}
+
+msg::HomographyEstimate toMessage(const localization::StampedHomography& s) {
+  const localization::TargetHomography& h = s.homography;
+  msg::HomographyEstimate e;
+  e.camera_id = s.camera_id;
+  e.target_id = h.target_id;
+  e.vehicle_id = s.vehicle_id;
+  e.reference_camera_id = s.reference_camera_id;
+  e.stamp_ns = s.stamp_ns;
+  e.sequence_number = s.sequence_number;
+  e.G = rowMajorOr0(h.G);
+  e.H = rowMajorOr0(h.H);
+  e.G_plane = rowMajorOr0(h.G_plane);
+  e.alpha = h.alpha;
+  e.reference_distance_m = h.reference_distance_m;
+  for (const auto& candidate : h.candidates) {
+    msg::DecompositionCandidate c;
+    c.R = rowMajor(candidate.R);
+    c.x_h = asArray(candidate.x_h);
+    c.n = asArray(candidate.n);
+    c.reprojection_error_px = candidate.reprojection_error_px;
+    c.visible = candidate.visible;
+    e.candidates.push_back(c);
+  }
+  e.chosen_index = h.chosen_index;
+  e.margin = h.margin;
+  e.choice_reason = h.detail;
+  return e;
+}
+
+mapping::ExternalEstimate toExternalEstimate(const msg::TargetEstimate& e) {
+  mapping::ExternalEstimate out;
+  out.source_id = e.source_id;
+  out.status = toTargetStatus(e.status);
+  out.T_G_T = toPose(e.T_G_T);
+  out.covariance = matrix6FromRowMajor(e.covariance);
+  out.observation_count = static_cast<int>(e.observation_count);
+  out.revision = e.revision;
+  out.stamp_ns = e.stamp_ns;
+  return out;
+}
+
+msg::TargetEstimate toMessage(const mapping::MapEntry& entry, std::uint64_t source_id, std::int64_t fallback_stamp_ns) {
+  msg::TargetEstimate out;
+  out.target_id = entry.info.target_id;
+  out.source_id = source_id;
+  out.target_name = entry.info.name;
+  out.family = entry.info.family;
+  out.code = entry.info.code;
+  out.size_m = entry.info.width_m;
+  out.stamp_ns = entry.stamp_ns > 0 ? entry.stamp_ns : fallback_stamp_ns;
+  out.T_G_T = toMessage(entry.T_G_T);
+  out.covariance = rowMajorSymmetric(entry.covariance);
+  out.status = toMessage(entry.status);
+  out.observation_count = static_cast<std::uint32_t>(entry.observation_count);
+  out.revision = entry.revision;
+  return out;
+}
+
+msg::VehiclePose toMessage(const localization::VehicleEstimate& estimate, std::uint64_t vehicle_id,
+                           std::uint64_t source_id, std::int64_t stamp_ns) {
+  msg::VehiclePose pose;
+  pose.vehicle_id = vehicle_id;
+  pose.source_id = source_id;
+  pose.stamp_ns = stamp_ns;
+  pose.T_G_V = toMessage(estimate.T_G_V);
+  pose.covariance = rowMajorSymmetric(estimate.covariance);
+  for (const auto& s : estimate.sources)
+    pose.sources.push_back({s.target_id, s.camera_id, static_cast<std::uint8_t>(s.paper_case)});
+  return pose;
+}
+
+geometry::uav::UavImagePoints imagePointsOf(const msg::UavHomography& h) {
+  return {cornersOf(h.drone), cornersOf(h.reference), cornersOf(h.desired), cornersOf(h.reference_apriori)};
+}
+
+geometry::uav::UavHomographies homographiesOf(const msg::UavHomography& h) {
+  geometry::uav::UavHomographies out;
+  if (h.status != msg::UavStatus::kTracked) {
+    out.status = geometry::uav::RegulationStatus::kBadHomography;
+    out.detail = h.detail;
+    return out;
+  }
+  out.G = matrixFromRowMajor(h.G.G);
+  out.G_rd = matrixFromRowMajor(h.G_rd.G);
+  out.G_r = matrixFromRowMajor(h.G_r.G);
+  out.H = decompositionOf(h.G);
+  out.H_rd = decompositionOf(h.G_rd);
+  out.H_r = decompositionOf(h.G_r);
+  out.status = geometry::uav::RegulationStatus::kOk;
+  return out;
+}
+
+Eigen::Matrix3d referenceRotationOf(const msg::UavHomography& h) { return matrixFromRowMajor(h.R_star_r); }
+
+}  // namespace daisy::runtime

@@ -1,0 +1,177 @@
+// The greenhouse estimators on a synthetic rig with known truth: without noise, the homography's chosen
+// candidate, the seed method (cases II and III), the rig estimator and daisy chaining (rig and case IV)
+// give the true poses.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "geometry/rotation.hpp"
+#include "geometry/target_corners.hpp"
+#include "localization/rig_estimator.hpp"
+#include "localization/seed_estimator.hpp"
+#include "localization/target_chaining.hpp"
+#include "localization/target_homography.hpp"
+
+namespace daisy::localization {
+namespace {
+
+constexpr double kSize = 0.3;
+constexpr double kDistance = 2.0;
+
+Pose pose(const Eigen::Vector3d& t, const Eigen::Quaterniond& q) {
+  Pose T = Pose::Identity();
+  T.linear() = q.normalized().toRotationMatrix();
+  T.translation() = t;
+  return T;
+}
+
+RigCamera camera(std::uint64_t id, const Pose& T_V_C) {
+  CameraCalibration c;
+  c.camera_id = id;
+  c.vehicle_id = 1;
+  c.width_px = 640;
+  c.height_px = 480;
+  c.fx_px = c.fy_px = 560;
+  c.cx_px = 320;
+  c.cy_px = 240;
+  const Eigen::Quaterniond q(T_V_C.linear());
+  c.position_V_C_m = T_V_C.translation();
+  c.quaternion_V_C_wxyz = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+  return *checkCamera(c).camera;
+}
+
+struct Rig {
+  // The shipped aisle's cameras: looking up, tilted 30° fore and aft.
+  RigCamera forward = camera(1, pose({0.15, 0, 0.5}, Eigen::Quaterniond(0.6830127, -0.1830127, 0.1830127, -0.6830127)));
+  RigCamera reverse = camera(2, pose({-0.15, 0, 0.5}, Eigen::Quaterniond(0.6830127, -0.1830127, -0.1830127, 0.6830127)));
+  Pose T_G_V = pose({0.62, 0.04, 0}, Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ())));
+  // Face-down targets 2.5 m up: F* surveyed behind the vehicle, F new ahead of it.
+  Pose T_G_Fstar = pose({0, 0, 2.5}, Eigen::Quaterniond(0, 1, 0, 0));
+  Pose T_G_F = pose({1.15, 0.05, 2.5}, Eigen::Quaterniond(0, 1, 0, 0) * Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ())));
+  std::array<Eigen::Vector3d, 4> corners = geometry::targetCorners(kSize, kSize);
+
+  TargetView view(std::uint64_t id, const RigCamera& c, const Pose& T_G_T) const {
+    TargetView v;
+    v.target_id = id;
+    const Pose T_C_G = (T_G_V * c.T_V_C).inverse();
+    for (int k = 0; k < 4; ++k) {
+      v.corners_px[k] = (c.K * (T_C_G * (T_G_T * corners[static_cast<std::size_t>(k)]))).hnormalized();
+      v.covariances_px2[k] = 0.04 * Eigen::Matrix2d::Identity();
+    }
+    return v;
+  }
+};
+
+bool inside(const TargetView& v) {
+  for (const auto& p : v.corners_px)
+    if (p.x() < 0 || p.y() < 0 || p.x() > 640 || p.y() > 480) return false;
+  return true;
+}
+
+double distance(const Pose& a, const Pose& b) {
+  return (a.translation() - b.translation()).norm() + geometry::rotationAngle(a.linear() * b.linear().transpose());
+}
+
+TEST(Estimators, TheChosenCandidateGivesTheTrueVehiclePose) {
+  const Rig rig;
+  const TargetView view = rig.view(10, rig.reverse, rig.T_G_Fstar);
+  ASSERT_TRUE(inside(view));
+  const TargetHomography h = estimateTargetHomography(view, rig.reverse, rig.corners, rig.T_G_Fstar, kDistance, true);
+  ASSERT_EQ(h.choice, HomographyChoice::kChosen) << h.detail;
+  ASSERT_TRUE(h.G_plane && h.G && h.H);
+  const Pose T_G_V = vehicleFromReferenceMotion(rig.T_G_Fstar, canonicalReferenceCamera(kDistance),
+                                                h.cameraMotion(static_cast<std::size_t>(h.chosen_index)), rig.reverse.T_V_C);
+  EXPECT_LT(distance(T_G_V, rig.T_G_V), 1e-9);
+  EXPECT_LT(h.candidates[static_cast<std::size_t>(h.chosen_index)].reprojection_error_px, 1e-6);
+  EXPECT_GT(h.margin, 0);
+}
+
+TEST(Estimators, AnUncalibratedTargetGetsItsPlaneHomographyOnly) {
+  const Rig rig;
+  const TargetHomography h =
+      estimateTargetHomography(rig.view(11, rig.forward, rig.T_G_F), rig.forward, rig.corners, std::nullopt, kDistance, true);
+  EXPECT_EQ(h.choice, HomographyChoice::kNotCalibrated);
+  EXPECT_TRUE(h.G_plane);
+  EXPECT_FALSE(h.G);
+  EXPECT_EQ(h.chosen_index, -1);
+}
+
+TEST(Estimators, CollinearCornersAreDegenerate) {
+  const Rig rig;
+  TargetView view = rig.view(10, rig.reverse, rig.T_G_Fstar);
+  for (int k = 0; k < 4; ++k) view.corners_px[k] = Eigen::Vector2d(100 + 10 * k, 200 + 5 * k);
+  const TargetHomography h = estimateTargetHomography(view, rig.reverse, rig.corners, rig.T_G_Fstar, kDistance, true);
+  EXPECT_EQ(h.choice, HomographyChoice::kDegenerateCorners);
+  EXPECT_STREQ(toString(h.choice), "degenerate_corners");
+}
+
+TEST(Estimators, SeedRigAndChainingRecoverTheTruth) {
+  const Rig rig;
+  const TargetView fstar = rig.view(10, rig.reverse, rig.T_G_Fstar);
+  const TargetView f = rig.view(11, rig.forward, rig.T_G_F);
+  ASSERT_TRUE(inside(fstar) && inside(f));
+  const TargetHomography h = estimateTargetHomography(fstar, rig.reverse, rig.corners, rig.T_G_Fstar, kDistance, true);
+  const TargetHomography h_f =
+      estimateTargetHomography(f, rig.forward, rig.corners, std::nullopt, kDistance, true);
+
+  std::vector<Sighting> sightings(2);
+  sightings[0].camera = &rig.reverse;
+  sightings[0].view = fstar;
+  sightings[0].corners_T = rig.corners;
+  sightings[0].localizer = mapping::Localizer{rig.T_G_Fstar, Matrix6::Zero(), 0, 0};
+  sightings[0].homography = &h;
+  sightings[1].camera = &rig.forward;
+  sightings[1].view = f;
+  sightings[1].corners_T = rig.corners;
+  sightings[1].homography = &h_f;
+  const std::vector<const Sighting*> localizing = {&sightings[0]};
+
+  const SeedResult seed = seedEstimate(localizing, true, kDistance);
+  ASSERT_TRUE(seed.estimate);
+  EXPECT_LT(distance(seed.estimate->T_G_V, rig.T_G_V), 1e-8);
+  ASSERT_EQ(seed.estimate->sources.size(), 1u);
+  EXPECT_EQ(seed.estimate->sources[0].paper_case, 3);  // the reverse camera
+  const Eigen::SelfAdjointEigenSolver<Matrix6> eigen(seed.estimate->covariance);
+  EXPECT_GT(eigen.eigenvalues().minCoeff(), -1e-15);
+  EXPECT_GT(seed.estimate->covariance(0, 0), 0);
+
+  const auto rig_estimate = rigEstimate(localizing, std::nullopt, {true, 2.0});
+  ASSERT_TRUE(rig_estimate);
+  EXPECT_LT(distance(rig_estimate->T_G_V, rig.T_G_V), 1e-8);
+
+  const TargetPose rig_target = rigTargetPose({&sightings[1]}, rig.corners, rig.T_G_V, std::nullopt, 2.0);
+  ASSERT_TRUE(rig_target.T_G_T);
+  EXPECT_LT(distance(*rig_target.T_G_T, rig.T_G_F), 1e-8);
+  const TargetPose case_iv = caseIVTargetPose(sightings[1], rig.T_G_V, rig.T_G_Fstar,
+                                              canonicalReferenceView(rig.corners, rig.forward.K, kDistance));
+  ASSERT_TRUE(case_iv.T_G_T) << toString(*case_iv.failure);
+  EXPECT_LT(distance(*case_iv.T_G_T, rig.T_G_F), 1e-8);
+
+  for (const Estimator estimator : {Estimator::kRig, Estimator::kSeed}) {
+    mapping::TargetMap map;
+    map.addSurveyed(mapping::TargetInfo{10, "fstar", "apriltag36h11", 0, kSize, kSize}, rig.T_G_Fstar);
+    map.addTarget(mapping::TargetInfo{11, "f", "apriltag36h11", 1, kSize, kSize});
+    const VehicleEstimate& primary = estimator == Estimator::kRig ? *rig_estimate : *seed.estimate;
+    const ChainResult chained = chainTargets(
+        map, sightings, localizing, primary, [](const std::vector<const Sighting*>&) { return std::nullopt; }, 1,
+        {estimator, 2.0, kDistance});
+    ASSERT_EQ(chained.changed_targets, std::vector<std::uint64_t>({11})) << toString(estimator);
+    EXPECT_LT(distance(map.find(11)->T_G_T, rig.T_G_F), 1e-7) << toString(estimator);
+    EXPECT_EQ(map.find(11)->depth, 1);
+  }
+}
+
+TEST(Estimators, CaseIVRefusesVirtualPointsBehindTheForwardCamera) {
+  Rig rig;
+  rig.T_G_Fstar.translation() = Eigen::Vector3d(-3, 0, 0.6);  // far behind and barely above the cameras
+  Sighting f;
+  f.camera = &rig.forward;
+  f.view = rig.view(11, rig.forward, rig.T_G_F);
+  f.corners_T = rig.corners;
+  const TargetPose pose = caseIVTargetPose(f, rig.T_G_V, rig.T_G_Fstar, canonicalReferenceView(rig.corners, rig.forward.K, kDistance));
+  EXPECT_FALSE(pose.T_G_T);
+  EXPECT_EQ(pose.failure, ChainEvent::kVirtualPointsBehind);
+}
+
+}  // namespace
+}  // namespace daisy::localization
