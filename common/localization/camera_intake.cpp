@@ -70,7 +70,8 @@ CameraIntake checkCamera(const CameraCalibration& c, std::optional<std::uint64_t
     out.decision = CameraDecision::kInvalidIntrinsics;
     return out;
   }
-  const auto beyond_five = c.distortion.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(5, c.distortion.size()));
+  const auto beyond_five =
+      c.distortion.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(5, c.distortion.size()));
   const bool extra = std::any_of(beyond_five, c.distortion.end(), [](double d) { return d != 0.0; });
   const bool finite_distortion =
       std::all_of(c.distortion.begin(), c.distortion.end(), [](double d) { return std::isfinite(d); });
@@ -79,7 +80,8 @@ CameraIntake checkCamera(const CameraCalibration& c, std::optional<std::uint64_t
     return out;
   }
   const double q_norm = c.quaternion_V_C_wxyz.norm();
-  if (!c.position_V_C_m.allFinite() || !std::isfinite(q_norm) || std::abs(q_norm - 1.0) > kQuaternionTolerance) {
+  if (!c.position_V_C_m.allFinite() || !std::isfinite(q_norm) ||
+      std::abs(q_norm - 1.0) > kQuaternionTolerance) {
     out.decision = CameraDecision::kInvalidMounting;
     return out;
   }

@@ -74,6 +74,7 @@ struct CameraIntake {
 };
 
 /// Checks `calibration`; with `vehicle_id`, a camera of another vehicle is kOtherVehicle.
-CameraIntake checkCamera(const CameraCalibration& calibration, std::optional<std::uint64_t> vehicle_id = std::nullopt);
+CameraIntake checkCamera(const CameraCalibration& calibration,
+                         std::optional<std::uint64_t> vehicle_id = std::nullopt);
 
 }  // namespace daisy::localization

@@ -23,7 +23,8 @@ GatedMean gatedMean(const std::vector<PoseWithCovariance>& estimates, bool plana
     Eigen::MatrixXd C(m, m);
     for (int a = 0; a < m; ++a) {
       d(a) = d6(free[static_cast<size_t>(a)]);
-      for (int b = 0; b < m; ++b) C(a, b) = e.covariance(free[static_cast<size_t>(a)], free[static_cast<size_t>(b)]);
+      for (int b = 0; b < m; ++b)
+        C(a, b) = e.covariance(free[static_cast<size_t>(a)], free[static_cast<size_t>(b)]);
     }
     C += kInformationRegularization * Eigen::MatrixXd::Identity(m, m);
     deltas.push_back(d);

@@ -20,8 +20,8 @@ Matrix6 composeJacobian(const Pose& T_G_A, const Pose& T_G_X) {
   return J;
 }
 
-Eigen::Matrix2d targetPixelCovariance(const Matrix6& covariance_T, const Pose& T_G_T, const Eigen::Vector3d& s,
-                                      const Pose& T_C_G, const Eigen::Matrix3d& K) {
+Eigen::Matrix2d targetPixelCovariance(const Matrix6& covariance_T, const Pose& T_G_T,
+                                      const Eigen::Vector3d& s, const Pose& T_C_G, const Eigen::Matrix3d& K) {
   if (covariance_T.isZero(0)) return Eigen::Matrix2d::Zero();
   const Eigen::Vector3d p_C = T_C_G * (T_G_T * s);
   if (!(p_C.z() > 0)) return Eigen::Matrix2d::Zero();

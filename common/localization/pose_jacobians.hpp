@@ -23,8 +23,8 @@ Matrix6 composeJacobian(const Pose& T_G_A, const Pose& T_G_X);
 /// The pixel covariance (px²) that the uncertainty `covariance_T` of a target's pose T_G_T adds to the
 /// image of its corner s (target frame) in a camera at T_C_G with intrinsics K: J Σ Jᵀ with
 /// J = ∂pixel/∂p_C · R_C_G · [I, -[R_G_T s]x]. Zero when the corner is behind the camera.
-Eigen::Matrix2d targetPixelCovariance(const Matrix6& covariance_T, const Pose& T_G_T, const Eigen::Vector3d& s,
-                                      const Pose& T_C_G, const Eigen::Matrix3d& K);
+Eigen::Matrix2d targetPixelCovariance(const Matrix6& covariance_T, const Pose& T_G_T,
+                                      const Eigen::Vector3d& s, const Pose& T_C_G, const Eigen::Matrix3d& K);
 
 /// The covariance a planar (x, y, yaw) estimate has: the rows and columns of z, roll and pitch zeroed.
 Matrix6 planarCovariance(const Matrix6& covariance);

@@ -13,8 +13,8 @@ Pose canonicalReferenceCamera(double reference_distance_m) {
   return T_T_Cref;
 }
 
-ReferenceView canonicalReferenceView(const std::array<Eigen::Vector3d, 4>& corners_T, const Eigen::Matrix3d& K,
-                                     double reference_distance_m) {
+ReferenceView canonicalReferenceView(const std::array<Eigen::Vector3d, 4>& corners_T,
+                                     const Eigen::Matrix3d& K, double reference_distance_m) {
   ReferenceView view;
   view.K = K;
   view.distance_m = reference_distance_m;
@@ -34,11 +34,13 @@ ReferenceView measuredReferenceView(const geometry::Points2& p_ref_px, const Eig
   view.distance_m = d_ref;
   view.p_ref_px = p_ref_px;
   view.m_ref = geometry::greenhouse::reconstructReferencePoints(p_ref_px, A, d_ref);  // eq. (17)
-  view.T_T_Cref = geometry::greenhouse::referenceCameraFromTarget(view.m_ref, corners_T, R_ref_target).inverse();
+  view.T_T_Cref =
+      geometry::greenhouse::referenceCameraFromTarget(view.m_ref, corners_T, R_ref_target).inverse();
   return view;
 }
 
-Pose vehicleFromReferenceMotion(const Pose& T_G_T, const Pose& T_T_Cref, const Pose& T_Ccur_Cref, const Pose& T_V_C) {
+Pose vehicleFromReferenceMotion(const Pose& T_G_T, const Pose& T_T_Cref, const Pose& T_Ccur_Cref,
+                                const Pose& T_V_C) {
   return geometry::greenhouse::vehicleFromCamera(T_G_T * T_T_Cref * T_Ccur_Cref.inverse(), T_V_C);
 }
 

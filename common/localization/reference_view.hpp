@@ -23,7 +23,7 @@ struct ReferenceView {
   geometry::Points3 m_ref;     ///< m̄*_i: the target's corners in Cref (m)
   geometry::Points2 p_ref_px;  ///< p*_i = K project(m̄*_i)
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
-  double distance_m = 0;       ///< d*: Cref to the target plane
+  double distance_m = 0;  ///< d*: Cref to the target plane
   Pose T_T_Cref = Pose::Identity();
 };
 
@@ -32,8 +32,8 @@ Pose canonicalReferenceCamera(double reference_distance_m);
 
 /// The canonical view of corners `corners_T` by a camera with intrinsics K at distance d*:
 /// m̄*_i = T_Cref_T s_i, p*_i = K project(m̄*_i).
-ReferenceView canonicalReferenceView(const std::array<Eigen::Vector3d, 4>& corners_T, const Eigen::Matrix3d& K,
-                                     double reference_distance_m);
+ReferenceView canonicalReferenceView(const std::array<Eigen::Vector3d, 4>& corners_T,
+                                     const Eigen::Matrix3d& K, double reference_distance_m);
 
 /// Case I from a photograph: m̄*_i = d* A⁻¹ p*_i (eq. (17)), T_Cref_T from eq. (1) with the known rotation
 /// R*_RF (Remark 1: x*_f as the mean over every corner).
@@ -43,6 +43,7 @@ ReferenceView measuredReferenceView(const geometry::Points2& p_ref_px, const Eig
 /// T_G_V from the motion T_Ccur_Cref of the current camera against the reference view of a target at
 /// T_G_T: T_G_C = T_G_T T_T_Cref T_Ccur_Cref⁻¹, T_G_V = T_G_C T_V_C⁻¹ (greenhouse eqs. (28)-(29) for the
 /// forward camera, (37)-(38) for the reverse one, frame-correct).
-Pose vehicleFromReferenceMotion(const Pose& T_G_T, const Pose& T_T_Cref, const Pose& T_Ccur_Cref, const Pose& T_V_C);
+Pose vehicleFromReferenceMotion(const Pose& T_G_T, const Pose& T_T_Cref, const Pose& T_Ccur_Cref,
+                                const Pose& T_V_C);
 
 }  // namespace daisy::localization

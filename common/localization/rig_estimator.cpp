@@ -4,20 +4,15 @@
 
 #include "geometry/plane_pose.hpp"
 #include "geometry/pose_estimation.hpp"
+#include "geometry/target_corners.hpp"
 
 namespace daisy::localization {
 namespace {
 
-geometry::Points2 planeOf(const std::array<Eigen::Vector3d, 4>& corners_T) {
-  geometry::Points2 out;
-  for (const auto& s : corners_T) out.push_back(s.head<2>());
-  return out;
-}
-
 std::optional<Pose> planeStart(const std::vector<const Sighting*>& views) {
   for (const Sighting* v : views) {
-    const auto plane = geometry::estimatePlanePose(
-        planeOf(v->corners_T), geometry::Points2(v->view.corners_px.begin(), v->view.corners_px.end()), v->camera->K);
+    const auto plane =
+        geometry::estimatePlanePose(geometry::planeCorners(v->corners_T), pixelsOf(v->view), v->camera->K);
     if (!plane.ok()) continue;
     return v->localizer->T_G_T * plane.T_C_T.inverse() * v->camera->T_V_C.inverse();
   }
@@ -27,7 +22,8 @@ std::optional<Pose> planeStart(const std::vector<const Sighting*>& views) {
 }  // namespace
 
 std::optional<VehicleEstimate> rigEstimate(const std::vector<const Sighting*>& views,
-                                           const std::optional<Pose>& start, const RigEstimatorOptions& options) {
+                                           const std::optional<Pose>& start,
+                                           const RigEstimatorOptions& options) {
   if (views.empty()) return std::nullopt;
   const auto model = options.planar ? geometry::PoseModel::kPlanar3Dof : geometry::PoseModel::kFull6Dof;
   auto solveFrom = [&](const Pose& initial_any) -> std::optional<geometry::PoseEstimate> {
@@ -43,8 +39,9 @@ std::optional<VehicleEstimate> rigEstimate(const std::vector<const Sighting*>& v
         o.T_camera = v->camera->T_V_C;
         o.point = v->localizer->T_G_T * s;
         o.pixel_px = v->view.corners_px[k];
-        o.covariance_px = v->view.covariances_px2[k] +
-                          targetPixelCovariance(v->localizer->covariance, v->localizer->T_G_T, s, T_C_G, v->camera->K);
+        o.covariance_px =
+            v->view.covariances_px2[k] +
+            targetPixelCovariance(v->localizer->covariance, v->localizer->T_G_T, s, T_C_G, v->camera->K);
         observations.push_back(o);
       }
     }

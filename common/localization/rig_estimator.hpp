@@ -20,6 +20,7 @@ struct RigEstimatorOptions {
 
 /// nullopt when no start converges within max_rms_px.
 std::optional<VehicleEstimate> rigEstimate(const std::vector<const Sighting*>& views,
-                                           const std::optional<Pose>& start, const RigEstimatorOptions& options);
+                                           const std::optional<Pose>& start,
+                                           const RigEstimatorOptions& options);
 
 }  // namespace daisy::localization

@@ -16,11 +16,12 @@ const Eigen::Vector3d kReferenceNormal(0, 0, 1);  // π*'s normal in Cref: nᵀ 
 /// The seed relation for one view recomputed from pixels (for the covariance): T_G_V, or nullopt. The
 /// solution followed is the positive-depth one whose R is closest to `R_chosen`.
 std::optional<Pose> seedFromPixels(const ReferenceView& reference, const geometry::Points2& p_cur,
-                                   const RigCamera& camera, const Pose& T_G_T, const Eigen::Matrix3d& R_chosen) {
+                                   const RigCamera& camera, const Pose& T_G_T,
+                                   const Eigen::Matrix3d& R_chosen) {
   geometry::DecompositionOptions options;
   options.normal_prior = kReferenceNormal;
-  const auto motion = geometry::greenhouse::cameraMotionFromReference(reference.p_ref_px, p_cur, reference.K,
-                                                                       camera.K, reference.distance_m, options);
+  const auto motion = geometry::greenhouse::cameraMotionFromReference(
+      reference.p_ref_px, p_cur, reference.K, camera.K, reference.distance_m, options);
   if (!motion.homography.ok() || motion.decomposition.solutions.empty()) return std::nullopt;
   const geometry::HomographySolution* s = nullptr;
   double best = std::numeric_limits<double>::infinity();
@@ -54,7 +55,8 @@ const char* toString(SeedEvent event) {
 }
 
 int seedCandidate(const TargetHomography& h) {
-  if (h.chosen_index >= 0 && static_cast<std::size_t>(h.chosen_index) < h.candidates.size()) return h.chosen_index;
+  if (h.chosen_index >= 0 && static_cast<std::size_t>(h.chosen_index) < h.candidates.size())
+    return h.chosen_index;
   int best = -1;
   double best_dot = -2;
   for (std::size_t i = 0; i < h.candidates.size(); ++i) {
@@ -125,9 +127,11 @@ SeedResult seedEstimate(const std::vector<const Sighting*>& views, bool planar, 
     if (!v->homography) continue;
     const int candidate = seedCandidate(*v->homography);
     if (candidate < 0) continue;
-    const double d = v->homography->reference_distance_m > 0 ? v->homography->reference_distance_m : default_distance_m;
+    const double d =
+        v->homography->reference_distance_m > 0 ? v->homography->reference_distance_m : default_distance_m;
     SeedEvent event{};
-    const ReferenceView reference = v->reference ? *v->reference : canonicalReferenceView(v->corners_T, v->camera->K, d);
+    const ReferenceView reference =
+        v->reference ? *v->reference : canonicalReferenceView(v->corners_T, v->camera->K, d);
     auto estimate = seedViewEstimate(*v, reference, candidate, planar, &event);
     if (!estimate) {
       if (event == SeedEvent::kCovarianceFailed) result.events.push_back(event);

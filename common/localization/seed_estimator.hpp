@@ -17,9 +17,9 @@ namespace daisy::localization {
 
 /// What the seed method met, for the heartbeat ("seed.<toString>").
 enum class SeedEvent {
-  kNoCandidate,        ///< a view's homography had no usable candidate
-  kCovarianceFailed,   ///< the covariance could not be propagated (a view left out)
-  kOutlierDropped,     ///< the gate dropped a view
+  kNoCandidate,       ///< a view's homography had no usable candidate
+  kCovarianceFailed,  ///< the covariance could not be propagated (a view left out)
+  kOutlierDropped,    ///< the gate dropped a view
 };
 const char* toString(SeedEvent event);
 

@@ -7,23 +7,22 @@
 #include "geometry/greenhouse_cases.hpp"
 #include "geometry/plane_pose.hpp"
 #include "geometry/pose_estimation.hpp"
+#include "geometry/target_corners.hpp"
 
 namespace daisy::localization {
 namespace {
 
-geometry::Points2 planeOf(const std::array<Eigen::Vector3d, 4>& corners_T) {
-  geometry::Points2 out;
-  for (const auto& s : corners_T) out.push_back(s.head<2>());
-  return out;
-}
-
-geometry::Points2 pixelsOf(const TargetView& view) { return {view.corners_px.begin(), view.corners_px.end()}; }
-
-Matrix6 rotatedToG(const Matrix6& covariance_C, const Eigen::Matrix3d& R_G_C) {
+/// Case IV's covariance: that of F's plane pose from its corners and their noise, rotated from the
+/// camera (at T_G_C) to G; nullopt when the corners give no plane pose.
+std::optional<Matrix6> planePoseCovarianceInG(const Sighting& view_F, const Pose& T_G_C) {
+  const auto plane =
+      geometry::estimatePlanePose(geometry::planeCorners(view_F.corners_T), pixelsOf(view_F.view),
+                                  view_F.camera->K, meanCornerSigma(view_F.view));
+  if (!plane.ok()) return std::nullopt;
   Matrix6 rotate = Matrix6::Zero();
-  rotate.topLeftCorner<3, 3>() = R_G_C;
-  rotate.bottomRightCorner<3, 3>() = R_G_C;
-  return rotate * covariance_C * rotate.transpose();
+  rotate.topLeftCorner<3, 3>() = T_G_C.linear();
+  rotate.bottomRightCorner<3, 3>() = T_G_C.linear();
+  return rotate * plane.covariance * rotate.transpose();
 }
 
 }  // namespace
@@ -48,15 +47,17 @@ const char* toString(ChainEvent event) {
   return "unknown";
 }
 
-TargetPose rigTargetPose(const std::vector<const Sighting*>& views, const std::array<Eigen::Vector3d, 4>& corners_T,
-                         const Pose& T_G_V, const std::optional<Pose>& initial_pose, double max_rms_px) {
+TargetPose rigTargetPose(const std::vector<const Sighting*>& views,
+                         const std::array<Eigen::Vector3d, 4>& corners_T, const Pose& T_G_V,
+                         const std::optional<Pose>& initial_pose, double max_rms_px) {
   TargetPose out;
   std::optional<Pose> initial = initial_pose;
   std::vector<geometry::PoseObservation> observations;
   for (const Sighting* v : views) {
     const Pose T_G_C = T_G_V * v->camera->T_V_C;
     if (!initial) {
-      const auto plane = geometry::estimatePlanePose(planeOf(corners_T), pixelsOf(v->view), v->camera->K);
+      const auto plane =
+          geometry::estimatePlanePose(geometry::planeCorners(corners_T), pixelsOf(v->view), v->camera->K);
       if (plane.ok()) initial = T_G_C * plane.T_C_T;
     }
     for (int k = 0; k < 4; ++k) {
@@ -83,6 +84,21 @@ TargetPose rigTargetPose(const std::vector<const Sighting*>& views, const std::a
   return out;
 }
 
+TargetPose planeHomographyTargetPose(const Sighting& view_F, const Pose& T_G_V) {
+  TargetPose out;
+  const RigCamera& camera = *view_F.camera;
+  const Pose T_G_C = T_G_V * camera.T_V_C;
+  const Pose T_C_T = geometry::poseFromPlaneHomography(camera.K_inv * *view_F.homography->G_plane);
+  const auto covariance = planePoseCovarianceInG(view_F, T_G_C);
+  if (!covariance || !T_C_T.matrix().allFinite()) {
+    out.failure = ChainEvent::kPlanePoseFailed;
+    return out;
+  }
+  out.T_G_T = T_G_C * T_C_T;
+  out.pixel_covariance = *covariance;
+  return out;
+}
+
 TargetPose caseIVTargetPose(const Sighting& view_F, const Pose& T_G_V, const Pose& T_G_Fstar,
                             const ReferenceView& reference_Fstar) {
   TargetPose out;
@@ -99,26 +115,25 @@ TargetPose caseIVTargetPose(const Sighting& view_F, const Pose& T_G_V, const Pos
       return out;
     }
   }
-  const geometry::Points2 p_F = pixelsOf(view_F.view);
-  const auto chained = geometry::greenhouse::chainTargetFromVirtualPoints(m_virtual, p_F, camera.K, T_G_Fstar,
-                                                                          T_Fcam_Fstar);  // eqs. (40)-(46)
+  const auto chained = geometry::greenhouse::chainTargetFromVirtualPoints(
+      m_virtual, pixelsOf(view_F.view), camera.K, T_G_Fstar, T_Fcam_Fstar);  // eqs. (40)-(46)
   if (!chained.ok() || !chained.T_G_F.matrix().allFinite()) {
     out.failure = ChainEvent::kCaseIVFailed;
     return out;
   }
-  // Its covariance: the plane pose's from the same corners and their noise, in G.
-  const auto plane = geometry::estimatePlanePose(planeOf(view_F.corners_T), p_F, camera.K, meanCornerSigma(view_F.view));
-  if (!plane.ok()) {
+  const auto covariance = planePoseCovarianceInG(view_F, T_G_Fcam);
+  if (!covariance) {
     out.failure = ChainEvent::kPlanePoseFailed;
     return out;
   }
   out.T_G_T = chained.T_G_F;
-  out.pixel_covariance = rotatedToG(plane.covariance, T_G_Fcam.linear());
+  out.pixel_covariance = *covariance;
   return out;
 }
 
 mapping::TargetObservation targetObservation(const Pose& T_G_T, const Matrix6& pixel_covariance,
-                                             const VehicleEstimate& vehicle, int localizer_depth, std::int64_t stamp_ns) {
+                                             const VehicleEstimate& vehicle, int localizer_depth,
+                                             std::int64_t stamp_ns) {
   mapping::TargetObservation observation;
   observation.T_G_T = T_G_T;
   observation.stamp_ns = stamp_ns;
@@ -131,7 +146,8 @@ mapping::TargetObservation targetObservation(const Pose& T_G_T, const Matrix6& p
 
 ChainResult chainTargets(mapping::TargetMap& map, const std::vector<Sighting>& sightings,
                          const std::vector<const Sighting*>& localizing, const VehicleEstimate& primary,
-                         const SubsetEstimator& reestimate, std::int64_t stamp_ns, const ChainOptions& options) {
+                         const SubsetEstimator& reestimate, std::int64_t stamp_ns,
+                         const ChainOptions& options) {
   ChainResult result;
   std::set<std::uint64_t> targets;
   for (const auto& s : sightings) targets.insert(s.view.target_id);
@@ -163,7 +179,8 @@ ChainResult chainTargets(mapping::TargetMap& map, const std::vector<Sighting>& s
     if (options.estimator == Estimator::kRig) {
       std::optional<Pose> initial;
       if (entry->observation_count > 0) initial = entry->T_G_T;
-      pose = rigTargetPose(views, views.front()->corners_T, vehicle->T_G_V, initial, options.max_target_rms_px);
+      pose =
+          rigTargetPose(views, views.front()->corners_T, vehicle->T_G_V, initial, options.max_target_rms_px);
     } else {
       // Case IV through the last view of the target whose homography has G_plane (the one with a plane
       // pose), chained from the shallowest localizing target of the subset.
@@ -178,21 +195,27 @@ ChainResult chainTargets(mapping::TargetMap& map, const std::vector<Sighting>& s
         result.events.push_back(ChainEvent::kNoPlaneHomography);
         continue;
       }
-      const Sighting* anchor = subset.front();
-      for (const Sighting* s : subset)
-        if (s->localizer->depth < anchor->localizer->depth) anchor = s;
-      // F's corners at F*'s reference view; the paper's own photograph of F* where there is one (F then
-      // has F*'s shape, as the paper takes it).
-      const ReferenceView reference =
-          anchor->reference ? *anchor->reference
-                            : canonicalReferenceView(view->corners_T, view->camera->K, options.reference_distance_m);
-      pose = caseIVTargetPose(*view, vehicle->T_G_V, anchor->localizer->T_G_T, reference);
+      if (options.case_iv == CaseIVMethod::kPlaneHomography) {
+        pose = planeHomographyTargetPose(*view, vehicle->T_G_V);
+      } else {
+        const Sighting* anchor = subset.front();
+        for (const Sighting* s : subset)
+          if (s->localizer->depth < anchor->localizer->depth) anchor = s;
+        // F's corners at F*'s reference view; the paper's own photograph of F* where there is one (F then
+        // has F*'s shape, as the paper takes it).
+        const ReferenceView reference =
+            anchor->reference
+                ? *anchor->reference
+                : canonicalReferenceView(view->corners_T, view->camera->K, options.reference_distance_m);
+        pose = caseIVTargetPose(*view, vehicle->T_G_V, anchor->localizer->T_G_T, reference);
+      }
     }
     if (!pose.T_G_T) {
       result.events.push_back(*pose.failure);
       continue;
     }
-    const auto outcome = map.observe(target_id, targetObservation(*pose.T_G_T, pose.pixel_covariance, *vehicle, depth, stamp_ns));
+    const auto outcome = map.observe(
+        target_id, targetObservation(*pose.T_G_T, pose.pixel_covariance, *vehicle, depth, stamp_ns));
     result.outcomes.push_back(outcome);
     if (outcome == mapping::ObserveResult::kFused) result.changed_targets.push_back(target_id);
   }

@@ -8,9 +8,19 @@
 /// pose that rests on itself. The observation comes from the estimator that produced the vehicle pose:
 /// - rig: T_G_T by 6-DOF least squares over the target's corners in every camera that sees it, the
 ///   cameras at T_G_V T_V_C (rigTargetPose);
-/// - seed: case IV (caseIVTargetPose): the virtual coordinates in the forward camera I_F of the points of
-///   π* (a localizing target F*, through the vehicle pose), eq. (39), the homography G* from their pixels
-///   to F's, its decomposition and T_G_F, eqs. (40)-(46) (geometry::greenhouse::chainTargetFromVirtualPoints).
+/// - seed: case IV, T_G_F = T_G_V T_V_C T_C_F with T_C_F, the motion (eq. (40)) that carries F into the
+///   camera, by one of two methods (CaseIVMethod):
+///   - kPlaneHomography (the services'): from G_plane, F's own plane homography in the camera (the
+///     homography service computes it), T_C_F = poseFromPlaneHomography(K⁻¹ G_plane)
+///     (planeHomographyTargetPose);
+///   - kVirtualPoints (the paper's, eqs. (39)-(46)): the virtual coordinates in I_F of the points of π* (a
+///     localizing target F*, through the vehicle pose), the homography G* from their pixels to F's, its free
+///     decomposition (geometry::greenhouse::chainTargetFromVirtualPoints; caseIVTargetPose).
+///   Both solve eq. (40) exactly from exact corners. With noisy corners the free decomposition re-estimates
+///   π*'s normal, which the chain already knows, and is far worse: on the shipped aisle's rendered frames
+///   its chained targets were up to 9 cm off where the plane homography's stay within 5 mm
+///   (tests/unit/services/fusion/fusion_accuracy_test.cpp), so the services use kPlaneHomography and the
+///   paper's experiment kVirtualPoints.
 /// Either way its covariance is the pixel part plus the vehicle pose's, propagated (composeJacobian),
 /// the latter marked as the part shared with other observations from the same chain.
 
@@ -50,8 +60,13 @@ struct TargetPose {
 
 /// Rig method: T_G_T from every view `views` of one target (corners `corners_T`) by cameras at
 /// T_G_V T_V_C, started at `initial` or else at the first view's plane pose.
-TargetPose rigTargetPose(const std::vector<const Sighting*>& views, const std::array<Eigen::Vector3d, 4>& corners_T,
-                         const Pose& T_G_V, const std::optional<Pose>& initial, double max_rms_px);
+TargetPose rigTargetPose(const std::vector<const Sighting*>& views,
+                         const std::array<Eigen::Vector3d, 4>& corners_T, const Pose& T_G_V,
+                         const std::optional<Pose>& initial, double max_rms_px);
+
+/// Case IV from F's plane homography: T_G_F = T_G_V T_V_C poseFromPlaneHomography(K⁻¹ G_plane), with the
+/// covariance of F's plane pose from its corners. `view_F.homography` must carry G_plane.
+TargetPose planeHomographyTargetPose(const Sighting& view_F, const Pose& T_G_V);
 
 /// Case IV: target F seen in `view_F` (the forward camera) from a vehicle at T_G_V, chained from F* at
 /// T_G_Fstar whose reference view is `reference_Fstar` (its points m̄*_i in Cref and T_Fstar_Cref). F is
@@ -63,10 +78,15 @@ TargetPose caseIVTargetPose(const Sighting& view_F, const Pose& T_G_V, const Pos
 /// The map's observation: T_G_T with covariance pixel part + J Σ_V Jᵀ (J = composeJacobian(T_G_V, T_G_T)),
 /// the latter as the common part.
 mapping::TargetObservation targetObservation(const Pose& T_G_T, const Matrix6& pixel_covariance,
-                                             const VehicleEstimate& vehicle, int localizer_depth, std::int64_t stamp_ns);
+                                             const VehicleEstimate& vehicle, int localizer_depth,
+                                             std::int64_t stamp_ns);
+
+/// How the seed method chains (case IV).
+enum class CaseIVMethod { kPlaneHomography, kVirtualPoints };
 
 struct ChainOptions {
   Estimator estimator = Estimator::kRig;
+  CaseIVMethod case_iv = CaseIVMethod::kPlaneHomography;
   double max_target_rms_px = 2.0;
   /// d* of the reference views (case IV).
   double reference_distance_m = 2.0;
@@ -87,6 +107,7 @@ using SubsetEstimator = std::function<std::optional<VehicleEstimate>(const std::
 /// `localizing` (the sightings with a localizer, in order); `reestimate` gives the pose on a subset.
 ChainResult chainTargets(mapping::TargetMap& map, const std::vector<Sighting>& sightings,
                          const std::vector<const Sighting*>& localizing, const VehicleEstimate& primary,
-                         const SubsetEstimator& reestimate, std::int64_t stamp_ns, const ChainOptions& options);
+                         const SubsetEstimator& reestimate, std::int64_t stamp_ns,
+                         const ChainOptions& options);
 
 }  // namespace daisy::localization

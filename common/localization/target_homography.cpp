@@ -53,7 +53,8 @@ TargetHomography estimateTargetHomography(const TargetView& view, const RigCamer
                                           const std::optional<Pose>& T_G_T, double reference_distance_m,
                                           bool ground_vehicle) {
   return estimateTargetHomography(view, camera, corners_T, T_G_T,
-                                  canonicalReferenceView(corners_T, camera.K, reference_distance_m), ground_vehicle);
+                                  canonicalReferenceView(corners_T, camera.K, reference_distance_m),
+                                  ground_vehicle);
 }
 
 TargetHomography estimateTargetHomography(const TargetView& view, const RigCamera& camera,
@@ -82,8 +83,9 @@ TargetHomography estimateTargetHomography(const TargetView& view, const RigCamer
   const geometry::greenhouse::CameraMotion motion = geometry::greenhouse::cameraMotionFromReference(
       reference.p_ref_px, p_cur, reference.K, camera.K, d_ref, options);
   if (!motion.homography.ok())
-    return failed(e, HomographyChoice::kDegenerateReference,
-                  std::string("degenerate reference homography: ") + geometry::toString(motion.homography.status));
+    return failed(
+        e, HomographyChoice::kDegenerateReference,
+        std::string("degenerate reference homography: ") + geometry::toString(motion.homography.status));
   e.G = motion.homography.G;
   const geometry::HomographyDecomposition& decomposition = motion.decomposition;
   if (decomposition.status == geometry::DecompositionStatus::kInvalidHomography)
@@ -115,11 +117,13 @@ TargetHomography estimateTargetHomography(const TargetView& view, const RigCamer
     c.reprojection_error_px = in_front ? std::sqrt(sum2 / 4.0) : kBehindCameraErrorPx;
     if (!std::isfinite(c.reprojection_error_px)) c.reprojection_error_px = kBehindCameraErrorPx;
     // A pure rotation's single solution has no normal; its visibility is that of the corners.
-    c.visible = decomposition.status == geometry::DecompositionStatus::kPureRotation ? in_front : s.positive_depth;
+    c.visible =
+        decomposition.status == geometry::DecompositionStatus::kPureRotation ? in_front : s.positive_depth;
     e.candidates.push_back(c);
     if (ground_vehicle && c.visible) {
       // Planar constraint: V's z axis along G's, V's origin on the floor (greenhouse paper, section 3).
-      const Pose T_G_V = vehicleFromReferenceMotion(*T_G_T, reference.T_T_Cref, e.cameraMotion(k), camera.T_V_C);
+      const Pose T_G_V =
+          vehicleFromReferenceMotion(*T_G_T, reference.T_T_Cref, e.cameraMotion(k), camera.T_V_C);
       const double tilt = std::atan2(T_G_V.linear().col(2).head<2>().norm(), T_G_V.linear()(2, 2));
       planar_cost[k] = tilt + std::abs(T_G_V.translation().z()) / d_ref;
     }
@@ -128,7 +132,8 @@ TargetHomography estimateTargetHomography(const TargetView& view, const RigCamer
   switch (decomposition.status) {
     case geometry::DecompositionStatus::kPureRotation:
       if (!e.candidates.front().visible)
-        return failed(e, HomographyChoice::kPureRotationBehind, "pure rotation with corners behind the camera");
+        return failed(e, HomographyChoice::kPureRotationBehind,
+                      "pure rotation with corners behind the camera");
       e.chosen_index = 0;
       e.margin = kPi;
       e.choice = HomographyChoice::kChosen;
@@ -169,11 +174,12 @@ TargetHomography estimateTargetHomography(const TargetView& view, const RigCamer
   } else {
     const auto c = static_cast<std::size_t>(chosen), n = static_cast<std::size_t>(by_normal);
     char buffer[256];
-    std::snprintf(buffer, sizeof buffer,
-                  "planar constraint decided: candidate %d (normal error %.4f rad, planar %.4f) over the normal "
-                  "prior's %d (normal error %.4f rad, planar %.4f)",
-                  chosen, decomposition.solutions[c].normal_error_rad, planar_cost[c], by_normal,
-                  decomposition.solutions[n].normal_error_rad, planar_cost[n]);
+    std::snprintf(
+        buffer, sizeof buffer,
+        "planar constraint decided: candidate %d (normal error %.4f rad, planar %.4f) over the normal "
+        "prior's %d (normal error %.4f rad, planar %.4f)",
+        chosen, decomposition.solutions[c].normal_error_rad, planar_cost[c], by_normal,
+        decomposition.solutions[n].normal_error_rad, planar_cost[n]);
     e.detail = buffer;
   }
   return e;

@@ -37,13 +37,13 @@ struct DecompositionCandidate {
 
 /// How the choice of a candidate ended.
 enum class HomographyChoice {
-  kChosen,                 ///< a candidate was chosen
-  kNotCalibrated,          ///< the target has no pose yet: G_plane only
-  kDegenerateCorners,      ///< the corners give no plane homography
-  kDegenerateReference,    ///< no homography from the reference view
-  kInvalidDecomposition,   ///< H is not finite or singular
-  kNoPositiveDepth,        ///< no candidate puts every point in front of both cameras
-  kPureRotationBehind,     ///< a pure rotation with the corners behind the camera
+  kChosen,                ///< a candidate was chosen
+  kNotCalibrated,         ///< the target has no pose yet: G_plane only
+  kDegenerateCorners,     ///< the corners give no plane homography
+  kDegenerateReference,   ///< no homography from the reference view
+  kInvalidDecomposition,  ///< H is not finite or singular
+  kNoPositiveDepth,       ///< no candidate puts every point in front of both cameras
+  kPureRotationBehind,    ///< a pure rotation with the corners behind the camera
 };
 /// "chosen", "not_calibrated", "degenerate_corners", ...: the counter suffix ("estimates.<...>").
 const char* toString(HomographyChoice choice);
@@ -53,11 +53,11 @@ struct TargetHomography {
   HomographyChoice choice = HomographyChoice::kDegenerateCorners;
   /// For people (daisy/homography's choice_reason): why this candidate, or why none.
   std::string detail;
-  std::optional<Eigen::Matrix3d> G_plane;  ///< target plane (m) -> current pixels
-  std::optional<Eigen::Matrix3d> G;        ///< reference -> current pixels
-  std::optional<Eigen::Matrix3d> H;        ///< Euclidean, scaled to middle singular value 1
-  double alpha = 0;                        ///< depth ratio z*/z of the target's centre, eq. (25)
-  double reference_distance_m = 0;         ///< d*
+  std::optional<Eigen::Matrix3d> G_plane;          ///< target plane (m) -> current pixels
+  std::optional<Eigen::Matrix3d> G;                ///< reference -> current pixels
+  std::optional<Eigen::Matrix3d> H;                ///< Euclidean, scaled to middle singular value 1
+  double alpha = 0;                                ///< depth ratio z*/z of the target's centre, eq. (25)
+  double reference_distance_m = 0;                 ///< d*
   std::vector<DecompositionCandidate> candidates;  ///< at most 8
   int chosen_index = -1;
   /// How much better the chosen candidate is than the runner-up (rad; π when there is no runner-up).

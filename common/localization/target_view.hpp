@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "geometry/homography.hpp"
+
 namespace daisy::localization {
 
 /// One target seen by one camera.
@@ -27,6 +29,11 @@ struct FrameObservations {
   std::uint64_t sequence_number = 0;
   std::vector<TargetView> targets;
 };
+
+/// The four corners of a view (px), in order.
+inline geometry::Points2 pixelsOf(const TargetView& view) {
+  return {view.corners_px.begin(), view.corners_px.end()};
+}
 
 /// True when every corner and covariance entry is finite.
 bool isFinite(const TargetView& view);

@@ -31,7 +31,8 @@ bool isMothership(const scenario::Scenario& scenario, const std::string& vehicle
   return false;
 }
 
-UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string& vehicle, const GoalContents* goal) {
+UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string& vehicle,
+                          const GoalContents* goal) {
   UavSiteResult out;
   auto fail = [&](const std::string& problem) {
     out.error = problem;
@@ -66,8 +67,9 @@ UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string&
       break;
     }
   if (reference == nullptr)
-    return fail(goal == nullptr ? "no surveyed fixed AprilTag in the scenario (the reference object)"
-                                : "no surveyed AprilTag of the scenario is in the goal image (the reference object)");
+    return fail(goal == nullptr
+                    ? "no surveyed fixed AprilTag in the scenario (the reference object)"
+                    : "no surveyed AprilTag of the scenario is in the goal image (the reference object)");
   site.reference_name = reference->id;
   site.reference_id = targetId(*reference);
   site.T_G_Fstar = reference->T_G_T;
@@ -78,11 +80,13 @@ UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string&
     if (!t.mounted() || t.mounted_on == vehicle) continue;
     if (t.family != scenario::TargetFamily::kAprilTag36h11)
       return fail("target " + t.id + " on " + t.mounted_on + ": a drone carries an AprilTag");
-    if (std::abs(t.width_m - site.target_width_m) > 1e-9 || std::abs(t.height_m - site.target_height_m) > 1e-9)
+    if (std::abs(t.width_m - site.target_width_m) > 1e-9 ||
+        std::abs(t.height_m - site.target_height_m) > 1e-9)
       return fail("target " + t.id + " on " + t.mounted_on + " differs in size from the reference object " +
                   reference->id + " (the UAV paper takes the same shape for both)");
     if (goal != nullptr && !goal->target_ids.count(targetId(t)))
-      return fail("target " + t.id + " of drone " + t.mounted_on + " is not in the goal image: no desired pose");
+      return fail("target " + t.id + " of drone " + t.mounted_on +
+                  " is not in the goal image: no desired pose");
     site.drones.push_back({t.mounted_on, runtime::stableId(t.mounted_on), targetId(t), t.T_V_T});
   }
   if (site.drones.empty()) return fail("no drone: no other vehicle carries a target");
@@ -90,6 +94,8 @@ UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string&
   return out;
 }
 
-Eigen::Matrix3d paperFrameFlip() { return Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
+Eigen::Matrix3d paperFrameFlip() {
+  return Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+}
 
 }  // namespace daisy::localization

@@ -59,7 +59,8 @@ bool isMothership(const scenario::Scenario& scenario, const std::string& vehicle
 /// which must be in the goal image when a goal is given) and every other vehicle carrying an AprilTag as a
 /// drone. Fails, naming the problem, when the shapes differ, or with a goal when a drone's target or the
 /// reference object is not in it or it was taken with other intrinsics than the camera's.
-UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string& vehicle, const GoalContents* goal);
+UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string& vehicle,
+                          const GoalContents* goal);
 
 /// Rx(π): daisy's face-up target frame to the paper's (z into the target). The relations take the paper's
 /// frames (DESIGN.md, "Where daisy reads the papers differently"); rotations go out in daisy's again.

@@ -2,8 +2,10 @@
 /// The one convention every core follows for what it did with an input: an enum per decision (why a
 /// camera calibration, a frame or a map record was taken or not), with `toString(E)` giving the reason's
 /// counter suffix and `dispositionOf(E)` saying whether it was accepted, ignored (not for this service:
-/// another vehicle's frame) or dropped (bad or late input, counted and logged). Heartbeat counter names are
-/// derived from the enum, never written by hand, so a renamed reason cannot silently count elsewhere.
+/// another vehicle's frame) or dropped (bad or late input, counted and logged). Heartbeat counter names come
+/// from the enums: a decision's as "<disposition>.<reason>" (counterName); an event of the work itself
+/// (an estimate made, a step that failed) as its category ("processed.", "estimates.", "seed.", "chain.")
+/// and its enum's toString. No code compares reason strings, so a renamed reason cannot count elsewhere.
 
 #include <string>
 
@@ -47,6 +49,18 @@ template <class E>
 std::string counterName(E decision, const std::string& accepted_what) {
   if (dispositionOf(decision) == Disposition::kAccepted) return "accepted." + accepted_what;
   return counterName(decision);
+}
+
+/// A counter to add 1 to, and whether it counts a drop (which a node also logs, at a limited rate).
+struct CountedEvent {
+  std::string counter;
+  bool dropped = false;
+};
+
+/// The counted event of a decision.
+template <class E>
+CountedEvent countedEvent(E decision) {
+  return {counterName(decision), isDropped(decision)};
 }
 
 }  // namespace daisy::runtime

@@ -8,7 +8,9 @@
 namespace daisy::runtime {
 namespace {
 
-std::array<double, 36> rowMajorSymmetric(const mapping::Matrix6& M) { return rowMajor(localization::symmetric(M)); }
+std::array<double, 36> rowMajorSymmetric(const mapping::Matrix6& M) {
+  return rowMajor(localization::symmetric(M));
+}
 
 mapping::Matrix6 matrix6FromRowMajor(const std::array<double, 36>& a) {
   mapping::Matrix6 M;
@@ -123,8 +125,7 @@ localization::TargetView toTargetView(const msg::TargetObservation& o) {
 }
 
 geometry::Points2 cornersOf(const msg::TargetObservation& observation) {
-  const localization::TargetView view = toTargetView(observation);
-  return {view.corners_px.begin(), view.corners_px.end()};
+  return localization::pixelsOf(toTargetView(observation));
 }
 
 double meanCornerSigma(const msg::TargetObservation& observation) {
@@ -218,7 +219,8 @@ mapping::ExternalEstimate toExternalEstimate(const msg::TargetEstimate& e) {
   return out;
 }
 
-msg::TargetEstimate toMessage(const mapping::MapEntry& entry, std::uint64_t source_id, std::int64_t fallback_stamp_ns) {
+msg::TargetEstimate toMessage(const mapping::MapEntry& entry, std::uint64_t source_id,
+                              std::int64_t fallback_stamp_ns) {
   msg::TargetEstimate out;
   out.target_id = entry.info.target_id;
   out.source_id = source_id;

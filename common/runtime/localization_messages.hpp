@@ -37,7 +37,8 @@ msg::HomographyEstimate toMessage(const localization::StampedHomography& homogra
 mapping::ExternalEstimate toExternalEstimate(const msg::TargetEstimate& estimate);
 /// This source's estimate of a map entry; `fallback_stamp_ns` stamps one that has none of its own (a
 /// surveyed target).
-msg::TargetEstimate toMessage(const mapping::MapEntry& entry, std::uint64_t source_id, std::int64_t fallback_stamp_ns);
+msg::TargetEstimate toMessage(const mapping::MapEntry& entry, std::uint64_t source_id,
+                              std::int64_t fallback_stamp_ns);
 
 /// A daisy/uav/homography sample's pieces as geometry::uav takes them (the reverse of what the homography
 /// service's UavHomographyCore fills in).

@@ -1,5 +1,5 @@
 #pragma once
-/// Synthetic camera images of planar targets with exactly known corners (issue 4).
+/// Synthetic camera images of planar targets with exactly known corners.
 ///
 /// Pixel convention (OpenCV's): the centre of pixel (u, v) is at coordinate (u, v); pixel (0, 0)
 /// covers [-0.5, 0.5] x [-0.5, 0.5]. Every pixel is the area average of the scene over that square

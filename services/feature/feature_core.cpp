@@ -33,9 +33,13 @@ DetectorKind defaultDetector(const scenario::Scenario* scenario) {
   return all_rectangles ? DetectorKind::kRectangle : DetectorKind::kAprilTag;
 }
 
-const char* reasonName(InputStatus status) {
+runtime::Disposition dispositionOf(InputStatus status) {
+  return status == InputStatus::kOk ? runtime::Disposition::kAccepted : runtime::Disposition::kDropped;
+}
+
+const char* toString(InputStatus status) {
   switch (status) {
-    case InputStatus::kOk: return "ok";
+    case InputStatus::kOk: return "image";
     case InputStatus::kNoCameraInfo: return "no_camera_info";
     case InputStatus::kWrongCamera: return "wrong_camera";
     case InputStatus::kBadEncoding: return "bad_encoding";

@@ -9,6 +9,7 @@
 
 #include "geometry/camera.hpp"
 #include "localization/camera_intake.hpp"
+#include "runtime/decision.hpp"
 #include "scenario/scenario.hpp"
 #include "transport/messages.hpp"
 #include "vision/apriltag_detector.hpp"
@@ -36,8 +37,10 @@ enum class InputStatus {
   kDetectorRejected, ///< the detector refused the image (vision::DetectionStatus)
 };
 /// Counter suffix of a status: "no_camera_info", "wrong_camera", "bad_encoding", "bad_step",
-/// "byte_count", "size_mismatch", "detector_rejected"; "ok" for kOk.
-const char* reasonName(InputStatus status);
+/// "byte_count", "size_mismatch", "detector_rejected"; "image" for kOk.
+const char* toString(InputStatus status);
+/// kOk is accepted, every other status a drop ("dropped.<toString>", runtime::counterName).
+runtime::Disposition dispositionOf(InputStatus status);
 
 /// Result of one frame.
 struct FrameOutcome {

@@ -79,9 +79,9 @@ int runFeature(runtime::Service& service, const FeatureOptions& options) {
         outcome = core.process(*image);
       }
       if (outcome.status != InputStatus::kOk) {
-        health.drop(reasonName(outcome.status));
+        health.count(runtime::counterName(outcome.status));
         if (bad_input_log.allow()) log.warn("dropped frame {}: {}: {}", image->sequence_number,
-                                            reasonName(outcome.status), outcome.detail);
+                                            toString(outcome.status), outcome.detail);
         continue;
       }
       const std::size_t seen = outcome.features.targets.size();

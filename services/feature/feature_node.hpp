@@ -16,7 +16,7 @@ struct FeatureOptions {
 
 /// Subscribes to topics::image(camera) and daisy/camera/info, publishes FrameFeatures on daisy/features
 /// for every processed frame. Counters: received.frames, processed.frames, dropped.behind,
-/// dropped.<InputStatus reason>, dropped.camera_info.<reason>, time_us.detect_total,
+/// dropped.<InputStatus reason>, accepted.camera_info, dropped.camera_info_<reason>, time_us.detect_total,
 /// latency_us.stamp_to_features_total (wall clock at publication minus image stamp).
 int runFeature(runtime::Service& service, const FeatureOptions& options);
 

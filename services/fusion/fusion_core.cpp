@@ -34,9 +34,11 @@ const char* toString(InstantEvent event) {
   return "unknown";
 }
 
-FusionOptions fusionOptionsFor(const scenario::Scenario& site, const std::string& vehicle_name, Estimator primary) {
+FusionOptions fusionOptionsFor(const scenario::Scenario& site, const std::string& vehicle_name,
+                               Estimator primary) {
   const auto vehicle = localization::siteVehicle(site, vehicle_name);
-  if (!vehicle) throw std::invalid_argument("--vehicle: no vehicle \"" + vehicle_name + "\" in scenario " + site.name);
+  if (!vehicle)
+    throw std::invalid_argument("--vehicle: no vehicle \"" + vehicle_name + "\" in scenario " + site.name);
   FusionOptions options;
   options.vehicle_name = vehicle_name;
   options.vehicle_id = vehicle->vehicle_id;
@@ -48,7 +50,8 @@ FusionOptions fusionOptionsFor(const scenario::Scenario& site, const std::string
   return options;
 }
 
-FusionCore::FusionCore(FusionOptions options, const std::vector<localization::SiteTarget>& site, mapping::TargetMap map)
+FusionCore::FusionCore(FusionOptions options, const std::vector<localization::SiteTarget>& site,
+                       mapping::TargetMap map)
     : options_(std::move(options)), map_(options_.promotion), sync_(options_.sync) {
   for (const auto& target : site) {
     if (target.surveyed_T_G_T) {
@@ -99,8 +102,8 @@ std::vector<InstantResult> FusionCore::poll(std::int64_t now_ns) {
     cameras.push_back(id);
   }
   std::vector<InstantResult> results;
-  for (const PendingInstant& pending :
-       sync_.takeReady(now_ns, cameras, [this](std::uint64_t target_id) { return map_.find(target_id) != nullptr; }))
+  for (const PendingInstant& pending : sync_.takeReady(
+           now_ns, cameras, [this](std::uint64_t target_id) { return map_.find(target_id) != nullptr; }))
     results.push_back(estimate(pending));
   return results;
 }
@@ -111,12 +114,16 @@ std::vector<InstantResult> FusionCore::flush() {
   return results;
 }
 
-std::optional<VehicleEstimate> FusionCore::estimateWith(Estimator estimator, const std::vector<const Sighting*>& use,
-                                                        const std::optional<Pose>& start, InstantResult* result) const {
+std::optional<VehicleEstimate> FusionCore::estimateWith(Estimator estimator,
+                                                        const std::vector<const Sighting*>& use,
+                                                        const std::optional<Pose>& start,
+                                                        InstantResult* result) const {
   if (estimator == Estimator::kSeed) {
-    localization::SeedResult seed = localization::seedEstimate(use, !options_.air_vehicle, options_.reference_distance_m);
+    localization::SeedResult seed =
+        localization::seedEstimate(use, !options_.air_vehicle, options_.reference_distance_m);
     if (result)
-      for (const auto event : seed.events) result->counters.push_back(std::string("seed.") + localization::toString(event));
+      for (const auto event : seed.events)
+        result->counters.push_back(std::string("seed.") + localization::toString(event));
     return seed.estimate;
   }
   auto rig = localization::rigEstimate(use, start, {!options_.air_vehicle, options_.max_rms_px});
@@ -144,7 +151,8 @@ InstantResult FusionCore::estimate(const PendingInstant& pending) {
       s.camera = &camera;
       s.view = view;
       // A covariance that is not positive definite would break the weights: floored.
-      for (auto& covariance : s.view.covariances_px2) covariance = localization::usableCornerCovariance(covariance);
+      for (auto& covariance : s.view.covariances_px2)
+        covariance = localization::usableCornerCovariance(covariance);
       s.corners_T = mapping::targetCorners(entry->info);
       const auto h = pending.homographies.find({camera_id, view.target_id});
       if (h != pending.homographies.end()) s.homography = &h->second.homography;
@@ -156,8 +164,8 @@ InstantResult FusionCore::estimate(const PendingInstant& pending) {
   for (const Sighting& s : sightings)
     if (s.localizer) localizing.push_back(&s);
   if (localizing.empty()) {
-    result.counters.push_back(
-        toString(sightings.empty() ? InstantEvent::kSkippedNoTarget : InstantEvent::kSkippedNoLocalizingTarget));
+    result.counters.push_back(toString(sightings.empty() ? InstantEvent::kSkippedNoTarget
+                                                         : InstantEvent::kSkippedNoLocalizingTarget));
     return result;
   }
 
@@ -180,7 +188,8 @@ InstantResult FusionCore::estimate(const PendingInstant& pending) {
   } else if (other) {
     primary = &*other;
     result.primary_from = rig_first ? Estimator::kSeed : Estimator::kRig;
-    result.counters.push_back(toString(rig_first ? InstantEvent::kPrimaryFromSeed : InstantEvent::kPrimaryFromRig));
+    result.counters.push_back(
+        toString(rig_first ? InstantEvent::kPrimaryFromSeed : InstantEvent::kPrimaryFromRig));
   }
   if (!primary) {
     result.counters.push_back(toString(InstantEvent::kSkippedNoEstimate));
@@ -194,15 +203,21 @@ InstantResult FusionCore::estimate(const PendingInstant& pending) {
 
   const Estimator from = *result.primary_from;
   const Pose primary_T_G_V = primary->T_G_V;
-  const localization::ChainResult chained = localization::chainTargets(
-      map_, sightings, localizing, *primary,
-      [&](const std::vector<const Sighting*>& subset) { return estimateWith(from, subset, primary_T_G_V, nullptr); },
-      pending.stamp_ns, {from, options_.max_target_rms_px, options_.reference_distance_m});
+  const localization::ChainResult chained =
+      localization::chainTargets(map_, sightings, localizing, *primary,
+                                 [&](const std::vector<const Sighting*>& subset) {
+                                   return estimateWith(from, subset, primary_T_G_V, nullptr);
+                                 },
+                                 pending.stamp_ns,
+                                 {from, localization::CaseIVMethod::kPlaneHomography,
+                                  options_.max_target_rms_px, options_.reference_distance_m});
   result.changed_targets = chained.changed_targets;
   for (const auto outcome : chained.outcomes)
-    result.counters.push_back(outcome == mapping::ObserveResult::kFused ? "processed.target_observations"
-                                                                        : std::string("chain.") + mapping::toString(outcome));
-  for (const auto event : chained.events) result.counters.push_back(std::string("chain.") + localization::toString(event));
+    result.counters.push_back(outcome == mapping::ObserveResult::kFused
+                                  ? "processed.target_observations"
+                                  : std::string("chain.") + mapping::toString(outcome));
+  for (const auto event : chained.events)
+    result.counters.push_back(std::string("chain.") + localization::toString(event));
   return result;
 }
 

@@ -56,7 +56,8 @@ struct FusionOptions {
 
 /// The options for vehicle `vehicle_name` of `site`. Throws std::invalid_argument naming the vehicle
 /// when the site has no such vehicle.
-FusionOptions fusionOptionsFor(const scenario::Scenario& site, const std::string& vehicle_name, Estimator primary);
+FusionOptions fusionOptionsFor(const scenario::Scenario& site, const std::string& vehicle_name,
+                               Estimator primary);
 
 /// What an instant's estimation met, for the heartbeat (toString is the whole counter name).
 enum class InstantEvent {
@@ -121,7 +122,8 @@ class FusionCore {
 
  private:
   InstantResult estimate(const PendingInstant& pending);
-  std::optional<VehicleEstimate> estimateWith(Estimator estimator, const std::vector<const localization::Sighting*>& use,
+  std::optional<VehicleEstimate> estimateWith(Estimator estimator,
+                                              const std::vector<const localization::Sighting*>& use,
                                               const std::optional<Pose>& start, InstantResult* result) const;
 
   FusionOptions options_;

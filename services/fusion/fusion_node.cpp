@@ -47,18 +47,19 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
   // "ignored.<reason>", "dropped.<reason>"); drops are logged at a limited rate.
   auto offer = [&](const std::string& topic, auto&& apply) {
     std::string counter;
-    bool accepted = false;
+    bool accepted = false, dropped = false;
     {
       std::lock_guard<std::mutex> lock(mutex);
       const auto decision = apply();
       counter = runtime::counterName(decision, topic);
       accepted = runtime::isAccepted(decision);
+      dropped = runtime::isDropped(decision);
       if (accepted) input_arrived = true;
     }
     health.count(counter);
     if (accepted) {
       wake.notify_one();
-    } else if (counter.rfind("dropped.", 0) == 0 && drop_log.allow()) {
+    } else if (dropped && drop_log.allow()) {
       log.warn("a {} sample: {}", topic, counter);
     }
   };

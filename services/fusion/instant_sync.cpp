@@ -76,7 +76,8 @@ PendingInstant& InstantSynchronizer::pendingFor(std::int64_t stamp_ns, std::int6
   return p;
 }
 
-InputDecision InstantSynchronizer::addFeatures(localization::FrameObservations features, std::int64_t now_ns) {
+InputDecision InstantSynchronizer::addFeatures(localization::FrameObservations features,
+                                               std::int64_t now_ns) {
   // Even a stale frame says the camera is back (its feature service restarted): the next instants wait for
   // it again instead of going on without it.
   last_features_ns_[features.camera_id] = now_ns;
@@ -88,7 +89,8 @@ InputDecision InstantSynchronizer::addFeatures(localization::FrameObservations f
   return decision;
 }
 
-InputDecision InstantSynchronizer::addHomography(localization::StampedHomography homography, std::int64_t now_ns) {
+InputDecision InstantSynchronizer::addHomography(localization::StampedHomography homography,
+                                                 std::int64_t now_ns) {
   last_homography_ns_ = now_ns;  // as for features: a stale estimate says the service is back
   const InputDecision decision = checkStamp(homography.stamp_ns, now_ns);
   if (dispositionOf(decision) != Disposition::kAccepted) return decision;
@@ -120,12 +122,14 @@ void InstantSynchronizer::markTaken(std::int64_t stamp_ns) {
   last_estimated_ns_ = std::max(last_estimated_ns_.value_or(stamp_ns), stamp_ns);
 }
 
-std::vector<PendingInstant> InstantSynchronizer::takeReady(std::int64_t now_ns, const std::vector<std::uint64_t>& cameras,
-                                                           const std::function<bool(std::uint64_t)>& is_site_target) {
+std::vector<PendingInstant> InstantSynchronizer::takeReady(
+    std::int64_t now_ns, const std::vector<std::uint64_t>& cameras,
+    const std::function<bool(std::uint64_t)>& is_site_target) {
   std::vector<PendingInstant> ready;
   std::optional<std::int64_t> ready_until;
   for (const auto& [stamp, pending] : pending_) {
-    if (complete(pending, now_ns, cameras, is_site_target) || now_ns >= pending.first_arrival_ns + options_.wait_timeout_ns)
+    if (complete(pending, now_ns, cameras, is_site_target) ||
+        now_ns >= pending.first_arrival_ns + options_.wait_timeout_ns)
       ready_until = stamp;
   }
   if (!ready_until) return ready;

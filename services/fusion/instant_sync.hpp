@@ -43,8 +43,8 @@ enum class InputDecision {
   kNonFinite,        ///< NaN or infinity in the corners or their covariances
   kZeroStamp,
   kFutureStamp,
-  kStale,            ///< at or before the newest estimated instant
-  kDuplicate,        ///< this instant has that camera's (or camera and target's) piece already
+  kStale,      ///< at or before the newest estimated instant
+  kDuplicate,  ///< this instant has that camera's (or camera and target's) piece already
 };
 const char* toString(InputDecision decision);
 runtime::Disposition dispositionOf(InputDecision decision);
@@ -54,7 +54,8 @@ struct PendingInstant {
   std::int64_t stamp_ns = 0;
   std::int64_t first_arrival_ns = 0;
   std::map<std::uint64_t, localization::FrameObservations> features;  ///< by camera
-  std::map<std::pair<std::uint64_t, std::uint64_t>, localization::StampedHomography> homographies;  ///< (camera, target)
+  std::map<std::pair<std::uint64_t, std::uint64_t>, localization::StampedHomography>
+      homographies;  ///< (camera, target)
 };
 
 class InstantSynchronizer {

@@ -70,10 +70,23 @@ Disposition dispositionOf(MapRecordDecision decision) {
   return Disposition::kDropped;
 }
 
+std::vector<runtime::CountedEvent> countedEvents(const FrameResult& result) {
+  if (!runtime::isAccepted(result.decision)) return {runtime::countedEvent(result.decision)};
+  std::vector<runtime::CountedEvent> out;
+  if (result.decision == FrameDecision::kRestarted)
+    out.push_back({std::string("restarted.") + toString(FrameDecision::kRestarted)});
+  out.push_back({std::string("processed.") + toString(FrameDecision::kProcessed)});
+  for (const TargetDecision skipped : result.skipped) out.push_back(runtime::countedEvent(skipped));
+  for (const auto& estimate : result.estimates)
+    out.push_back({std::string("estimates.") + localization::toString(estimate.homography.choice)});
+  return out;
+}
+
 HomographyCoreOptions coreOptionsFor(const scenario::Scenario& site, const std::string& vehicle_name,
                                      double reference_distance_m) {
   const auto vehicle = localization::siteVehicle(site, vehicle_name);
-  if (!vehicle) throw std::invalid_argument("no vehicle '" + vehicle_name + "' in scenario '" + site.name + "'");
+  if (!vehicle)
+    throw std::invalid_argument("no vehicle '" + vehicle_name + "' in scenario '" + site.name + "'");
   HomographyCoreOptions options;
   options.vehicle_id = vehicle->vehicle_id;
   options.ground_vehicle = !vehicle->air;
@@ -81,7 +94,8 @@ HomographyCoreOptions coreOptionsFor(const scenario::Scenario& site, const std::
   return options;
 }
 
-HomographyCore::HomographyCore(const HomographyCoreOptions& options, std::vector<localization::SiteTarget> site)
+HomographyCore::HomographyCore(const HomographyCoreOptions& options,
+                               std::vector<localization::SiteTarget> site)
     : options_(options) {
   if (!(options_.reference_distance_m > 0) || !std::isfinite(options_.reference_distance_m))
     throw std::invalid_argument("reference distance must be a finite number > 0");
@@ -90,7 +104,8 @@ HomographyCore::HomographyCore(const HomographyCoreOptions& options, std::vector
     TargetState state;
     state.site = std::move(target);
     if (!targets_.emplace(id, std::move(state)).second)
-      throw std::invalid_argument("two site targets share the id of '" + targets_.at(id).site.info.name + "'");
+      throw std::invalid_argument("two site targets share the id of '" + targets_.at(id).site.info.name +
+                                  "'");
     chooseCalibration(targets_.at(id));
   }
 }
@@ -101,7 +116,8 @@ localization::CameraDecision HomographyCore::setCamera(const localization::Camer
   return intake.decision;
 }
 
-MapRecordDecision HomographyCore::setTarget(std::uint64_t target_id, const mapping::ExternalEstimate& estimate) {
+MapRecordDecision HomographyCore::setTarget(std::uint64_t target_id,
+                                            const mapping::ExternalEstimate& estimate) {
   const auto it = targets_.find(target_id);
   if (it == targets_.end()) return MapRecordDecision::kUnknownTarget;
   TargetState& target = it->second;
@@ -123,7 +139,8 @@ void HomographyCore::chooseCalibration(TargetState& target) {
   };
   for (const auto& [source_id, estimate] : target.sources) {
     (void)source_id;
-    if (estimate.status != mapping::TargetStatus::kSurveyed && estimate.status != mapping::TargetStatus::kCalibrated)
+    if (estimate.status != mapping::TargetStatus::kSurveyed &&
+        estimate.status != mapping::TargetStatus::kCalibrated)
       continue;
     if (best == nullptr || rank(estimate) > rank(*best)) best = &estimate;
   }
@@ -181,9 +198,9 @@ FrameResult HomographyCore::processFrame(const localization::FrameObservations& 
     stamped.vehicle_id = frame.vehicle_id;
     stamped.stamp_ns = frame.stamp_ns;
     stamped.sequence_number = frame.sequence_number;
-    stamped.homography = localization::estimateTargetHomography(view, camera, target->second.site.corners_T,
-                                                                target->second.T_G_T, options_.reference_distance_m,
-                                                                options_.ground_vehicle);
+    stamped.homography = localization::estimateTargetHomography(
+        view, camera, target->second.site.corners_T, target->second.T_G_T, options_.reference_distance_m,
+        options_.ground_vehicle);
     if (stamped.homography.G) stamped.reference_camera_id = frame.camera_id;
     result.estimates.push_back(std::move(stamped));
   }

@@ -47,8 +47,8 @@ HomographyCoreOptions coreOptionsFor(const scenario::Scenario& site, const std::
 
 /// What processFrame did with a frame.
 enum class FrameDecision {
-  kProcessed,        ///< its targets were estimated ("processed.frames")
-  kRestarted,        ///< processed as the first frame of a restarted camera stream
+  kProcessed,  ///< its targets were estimated ("processed.frames")
+  kRestarted,  ///< processed as the first frame of a restarted camera stream
   kOtherVehicle,
   kUnknownCamera,    ///< no usable calibration of its camera yet
   kDuplicateFrame,   ///< the same stamp as the camera's last frame
@@ -81,6 +81,11 @@ struct FrameResult {
   /// The targets of a processed frame that got none.
   std::vector<TargetDecision> skipped;
 };
+
+/// The heartbeat counters of a frame's result, each derived from its enums: the frame's decision
+/// ("processed.frames", "restarted.camera_stream", "dropped.out_of_order_frame", ...), each skipped
+/// target's ("dropped.unknown_target") and each estimate's choice ("estimates.chosen", ...).
+std::vector<runtime::CountedEvent> countedEvents(const FrameResult& result);
 
 class HomographyCore {
  public:

@@ -30,9 +30,10 @@ HomographyNode::HomographyNode(runtime::Service& service, transport::Participant
   service_.watchReader("map_targets", target_reader_);
 }
 
-void HomographyNode::count(const std::string& counter, const std::string& detail) {
+void HomographyNode::count(const runtime::CountedEvent& event, const std::string& detail) {
+  const std::string& counter = event.counter;
   service_.health().count(counter);
-  if (counter.rfind("dropped.", 0) != 0) return;
+  if (!event.dropped) return;
   const auto now = std::chrono::steady_clock::now();
   auto& last = last_log_[counter];
   if (last.time_since_epoch().count() != 0 && now - last < std::chrono::seconds(1)) return;
@@ -45,22 +46,15 @@ void HomographyNode::onFeatures(const msg::FrameFeatures& frame) {
   const FrameResult result = core_.processFrame(runtime::toFrameObservations(frame), runtime::nowNs());
   const std::string detail =
       "camera " + std::to_string(frame.camera_id) + ", stamp " + std::to_string(frame.stamp_ns);
-  if (!runtime::isAccepted(result.decision)) {
-    count(runtime::counterName(result.decision), detail);
-    return;
-  }
-  if (result.decision == FrameDecision::kRestarted) count("restarted.camera_stream", detail);
-  count("processed.frames", detail);
-  for (const TargetDecision skipped : result.skipped) count(runtime::counterName(skipped), detail);
+  for (const runtime::CountedEvent& event : countedEvents(result)) count(event, detail);
   if (!result.estimates.empty() && first_frame_logged_.insert(frame.camera_id).second)
     service_.log().info("first homographies from camera {} (stamp {:.1f} ms ago)", frame.camera_id,
                         static_cast<double>(runtime::nowNs() - frame.stamp_ns) * 1e-6);
   for (const auto& estimate : result.estimates) {
-    count(std::string("estimates.") + localization::toString(estimate.homography.choice), detail);
     if (writer_.write(runtime::toMessage(estimate))) {
       service_.health().count("published.homographies");
     } else {
-      count("dropped.write_failed", detail);
+      count({"dropped.write_failed", true}, detail);
     }
   }
 }
@@ -68,7 +62,7 @@ void HomographyNode::onFeatures(const msg::FrameFeatures& frame) {
 void HomographyNode::onCameraInfo(const msg::CameraInfo& info) {
   std::lock_guard<std::mutex> lock(mutex_);
   const localization::CameraDecision decision = core_.setCamera(runtime::toCalibration(info));
-  count(runtime::counterName(decision), "camera '" + info.camera_name + "'");
+  count(runtime::countedEvent(decision), "camera '" + info.camera_name + "'");
   if (decision == localization::CameraDecision::kAccepted)
     service_.log().info("camera '{}' ({}): fx {} fy {} cx {} cy {}", info.camera_name, info.camera_id,
                         info.fx_px, info.fy_px, info.cx_px, info.cy_px);
@@ -77,10 +71,11 @@ void HomographyNode::onCameraInfo(const msg::CameraInfo& info) {
 void HomographyNode::onTarget(const msg::TargetEstimate& estimate) {
   std::lock_guard<std::mutex> lock(mutex_);
   const bool was_calibrated = core_.calibratedPose(estimate.target_id).has_value();
-  const MapRecordDecision decision = core_.setTarget(estimate.target_id, runtime::toExternalEstimate(estimate));
+  const MapRecordDecision decision =
+      core_.setTarget(estimate.target_id, runtime::toExternalEstimate(estimate));
   const std::string detail =
       "target '" + estimate.target_name + "' from source " + std::to_string(estimate.source_id);
-  count(runtime::counterName(decision), detail);
+  count(runtime::countedEvent(decision), detail);
   if (decision != MapRecordDecision::kAccepted) return;
   const bool calibrated = core_.calibratedPose(estimate.target_id).has_value();
   if (calibrated != was_calibrated)

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "homography/homography_core.hpp"
+#include "runtime/decision.hpp"
 #include "runtime/service.hpp"
 #include "transport/participant.hpp"
 
@@ -27,8 +28,8 @@ class HomographyNode {
   void onFeatures(const msg::FrameFeatures& frame);
   void onCameraInfo(const msg::CameraInfo& info);
   void onTarget(const msg::TargetEstimate& estimate);
-  /// Adds 1 to `counter`; a "dropped." counter is also logged, at most once a second per counter.
-  void count(const std::string& counter, const std::string& detail);
+  /// Adds 1 to the event's counter; a drop is also logged, at most once a second per counter.
+  void count(const runtime::CountedEvent& event, const std::string& detail);
 
   runtime::Service& service_;
   std::mutex mutex_;  ///< the core and the writer: callbacks come from several DDS threads

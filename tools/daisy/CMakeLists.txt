@@ -1,5 +1,5 @@
 # The `daisy` command. daisy_tool_core holds the testable logic (options, launch plan, supervisor,
-# domain lock, report, message JSON; no DDS); demo.cpp and inspect.cpp are the DDS adapters.
+# domain lock, report, message JSON; DDS-free, checked); demo.cpp and inspect.cpp are the DDS adapters.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
@@ -13,8 +13,10 @@ add_library(daisy_tool_core STATIC
   supervisor.cpp
 )
 target_include_directories(daisy_tool_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/common)
-target_link_libraries(daisy_tool_core PUBLIC daisy_scenario daisy_runtime nlohmann_json::nlohmann_json CLI11::CLI11 Eigen3::Eigen)
+target_link_libraries(daisy_tool_core PUBLIC daisy_scenario daisy_localization daisy_runtime_base nlohmann_json::nlohmann_json
+  CLI11::CLI11 Eigen3::Eigen)
 target_compile_options(daisy_tool_core PRIVATE ${DAISY_WARNINGS})
+daisy_forbid_dds(daisy_tool_core)
 
 add_executable(daisy main.cpp demo.cpp inspect.cpp)
 target_link_libraries(daisy PRIVATE daisy_tool_core daisy_runtime daisy_transport)

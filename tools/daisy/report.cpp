@@ -249,7 +249,7 @@ std::vector<VehicleFigures> RunRecorder::vehicleFigures(const VehicleTruthFn& tr
 }
 
 nlohmann::json RunRecorder::uavSummary(const VehicleTruthFn& truth) const {
-  constexpr double kConverged = 1e-2;  // issue 6: ||e_v|| and ||e_w|| below 1e-2
+  constexpr double kConverged = 1e-2;  // the goal: ||e_v|| and ||e_w|| below 1e-2
   json drones = json::array();
   for (const scenario::Vehicle& vehicle : scenario_.vehicles) {
     if (!vehicle.desired_pose) continue;

@@ -1,7 +1,7 @@
 #pragma once
-/// What `daisy demo` records of a run and the report it writes (issue 5's JSON shape) and prints.
+/// What `daisy demo` records of a run and the report it writes and prints.
 /// Pure logic: messages come in as plain structs with their receive time, truth comes from a function,
-/// so a later issue can take truth from daisy/sim/truth (drones moved by commands) instead of the
+/// so truth can later come from daisy/sim/truth (drones moved by commands) instead of the
 /// scenario's trajectories. Thread-safe: the add*() calls may come from DDS callbacks.
 
 #include <cstdint>
@@ -107,7 +107,7 @@ class RunRecorder {
   /// Wall time the frame of `stamp_ns` was simulated at: epoch + (stamp - epoch) / rate.
   std::int64_t frameWallNs(std::int64_t stamp_ns) const;
 
-  /// The report (issue 5): scenario, dds, poses (primary estimator, in arrival order), targets, uav,
+  /// The report: scenario, dds, poses (primary estimator, in arrival order), targets, uav,
   /// latency_ms, summary. Errors use `truth` for vehicles and the scenario file for targets.
   nlohmann::json buildReport(const VehicleTruthFn& truth) const;
 

@@ -1,7 +1,7 @@
 if(DAISY_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(bench_homography bench_homography.cpp)
-  target_link_libraries(bench_homography PRIVATE daisy_homography_core benchmark::benchmark)
+  target_link_libraries(bench_homography PRIVATE daisy_homography_core daisy_localization_messages benchmark::benchmark)
   target_compile_options(bench_homography PRIVATE ${DAISY_WARNINGS})
   set_target_properties(bench_homography PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench-bin)
 endif()

@@ -208,7 +208,7 @@ def main():
         row = run_pipeline(args.build, path, "fastdds", domain, args.duration_s, args.warmup_s, work)
         domain += 1
         out["fleet"]["%g" % rate] = row
-        # The measure: frames the feature services drop. Frames lost before them (sim late, camera
+        # The goal's measure: frames the feature services drop. Frames lost before them (sim late, camera
         # behind) are in frame_loss and upstream_counters.
         ok = row.get("feature_drop_rate") is not None and row["feature_drop_rate"] <= 0.01
         print("fleet %g Hz: %s" % (rate, json.dumps(row)), flush=True)

@@ -17,6 +17,7 @@
 
 #include "camera/camera_core.hpp"
 #include "feature/feature_core.hpp"
+#include "runtime/localization_messages.hpp"
 #include "fusion/uav_core.hpp"
 #include "homography/uav_homography_core.hpp"
 #include "homography/uav_homography_node.hpp"
@@ -55,7 +56,8 @@ int main(int argc, char** argv) {
   const daisy::scenario::Scenario& scenario = *loaded.scenario;
   try {
     homography::UavGoal goal = homography::loadOrRenderGoal(scenario, vehicle_name, "");
-    const auto site = homography::uavSiteFrom(scenario, vehicle_name, &goal);
+    const auto contents = homography::contentsOf(goal);
+    const auto site = daisy::localization::uavSiteFrom(scenario, vehicle_name, &contents);
     if (!site.site) return fail(site.error);
     const homography::UavHomographyCore hom(*site.site, std::move(goal));
     fusion::UavCore fus(*site.site);
@@ -71,7 +73,7 @@ int main(int argc, char** argv) {
     const auto encoding = daisy::camera::defaultEncoding(scenario);
     daisy::camera::SyntheticCamera camera(scenario, *setup, encoding);
     daisy::feature::FeatureCore feature(setup->camera_id, daisy::feature::defaultDetector(&scenario));
-    feature.offerCameraInfo(daisy::camera::cameraInfoFrom(*setup, epoch_ns));
+    feature.offerCameraInfo(daisy::runtime::toCalibration(daisy::camera::cameraInfoFrom(*setup, epoch_ns)));
 
     std::vector<double> render_ms, detect_ms, homography_ms, fusion_ms, servo_ms, total_ms;
     std::uint64_t sequence = 0;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Pipeline benchmark (issue 5): latency image stamp -> pose with one robot's two cameras at 30 Hz, the
+# Pipeline benchmark: latency image stamp -> pose with one robot's two cameras at 30 Hz, the
 # fleet's feature drop rate at 10 Hz, the highest fleet camera rate with <= 1% drops, and the same
 # stages in one process (no DDS) as the baseline. Writes BUILD_DIR/bench/pipeline.json.
 # Usage: run.sh BUILD_DIR_ABS [bench.py options, e.g. --quick]

@@ -21,7 +21,9 @@
 #include "feature/feature_core.hpp"
 #include "fusion/fusion_core.hpp"
 #include "homography/homography_core.hpp"
+#include "localization/site.hpp"
 #include "runtime/ids.hpp"
+#include "runtime/localization_messages.hpp"
 #include "scenario/loader.hpp"
 #include "sim/sim_core.hpp"
 #include "stage_stats.hpp"
@@ -67,9 +69,9 @@ int main(int argc, char** argv) {
   const auto encoding = daisy::camera::defaultEncoding(scenario);
   const auto detector = daisy::feature::defaultDetector(&scenario);
   homography::HomographyCore hom(homography::coreOptionsFor(scenario, vehicle_name, 2.0),
-                                 homography::siteTargets(scenario));
+                                 daisy::localization::siteTargets(scenario));
   fusion::FusionCore fus(fusion::fusionOptionsFor(scenario, vehicle_name, fusion::Estimator::kRig),
-                         fusion::siteTargets(scenario));
+                         daisy::localization::siteTargets(scenario));
   for (const auto& vehicle : scenario.vehicles) {
     if (vehicle.id != vehicle_name) continue;
     for (const auto& c : vehicle.cameras) {
@@ -80,9 +82,10 @@ int main(int argc, char** argv) {
       stages.camera = std::make_unique<daisy::camera::SyntheticCamera>(scenario, *setup, encoding);
       stages.feature = std::make_unique<daisy::feature::FeatureCore>(setup->camera_id, detector);
       const auto info = daisy::camera::cameraInfoFrom(*setup, epoch_ns);
-      stages.feature->offerCameraInfo(info);
-      hom.setCamera(info);
-      fus.onCameraInfo(info);
+      const auto calibration = daisy::runtime::toCalibration(info);
+      stages.feature->offerCameraInfo(calibration);
+      hom.setCamera(calibration);
+      fus.onCameraInfo(calibration);
       cameras.emplace(setup->camera_id, std::move(stages));
     }
   }
@@ -109,12 +112,16 @@ int main(int argc, char** argv) {
       if (outcome.status != daisy::feature::InputStatus::kOk) continue;
       features_with_targets += !outcome.features.targets.empty();
       t0 = Clock::now();
-      auto result = hom.processFrame(outcome.features);
+      // As the nodes do: the homography node converts the features and its estimates (which go out as
+      // messages); the fusion node converts what it receives.
+      auto result = hom.processFrame(daisy::runtime::toFrameObservations(outcome.features));
+      std::vector<daisy::msg::HomographyEstimate> published;
+      for (const auto& e : result.estimates) published.push_back(daisy::runtime::toMessage(e));
       const double h = msSince(t0);
       t0 = Clock::now();
       const std::int64_t now = truth.stamp_ns;
-      fus.onFeatures(outcome.features, now);
-      for (const auto& e : result.estimates) fus.onHomography(e, now);
+      fus.onFeatures(daisy::runtime::toFrameObservations(outcome.features), now);
+      for (const auto& e : published) fus.onHomography(daisy::runtime::toStampedHomography(e), now);
       const double f_in = msSince(t0);
       render_ms.push_back(r);
       detect_ms.push_back(d);
@@ -130,11 +137,13 @@ int main(int argc, char** argv) {
     for (const auto& res : results) {
       poses += !res.poses.empty();
       for (auto id : res.changed_targets) {
-        if (auto e = fus.targetEstimate(id, tick->t_ns + epoch_ns)) changed.push_back(*e);
+        const auto* entry = fus.map().find(id);
+        if (entry && entry->status != daisy::mapping::TargetStatus::kUnknown)
+          changed.push_back(daisy::runtime::toMessage(*entry, fus.options().source_id, tick->t_ns + epoch_ns));
       }
     }
     const double f = msSince(t0);
-    for (const auto& e : changed) hom.setTarget(e);
+    for (const auto& e : changed) hom.setTarget(e.target_id, daisy::runtime::toExternalEstimate(e));
     ++instants;
     fusion_ms.push_back(f);
     total_ms.push_back(slowest_camera + f);

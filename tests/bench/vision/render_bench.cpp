@@ -1,6 +1,6 @@
 // Renderer benchmarks: VGA frames with 6 AprilTags fully in view (sides about 60-90 px, turned and in
 // perspective).
-// BM_Render_VGA6 is the issue-4 figure (>= 150 frames/s on one core); the variants show what each
+// BM_Render_VGA6 is the goal figure (>= 150 frames/s on one core); the variants show what each
 // option costs, and the two noise benchmarks compare the noise table with cv::randn on one frame.
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-# The mothership closed loop (issue 6): `daisy demo mothership` with every service its own process, on
+# The mothership closed loop: `daisy demo mothership` with every service its own process, on
 # each backend and with the goal given as a file. DDS domains 176-179. RUN_SERIAL: the run fills the two
 # cores, so the drones' convergence and the command latency would measure other tests.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)

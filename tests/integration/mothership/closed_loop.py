@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The mothership closed loop (issue 6) through `daisy demo mothership`: every service its own process,
+"""The mothership closed loop through `daisy demo mothership`: every service its own process,
 the drones flown by the servo's commands while the mothership moves.
 
   closed_loop.py --daisy BIN/daisy --scenario FILE --dds fastdds|cyclonedds --domain N [--goal-file]

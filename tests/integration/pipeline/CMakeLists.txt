@@ -1,4 +1,4 @@
-# End-to-end tests of the services over DDS (issue 5, "What must hold"), driven by python3 scripts
+# End-to-end tests of the services over DDS, driven by python3 scripts
 # that start real processes (pipeline.py), plus the helpers they use:
 #   pipeline_probe            passive reader: poses, heartbeats, features, homographies, map -> JSON lines
 #   pipeline_fault_publisher  malformed images, unknown targets/cameras, NaNs, stale stamps

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Greenhouse aisle accuracy with real processes (issue 5, "What must hold"): runs
+"""Greenhouse aisle accuracy with real processes: runs
 `daisy demo greenhouse --scenario FILE --dds X --domain N --report R` and checks the report against the
 scenario's truth (pipeline_evaluate, common/scenario/truth):
   - vehicle position RMSE <= 2 cm and yaw RMSE <= 0.5 deg over every pose of the run;

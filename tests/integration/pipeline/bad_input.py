@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Bad input to a running greenhouse-aisle pipeline (issue 5, "Faults"): a feature service fed malformed
+"""Bad input to a running greenhouse-aisle pipeline: a feature service fed malformed
 images and a fusion service fed homographies and features of unknown targets and unknown cameras, NaNs
 and stale stamps drop them, count them by reason in daisy/heartbeat, keep running and keep producing poses.
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """kill -9 one service of a running greenhouse-aisle pipeline mid-run, restart it with the same command
-line, and measure how long until the pipeline produces poses again (issue 5, "Faults": within 2 s).
+line, and measure how long until the pipeline produces poses again (within 2 s).
 
   fault_restart.py --build BUILD --scenario FILE --service sim|camera|feature|homography|fusion
                    --domain N [--dds fastdds|cyclonedds|mixed]
@@ -29,7 +29,7 @@ def main():
     ap.add_argument("--service", required=True, choices=pl.Pipeline.SERVICES)
     ap.add_argument("--domain", type=int, required=True)
     ap.add_argument("--dds", default="fastdds")
-    ap.add_argument("--limit-s", type=float, default=2.0, help="fail beyond this (the issue's goal)")
+    ap.add_argument("--limit-s", type=float, default=2.0, help="fail beyond this (the goal)")
     ap.add_argument("--run-before-s", type=float, default=4.0)
     ap.add_argument("--down-s", type=float, default=1.0)
     args = ap.parse_args()

@@ -1,8 +1,8 @@
 """Launcher and observers for daisy pipeline integration tests and the pipeline benchmark.
 
 Starts the services (build/bin/daisy-<name>) as separate processes on DDS loopback, one sim, one camera
-and one feature process per camera, one homography and one fusion process per vehicle, exactly as the
-conventions of issue 5 say; watches the pipeline through pipeline_probe (a passive DDS reader that
+and one feature process per camera, one homography and one fusion process per vehicle, as `daisy demo`
+starts them; watches the pipeline through pipeline_probe (a passive DDS reader that
 prints one JSON line per sample); kills, restarts and stops processes. Every process started here is in
 its own process group and is killed at exit, on SIGTERM/SIGINT (ctest's timeout) and on failure.
 """

@@ -54,10 +54,11 @@ TEST(CameraIntake, IgnoresAnotherVehiclesCamera) {
 }
 
 TEST(CameraIntake, RefusesBadIntrinsics) {
-  for (auto broken : {+[](CameraCalibration& c) { c.fx_px = NAN; }, +[](CameraCalibration& c) { c.fy_px = 0; },
-                      +[](CameraCalibration& c) { c.fx_px = -560; }, +[](CameraCalibration& c) { c.width_px = 0; },
-                      +[](CameraCalibration& c) { c.height_px = 1u << 20; },
-                      +[](CameraCalibration& c) { c.cx_px = INFINITY; }}) {
+  for (auto broken :
+       {+[](CameraCalibration& c) { c.fx_px = NAN; }, +[](CameraCalibration& c) { c.fy_px = 0; },
+        +[](CameraCalibration& c) { c.fx_px = -560; }, +[](CameraCalibration& c) { c.width_px = 0; },
+        +[](CameraCalibration& c) { c.height_px = 1u << 20; },
+        +[](CameraCalibration& c) { c.cx_px = INFINITY; }}) {
     CameraCalibration c = valid();
     broken(c);
     const CameraIntake intake = checkCamera(c);

@@ -3,6 +3,7 @@
 // give the true poses.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "geometry/rotation.hpp"
@@ -42,12 +43,15 @@ RigCamera camera(std::uint64_t id, const Pose& T_V_C) {
 
 struct Rig {
   // The shipped aisle's cameras: looking up, tilted 30° fore and aft.
-  RigCamera forward = camera(1, pose({0.15, 0, 0.5}, Eigen::Quaterniond(0.6830127, -0.1830127, 0.1830127, -0.6830127)));
-  RigCamera reverse = camera(2, pose({-0.15, 0, 0.5}, Eigen::Quaterniond(0.6830127, -0.1830127, -0.1830127, 0.6830127)));
-  Pose T_G_V = pose({0.62, 0.04, 0}, Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ())));
+  RigCamera forward =
+      camera(1, pose({0.15, 0, 0.5}, Eigen::Quaterniond(0.6830127, -0.1830127, 0.1830127, -0.6830127)));
+  RigCamera reverse =
+      camera(2, pose({-0.15, 0, 0.5}, Eigen::Quaterniond(0.6830127, -0.1830127, -0.1830127, 0.6830127)));
+  Pose T_G_V = pose({0.55, 0.04, 0}, Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ())));
   // Face-down targets 2.5 m up: F* surveyed behind the vehicle, F new ahead of it.
   Pose T_G_Fstar = pose({0, 0, 2.5}, Eigen::Quaterniond(0, 1, 0, 0));
-  Pose T_G_F = pose({1.15, 0.05, 2.5}, Eigen::Quaterniond(0, 1, 0, 0) * Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ())));
+  Pose T_G_F = pose({1.15, 0.05, 2.5}, Eigen::Quaterniond(0, 1, 0, 0) * Eigen::Quaterniond(Eigen::AngleAxisd(
+                                                                            0.2, Eigen::Vector3d::UnitZ())));
   std::array<Eigen::Vector3d, 4> corners = geometry::targetCorners(kSize, kSize);
 
   TargetView view(std::uint64_t id, const RigCamera& c, const Pose& T_G_T) const {
@@ -69,18 +73,21 @@ bool inside(const TargetView& v) {
 }
 
 double distance(const Pose& a, const Pose& b) {
-  return (a.translation() - b.translation()).norm() + geometry::rotationAngle(a.linear() * b.linear().transpose());
+  return (a.translation() - b.translation()).norm() +
+         geometry::rotationAngle(a.linear() * b.linear().transpose());
 }
 
 TEST(Estimators, TheChosenCandidateGivesTheTrueVehiclePose) {
   const Rig rig;
   const TargetView view = rig.view(10, rig.reverse, rig.T_G_Fstar);
   ASSERT_TRUE(inside(view));
-  const TargetHomography h = estimateTargetHomography(view, rig.reverse, rig.corners, rig.T_G_Fstar, kDistance, true);
+  const TargetHomography h =
+      estimateTargetHomography(view, rig.reverse, rig.corners, rig.T_G_Fstar, kDistance, true);
   ASSERT_EQ(h.choice, HomographyChoice::kChosen) << h.detail;
   ASSERT_TRUE(h.G_plane && h.G && h.H);
-  const Pose T_G_V = vehicleFromReferenceMotion(rig.T_G_Fstar, canonicalReferenceCamera(kDistance),
-                                                h.cameraMotion(static_cast<std::size_t>(h.chosen_index)), rig.reverse.T_V_C);
+  const Pose T_G_V =
+      vehicleFromReferenceMotion(rig.T_G_Fstar, canonicalReferenceCamera(kDistance),
+                                 h.cameraMotion(static_cast<std::size_t>(h.chosen_index)), rig.reverse.T_V_C);
   EXPECT_LT(distance(T_G_V, rig.T_G_V), 1e-9);
   EXPECT_LT(h.candidates[static_cast<std::size_t>(h.chosen_index)].reprojection_error_px, 1e-6);
   EXPECT_GT(h.margin, 0);
@@ -88,8 +95,8 @@ TEST(Estimators, TheChosenCandidateGivesTheTrueVehiclePose) {
 
 TEST(Estimators, AnUncalibratedTargetGetsItsPlaneHomographyOnly) {
   const Rig rig;
-  const TargetHomography h =
-      estimateTargetHomography(rig.view(11, rig.forward, rig.T_G_F), rig.forward, rig.corners, std::nullopt, kDistance, true);
+  const TargetHomography h = estimateTargetHomography(rig.view(11, rig.forward, rig.T_G_F), rig.forward,
+                                                      rig.corners, std::nullopt, kDistance, true);
   EXPECT_EQ(h.choice, HomographyChoice::kNotCalibrated);
   EXPECT_TRUE(h.G_plane);
   EXPECT_FALSE(h.G);
@@ -100,7 +107,8 @@ TEST(Estimators, CollinearCornersAreDegenerate) {
   const Rig rig;
   TargetView view = rig.view(10, rig.reverse, rig.T_G_Fstar);
   for (int k = 0; k < 4; ++k) view.corners_px[k] = Eigen::Vector2d(100 + 10 * k, 200 + 5 * k);
-  const TargetHomography h = estimateTargetHomography(view, rig.reverse, rig.corners, rig.T_G_Fstar, kDistance, true);
+  const TargetHomography h =
+      estimateTargetHomography(view, rig.reverse, rig.corners, rig.T_G_Fstar, kDistance, true);
   EXPECT_EQ(h.choice, HomographyChoice::kDegenerateCorners);
   EXPECT_STREQ(toString(h.choice), "degenerate_corners");
 }
@@ -110,7 +118,8 @@ TEST(Estimators, SeedRigAndChainingRecoverTheTruth) {
   const TargetView fstar = rig.view(10, rig.reverse, rig.T_G_Fstar);
   const TargetView f = rig.view(11, rig.forward, rig.T_G_F);
   ASSERT_TRUE(inside(fstar) && inside(f));
-  const TargetHomography h = estimateTargetHomography(fstar, rig.reverse, rig.corners, rig.T_G_Fstar, kDistance, true);
+  const TargetHomography h =
+      estimateTargetHomography(fstar, rig.reverse, rig.corners, rig.T_G_Fstar, kDistance, true);
   const TargetHomography h_f =
       estimateTargetHomography(f, rig.forward, rig.corners, std::nullopt, kDistance, true);
 
@@ -147,14 +156,18 @@ TEST(Estimators, SeedRigAndChainingRecoverTheTruth) {
   ASSERT_TRUE(case_iv.T_G_T) << toString(*case_iv.failure);
   EXPECT_LT(distance(*case_iv.T_G_T, rig.T_G_F), 1e-8);
 
-  for (const Estimator estimator : {Estimator::kRig, Estimator::kSeed}) {
+  const std::vector<std::pair<Estimator, CaseIVMethod>> methods = {
+      {Estimator::kRig, CaseIVMethod::kPlaneHomography},
+      {Estimator::kSeed, CaseIVMethod::kPlaneHomography},
+      {Estimator::kSeed, CaseIVMethod::kVirtualPoints}};
+  for (const auto& [estimator, case_iv] : methods) {
     mapping::TargetMap map;
     map.addSurveyed(mapping::TargetInfo{10, "fstar", "apriltag36h11", 0, kSize, kSize}, rig.T_G_Fstar);
     map.addTarget(mapping::TargetInfo{11, "f", "apriltag36h11", 1, kSize, kSize});
     const VehicleEstimate& primary = estimator == Estimator::kRig ? *rig_estimate : *seed.estimate;
-    const ChainResult chained = chainTargets(
-        map, sightings, localizing, primary, [](const std::vector<const Sighting*>&) { return std::nullopt; }, 1,
-        {estimator, 2.0, kDistance});
+    const ChainResult chained = chainTargets(map, sightings, localizing, primary,
+                                             [](const std::vector<const Sighting*>&) { return std::nullopt; },
+                                             1, {estimator, case_iv, 2.0, kDistance});
     ASSERT_EQ(chained.changed_targets, std::vector<std::uint64_t>({11})) << toString(estimator);
     EXPECT_LT(distance(map.find(11)->T_G_T, rig.T_G_F), 1e-7) << toString(estimator);
     EXPECT_EQ(map.find(11)->depth, 1);
@@ -168,7 +181,8 @@ TEST(Estimators, CaseIVRefusesVirtualPointsBehindTheForwardCamera) {
   f.camera = &rig.forward;
   f.view = rig.view(11, rig.forward, rig.T_G_F);
   f.corners_T = rig.corners;
-  const TargetPose pose = caseIVTargetPose(f, rig.T_G_V, rig.T_G_Fstar, canonicalReferenceView(rig.corners, rig.forward.K, kDistance));
+  const TargetPose pose = caseIVTargetPose(f, rig.T_G_V, rig.T_G_Fstar,
+                                           canonicalReferenceView(rig.corners, rig.forward.K, kDistance));
   EXPECT_FALSE(pose.T_G_T);
   EXPECT_EQ(pose.failure, ChainEvent::kVirtualPointsBehind);
 }

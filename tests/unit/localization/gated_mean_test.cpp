@@ -25,8 +25,9 @@ Matrix6 planarCovarianceOf(double sigma_xy, double sigma_yaw) {
 
 TEST(GatedMean, WeighsEstimatesByTheirInformation) {
   // x = 0 with σ 1 cm and x = 0.05 with σ 2 cm: weights 4 : 1, mean 0.01, variance 1 / (1/σ1² + 1/σ2²).
-  const std::vector<PoseWithCovariance> estimates = {{planarPoseAt(0, 0, 0), planarCovarianceOf(0.01, 0.01)},
-                                                     {planarPoseAt(0.05, 0, 0), planarCovarianceOf(0.02, 0.01)}};
+  const std::vector<PoseWithCovariance> estimates = {
+      {planarPoseAt(0, 0, 0), planarCovarianceOf(0.01, 0.01)},
+      {planarPoseAt(0.05, 0, 0), planarCovarianceOf(0.02, 0.01)}};
   const GatedMean mean = gatedMean(estimates, true);
   ASSERT_TRUE(mean.valid());
   EXPECT_NEAR(mean.T.translation().x(), 0.01, 1e-9);
@@ -36,8 +37,9 @@ TEST(GatedMean, WeighsEstimatesByTheirInformation) {
 }
 
 TEST(GatedMean, AveragesYawOnTheManifold) {
-  const std::vector<PoseWithCovariance> estimates = {{planarPoseAt(1, 2, 0.1), planarCovarianceOf(0.01, 0.01)},
-                                                     {planarPoseAt(1, 2, 0.3), planarCovarianceOf(0.01, 0.01)}};
+  const std::vector<PoseWithCovariance> estimates = {
+      {planarPoseAt(1, 2, 0.1), planarCovarianceOf(0.01, 0.01)},
+      {planarPoseAt(1, 2, 0.3), planarCovarianceOf(0.01, 0.01)}};
   const GatedMean mean = gatedMean(estimates, true);
   EXPECT_NEAR(geometry::yawOf(mean.T.linear()), 0.2, 1e-9);
   EXPECT_NEAR(mean.T.translation().y(), 2.0, 1e-9);
@@ -46,7 +48,8 @@ TEST(GatedMean, AveragesYawOnTheManifold) {
 TEST(GatedMean, DropsTheOneEstimateBeyondTheGate) {
   // Three agree within their σ, the fourth is 20 σ off (a wrong decomposition candidate).
   std::vector<PoseWithCovariance> estimates;
-  for (double x : {0.0, 0.002, -0.002}) estimates.push_back({planarPoseAt(x, 0, 0), planarCovarianceOf(0.01, 0.01)});
+  for (double x : {0.0, 0.002, -0.002})
+    estimates.push_back({planarPoseAt(x, 0, 0), planarCovarianceOf(0.01, 0.01)});
   estimates.push_back({planarPoseAt(0.2, 0, 0), planarCovarianceOf(0.01, 0.01)});
   const GatedMean mean = gatedMean(estimates, true);
   EXPECT_EQ(mean.kept, std::vector<bool>({true, true, true, false}));
@@ -57,7 +60,8 @@ TEST(GatedMean, DropsTheOneEstimateBeyondTheGate) {
 TEST(GatedMean, KeepsAnOutlierWithinTheGate) {
   // d² of the farthest one is below χ²₃(99.9%) = 16.27: nothing dropped.
   std::vector<PoseWithCovariance> estimates;
-  for (double x : {0.0, 0.01, 0.03}) estimates.push_back({planarPoseAt(x, 0, 0), planarCovarianceOf(0.01, 0.01)});
+  for (double x : {0.0, 0.01, 0.03})
+    estimates.push_back({planarPoseAt(x, 0, 0), planarCovarianceOf(0.01, 0.01)});
   EXPECT_EQ(gatedMean(estimates, true).kept, std::vector<bool>({true, true, true}));
 }
 

@@ -29,16 +29,16 @@ Pose translation(double x_mm, double y_mm, double z_mm) {
 
 struct PaperData {
   Eigen::Matrix3d A = (Eigen::Matrix3d() << 837.9826, 0, 318, 0, 771.3324, 247, 0, 0, 1).finished();  // (47)
-  Pose T_F_R = translation(-152.4, 0, 0);      // (48)
-  Pose T_V_F = Pose::Identity();               // (51)-(52): x_fc = 0
+  Pose T_F_R = translation(-152.4, 0, 0);                                                             // (48)
+  Pose T_V_F = Pose::Identity();  // (51)-(52): x_fc = 0
   Pose T_V_R = T_V_F * T_F_R;
   Pose T_G_Fstar = translation(355, 244, 545);  // (49)
   double d_star = 545 * kMm;
   std::array<Eigen::Vector3d, 4> s = geometry::targetCorners(0.140, 0.096);  // s_1 = (-70, 48, 0) mm
-  Points2 p_RF = {{425, 289}, {629, 288}, {631, 161}, {415, 152}};      // (50)
-  Points2 p_F_star = {{311, 286}, {533, 287}, {535, 155}, {310, 150}};  // (56)
-  Points2 p_R_star = {{14, 304}, {219, 306}, {217, 171}, {11, 177}};    // (62), (68)
-  Points2 p_F = {{397, 306}, {608, 306}, {612, 179}, {400, 172}};       // (69)
+  Points2 p_RF = {{425, 289}, {629, 288}, {631, 161}, {415, 152}};           // (50)
+  Points2 p_F_star = {{311, 286}, {533, 287}, {535, 155}, {310, 150}};       // (56)
+  Points2 p_R_star = {{14, 304}, {219, 306}, {217, 171}, {11, 177}};         // (62), (68)
+  Points2 p_F = {{397, 306}, {608, 306}, {612, 179}, {400, 172}};            // (69)
 };
 
 RigCamera cameraOf(const PaperData& d, std::uint64_t id, const Pose& T_V_C) {
@@ -77,7 +77,8 @@ TEST(PaperExperimentPath, ServicesCodeGivesThePaperExperimentsNumbers) {
   ASSERT_TRUE(forward.forward);
   ASSERT_FALSE(reverse.forward);
   const Points3 s(d.s.begin(), d.s.end());
-  const ReferenceView reference = measuredReferenceView(d.p_RF, d.A, d.d_star, s, Eigen::Matrix3d::Identity());
+  const ReferenceView reference =
+      measuredReferenceView(d.p_RF, d.A, d.d_star, s, Eigen::Matrix3d::Identity());
 
   // The paper's relations written out with common/geometry alone (case I, then II-IV).
   const Pose T_G_RF = d.T_G_Fstar * reference.T_T_Cref;
@@ -89,8 +90,8 @@ TEST(PaperExperimentPath, ServicesCodeGivesThePaperExperimentsNumbers) {
   Points3 m_R;
   for (const auto& m : reference.m_ref) m_R.push_back(motion_R.T_cur_ref * m);  // eq. (30)
   const Pose T_Fcam_Fstar = d.T_F_R * motion_R.T_cur_ref * reference.T_T_Cref.inverse();
-  const gh::ChainedTarget direct_IV =
-      gh::chainTargetFromVirtualPoints(gh::virtualCoordinates(m_R, d.T_F_R), d.p_F, d.A, d.T_G_Fstar, T_Fcam_Fstar);
+  const gh::ChainedTarget direct_IV = gh::chainTargetFromVirtualPoints(gh::virtualCoordinates(m_R, d.T_F_R),
+                                                                       d.p_F, d.A, d.T_G_Fstar, T_Fcam_Fstar);
   ASSERT_TRUE(direct_IV.ok());
 
   // Cases II and III through the homography service's and the fusion service's functions.
@@ -142,7 +143,7 @@ TEST(PaperExperimentPath, ServicesCodeGivesThePaperExperimentsNumbers) {
     const ChainResult chained =
         chainTargets(map, sightings, {&sightings[0]}, *seed.estimate,
                      [](const std::vector<const Sighting*>&) { return std::nullopt; }, 1,
-                     {Estimator::kSeed, 2.0, d.d_star});
+                     {Estimator::kSeed, CaseIVMethod::kVirtualPoints, 2.0, d.d_star});
     ASSERT_EQ(chained.changed_targets, std::vector<std::uint64_t>({kF}));
     const Pose& T_G_F = map.find(kF)->T_G_T;
     const paper::CaseResult& iv = experiment.cases[3];

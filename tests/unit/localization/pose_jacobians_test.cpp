@@ -48,39 +48,44 @@ TEST(PoseJacobians, ComposeJacobianCarriesALeftPerturbationThroughAComposition) 
     for (int i = 0; i < 6; ++i) {
       mapping::Vector6 delta = mapping::Vector6::Zero();
       delta(i) = h;
-      const mapping::Vector6 plus = mapping::poseDifference(mapping::applyPerturbation(delta, T_G_A) * T_A_X, T_G_X);
-      const mapping::Vector6 minus = mapping::poseDifference(mapping::applyPerturbation(-delta, T_G_A) * T_A_X, T_G_X);
-      EXPECT_NEAR((J.col(i) - (plus - minus) / (2 * h)).norm(), 0.0, 1e-6) << "trial " << trial << " column " << i;
+      const mapping::Vector6 plus =
+          mapping::poseDifference(mapping::applyPerturbation(delta, T_G_A) * T_A_X, T_G_X);
+      const mapping::Vector6 minus =
+          mapping::poseDifference(mapping::applyPerturbation(-delta, T_G_A) * T_A_X, T_G_X);
+      EXPECT_NEAR((J.col(i) - (plus - minus) / (2 * h)).norm(), 0.0, 1e-6)
+          << "trial " << trial << " column " << i;
     }
   }
 }
 
 TEST(PoseJacobians, TargetPixelCovarianceIsTheTargetPoseCovarianceThroughTheProjection) {
   // J Σ Jᵀ with J the numeric derivative of the corner's pixel with respect to a left perturbation of T_G_T.
-  std::mt19937 rng(5);
   const Eigen::Matrix3d K = intrinsics();
   Pose T_G_T = Pose::Identity();
   T_G_T.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();  // face down
   T_G_T.translation() = Eigen::Vector3d(1.0, 0.2, 2.5);
   Pose T_G_C = Pose::Identity();
-  T_G_C.linear() = geometry::expSO3(Eigen::Vector3d(0.1, -0.05, 0.3)) * Eigen::Vector3d(1, -1, -1).asDiagonal();
+  T_G_C.linear() = geometry::expSO3(Eigen::Vector3d(0.1, -0.05, 0.3));  // looking up at the target
   T_G_C.translation() = Eigen::Vector3d(0.9, 0.1, 0.5);
   const Pose T_C_G = T_G_C.inverse();
   const Eigen::Vector3d s(-0.15, 0.15, 0);
   Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Random();
   const Matrix6 covariance = 1e-5 * A * A.transpose();
-  auto pixel = [&](const Pose& T) { return (K * (T_C_G * (T * s))).hnormalized(); };
+  auto pixel = [&](const Pose& T) -> Eigen::Vector2d { return (K * (T_C_G * (T * s))).hnormalized(); };
   Eigen::Matrix<double, 2, 6> J;
   const double h = 1e-7;
   for (int i = 0; i < 6; ++i) {
     mapping::Vector6 delta = mapping::Vector6::Zero();
     delta(i) = h;
-    J.col(i) = (pixel(mapping::applyPerturbation(delta, T_G_T)) - pixel(mapping::applyPerturbation(-delta, T_G_T))) / (2 * h);
+    J.col(i) =
+        (pixel(mapping::applyPerturbation(delta, T_G_T)) - pixel(mapping::applyPerturbation(-delta, T_G_T))) /
+        (2 * h);
   }
   const Eigen::Matrix2d expected = J * covariance * J.transpose();
   const Eigen::Matrix2d actual = targetPixelCovariance(covariance, T_G_T, s, T_C_G, K);
-  EXPECT_NEAR((actual - expected).norm() / expected.norm(), 0.0, 1e-5);
-  (void)rng;
+  EXPECT_NEAR((actual - expected).norm() / expected.norm(), 0.0, 1e-5) << "actual\n"
+                                                                       << actual << "\nexpected\n"
+                                                                       << expected;
 }
 
 TEST(PoseJacobians, TargetPixelCovarianceIsZeroBehindTheCameraOrWithoutUncertainty) {
@@ -88,9 +93,11 @@ TEST(PoseJacobians, TargetPixelCovarianceIsZeroBehindTheCameraOrWithoutUncertain
   Pose T_G_T = Pose::Identity();
   T_G_T.translation() = Eigen::Vector3d(0, 0, -1);  // behind a camera at the origin looking along +z
   const Matrix6 covariance = 1e-4 * Matrix6::Identity();
-  EXPECT_TRUE(targetPixelCovariance(covariance, T_G_T, Eigen::Vector3d::Zero(), Pose::Identity(), K).isZero(0));
+  EXPECT_TRUE(
+      targetPixelCovariance(covariance, T_G_T, Eigen::Vector3d::Zero(), Pose::Identity(), K).isZero(0));
   T_G_T.translation() = Eigen::Vector3d(0, 0, 2);
-  EXPECT_TRUE(targetPixelCovariance(Matrix6::Zero(), T_G_T, Eigen::Vector3d::Zero(), Pose::Identity(), K).isZero(0));
+  EXPECT_TRUE(
+      targetPixelCovariance(Matrix6::Zero(), T_G_T, Eigen::Vector3d::Zero(), Pose::Identity(), K).isZero(0));
 }
 
 TEST(PoseJacobians, PlanarCovarianceKeepsXYAndYawOnly) {

@@ -1,5 +1,5 @@
 // AprilTag detector accuracy and robustness on long rendered sequences (label `accuracy`: normal build
-// only). Each test prints what it measured; the bounds are the or, for the robustness cases,
+// only). Each test prints what it measured; the bounds are the goals or, for the robustness cases,
 // the measured value with a margin (noted at each bound).
 #include <gtest/gtest.h>
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "runtime/ids.hpp"
-#include "runtime/site_cameras.hpp"
+#include "runtime/localization_messages.hpp"
 #include "scenario/loader.hpp"
 #include "scenario/truth.hpp"
 #include "vision/renderer.hpp"
@@ -24,8 +24,9 @@ scenario::Scenario loadScenarioFile(const std::string& name) {
 }
 
 msg::CameraInfo infoOf(const scenario::Camera& camera, const std::string& vehicle) {
-  return runtime::cameraInfoOf(runtime::stableId(camera.id), runtime::stableId(vehicle), camera.id, camera.intrinsics,
-                               camera.T_V_C, 1);
+  return runtime::toMessage(localization::calibrationOf(runtime::stableId(camera.id), runtime::stableId(vehicle),
+                                                       camera.id, camera.intrinsics, camera.T_V_C),
+                            1);
 }
 
 msg::Image imageOf(const cv::Mat& mat, std::uint64_t camera_id, std::int64_t stamp_ns, std::uint64_t sequence) {
@@ -65,7 +66,7 @@ TEST(FeatureInput, DropsImagesBeforeCameraInfo) {
   Fixture f;
   FeatureCore core(5, DetectorKind::kAprilTag);
   EXPECT_EQ(core.process(f.image).status, InputStatus::kNoCameraInfo);
-  ASSERT_TRUE(core.offerCameraInfo(f.info));
+  ASSERT_EQ(core.offerCameraInfo(runtime::toCalibration(f.info)), localization::CameraDecision::kAccepted);
   const FrameOutcome ok = core.process(f.image);
   EXPECT_EQ(ok.status, InputStatus::kOk) << ok.detail;
   EXPECT_TRUE(ok.features.targets.empty());  // a frame without targets still gives features
@@ -76,41 +77,40 @@ TEST(FeatureInput, DropsImagesBeforeCameraInfo) {
 TEST(FeatureInput, IgnoresOtherCamerasInfoAndRejectsUnusableInfo) {
   Fixture f;
   FeatureCore core(5, DetectorKind::kAprilTag);
+  using localization::CameraDecision;
+  auto offer = [&](const msg::CameraInfo& info) { return core.offerCameraInfo(runtime::toCalibration(info)); };
   msg::CameraInfo other = f.info;
   other.camera_id = 7;
-  std::string reason;
-  EXPECT_FALSE(core.offerCameraInfo(other, &reason));
-  EXPECT_TRUE(reason.empty());
+  EXPECT_EQ(offer(other), CameraDecision::kOtherCamera);
+  EXPECT_EQ(runtime::counterName(offer(other)), "ignored.camera_info_other_camera");
   EXPECT_FALSE(core.hasCameraInfo());
   msg::CameraInfo bad = f.info;
   bad.fx_px = 0;
-  EXPECT_FALSE(core.offerCameraInfo(bad, &reason));
-  EXPECT_EQ(reason, "invalid_intrinsics");
+  EXPECT_EQ(offer(bad), CameraDecision::kInvalidIntrinsics);
+  EXPECT_EQ(runtime::counterName(offer(bad)), "dropped.camera_info_invalid_intrinsics");
   bad = f.info;
   bad.distortion = {0, 0, 0, 0, 0, 0.1};
-  EXPECT_FALSE(core.offerCameraInfo(bad, &reason));
-  EXPECT_EQ(reason, "unsupported_distortion");
+  EXPECT_EQ(offer(bad), CameraDecision::kUnsupportedDistortion);
   bad = f.info;
   bad.skew_px = 0.5;
-  EXPECT_FALSE(core.offerCameraInfo(bad, &reason));
-  EXPECT_EQ(reason, "unsupported_distortion");
+  EXPECT_EQ(offer(bad), CameraDecision::kUnsupportedDistortion);
   bad = f.info;
   bad.width_px = 0;
-  EXPECT_EQ(cameraModelFrom(bad).reason, "invalid_intrinsics");
+  EXPECT_EQ(offer(bad), CameraDecision::kInvalidIntrinsics);
   EXPECT_FALSE(core.hasCameraInfo());
   // Fewer than five coefficients are zero-padded.
   msg::CameraInfo short_distortion = f.info;
   short_distortion.distortion = {-0.1};
-  const auto check = cameraModelFrom(short_distortion);
-  ASSERT_TRUE(check.model);
-  EXPECT_EQ(check.model->distortion[0], -0.1);
-  EXPECT_EQ(check.model->distortion[4], 0.0);
+  const auto check = localization::checkCamera(runtime::toCalibration(short_distortion));
+  ASSERT_TRUE(check.camera);
+  EXPECT_EQ(check.camera->model.distortion[0], -0.1);
+  EXPECT_EQ(check.camera->model.distortion[4], 0.0);
 }
 
 TEST(FeatureInput, CountsEachMalformedImageUnderItsReason) {
   Fixture f;
   FeatureCore core(5, DetectorKind::kAprilTag);
-  ASSERT_TRUE(core.offerCameraInfo(f.info));
+  ASSERT_EQ(core.offerCameraInfo(runtime::toCalibration(f.info)), localization::CameraDecision::kAccepted);
   auto statusOf = [&](const msg::Image& image) { return core.process(image).status; };
   msg::Image m = f.image;
   m.camera_id = 4;
@@ -141,17 +141,18 @@ TEST(FeatureInput, CountsEachMalformedImageUnderItsReason) {
   msg::CameraInfo tiny = f.info;
   tiny.width_px = 8;
   tiny.height_px = 8;
-  ASSERT_TRUE(core.offerCameraInfo(tiny));
+  ASSERT_EQ(core.offerCameraInfo(runtime::toCalibration(tiny)), localization::CameraDecision::kAccepted);
   m = imageOf(cv::Mat(8, 8, CV_8UC1, cv::Scalar(0)), 5, 10, 1);
   EXPECT_EQ(statusOf(m), InputStatus::kDetectorRejected);
-  EXPECT_STREQ(reasonName(InputStatus::kDetectorRejected), "detector_rejected");
-  EXPECT_STREQ(reasonName(InputStatus::kNoCameraInfo), "no_camera_info");
+  EXPECT_STREQ(toString(InputStatus::kDetectorRejected), "detector_rejected");
+  EXPECT_EQ(runtime::counterName(InputStatus::kSizeMismatch), "dropped.size_mismatch");
+  EXPECT_STREQ(toString(InputStatus::kNoCameraInfo), "no_camera_info");
 }
 
 TEST(FeatureInput, RectanglesNeedColour) {
   Fixture f;
   FeatureCore core(5, DetectorKind::kRectangle);
-  ASSERT_TRUE(core.offerCameraInfo(f.info));
+  ASSERT_EQ(core.offerCameraInfo(runtime::toCalibration(f.info)), localization::CameraDecision::kAccepted);
   EXPECT_EQ(core.process(f.image).status, InputStatus::kBadEncoding);
   const msg::Image colour = imageOf(cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 90, 90)), 5, 10, 1);
   EXPECT_EQ(core.process(colour).status, InputStatus::kOk);
@@ -180,7 +181,7 @@ void checkAgainstTruth(const std::string& file, std::size_t camera_index, Detect
   vision::Renderer renderer(s.targets, options);
   const vision::RenderedFrame frame = renderer.render(vehicle, camera, t_s);
   FeatureCore core(runtime::stableId(camera.id), kind);
-  ASSERT_TRUE(core.offerCameraInfo(infoOf(camera, vehicle.id)));
+  ASSERT_EQ(core.offerCameraInfo(runtime::toCalibration(infoOf(camera, vehicle.id))), localization::CameraDecision::kAccepted);
   const FrameOutcome outcome = core.process(imageOf(frame.image, runtime::stableId(camera.id), 123456789, 42));
   ASSERT_EQ(outcome.status, InputStatus::kOk) << outcome.detail;
   EXPECT_EQ(outcome.features.stamp_ns, 123456789);

@@ -1,7 +1,8 @@
-daisy_test(services_fusion_core_test SOURCES fusion_core_test.cpp LIBS daisy_fusion_core daisy_homography_core LABELS unit)
+daisy_test(services_fusion_core_test SOURCES fusion_core_test.cpp LIBS daisy_fusion_core daisy_homography_core daisy_localization_messages LABELS unit)
 target_compile_definitions(services_fusion_core_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 daisy_test(services_fusion_accuracy_test SOURCES fusion_accuracy_test.cpp
-  LIBS daisy_fusion_core daisy_homography_core daisy_vision LABELS integration TIMEOUT 1800)
+  LIBS daisy_fusion_core daisy_homography_core daisy_detection_message daisy_localization_messages LABELS integration
+  TIMEOUT 1800)
 target_compile_definitions(services_fusion_accuracy_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 daisy_test(services_fusion_node_test SOURCES fusion_node_test.cpp
   LIBS daisy_fusion_core daisy_mapping daisy_transport daisy_runtime LABELS integration TIMEOUT 120)
@@ -9,10 +10,10 @@ target_include_directories(services_fusion_node_test PRIVATE ${PROJECT_SOURCE_DI
 target_compile_definitions(services_fusion_node_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DAISY_FUSION="$<TARGET_FILE:daisy-fusion>")
 add_dependencies(services_fusion_node_test daisy-fusion)
-daisy_test(services_uav_core_test SOURCES uav_core_test.cpp LIBS daisy_uav_core LABELS unit)
+daisy_test(services_uav_core_test SOURCES uav_core_test.cpp LIBS daisy_uav_core daisy_uav_homography_core LABELS unit)
 target_compile_definitions(services_uav_core_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The mothership's homography, fusion and servo services as processes (DDS domains 210-212).
-daisy_test(services_uav_process_test SOURCES uav_process_test.cpp LIBS daisy_uav_homography_core daisy_transport
+daisy_test(services_uav_process_test SOURCES uav_process_test.cpp LIBS daisy_uav_homography_core daisy_runtime
   LABELS integration TIMEOUT 180)
 target_include_directories(services_uav_process_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
 target_compile_definitions(services_uav_process_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

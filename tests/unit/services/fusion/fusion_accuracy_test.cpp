@@ -1,7 +1,7 @@
 /// The greenhouse aisle played in-process at the cameras' rate: render (vision::Renderer, the scenario's
 /// noise) -> detect (vision::AprilTagDetector, undistorted corners) -> homography core -> fusion core, for
 /// the rig estimator and the seed method, each as the primary of its own fusion core (its own map), and
-/// the issue's bounds asserted: position RMSE <= 2 cm, yaw RMSE <= 0.5 deg, every unknown target seen at
+/// the goals asserted: position RMSE <= 2 cm, yaw RMSE <= 0.5 deg, every unknown target seen at
 /// least 5 times chained within 3 cm of its truth. Prints the figures and the fusion core's time per
 /// instant. DAISY_ACCURACY_STRIDE=N plays every N-th frame only (for quick looks; the bounds hold at 1).
 
@@ -17,6 +17,7 @@
 
 #include "fusion/fusion_core.hpp"
 #include "fusion_test_support.hpp"
+#include "runtime/detection_message.hpp"
 #include "geometry/rotation.hpp"
 #include "homography/homography_core.hpp"
 #include "vision/apriltag_detector.hpp"
@@ -71,12 +72,12 @@ TEST(FusionAccuracy, GreenhouseAisleMeetsTheIssuesBounds) {
   vision::AprilTagDetector detector;
   std::vector<Pipeline> pipelines;
   for (Estimator primary : {Estimator::kRig, Estimator::kSeed}) {
-    pipelines.push_back(Pipeline{FusionCore(fusionOptionsFor(site, vehicle.id, primary), siteTargets(site)),
+    pipelines.push_back(Pipeline{FusionCore(fusionOptionsFor(site, vehicle.id, primary), localization::siteTargets(site)),
                                  homography::HomographyCore(homography::coreOptionsFor(site, vehicle.id, 2.0),
-                                                            homography::siteTargets(site)),
+                                                            localization::siteTargets(site)),
                                  {}, {}, {}, {}, {}});
     for (const auto& c : vehicle.cameras) {
-      ASSERT_EQ(pipelines.back().fusion.onCameraInfo(testing::cameraInfo(vehicle, c)).kind, InputResult::Kind::kAccepted);
+      ASSERT_EQ(pipelines.back().fusion.onCameraInfo(testing::cameraInfo(vehicle, c)), localization::CameraDecision::kAccepted);
       pipelines.back().homography.setCamera(testing::cameraInfo(vehicle, c));
     }
   }
@@ -89,7 +90,7 @@ TEST(FusionAccuracy, GreenhouseAisleMeetsTheIssuesBounds) {
   for (int k = 0; k / rate_hz <= end_s; k += stride) {
     const double t = k / rate_hz;
     const std::int64_t stamp = kEpoch + static_cast<std::int64_t>(std::llround(t * 1e9));
-    std::vector<msg::FrameFeatures> frame_features;
+    std::vector<localization::FrameObservations> frame_features;
     for (const auto& camera : vehicle.cameras) {
       const auto frame = renderer.render(vehicle, camera, t);
       const auto t0 = std::chrono::steady_clock::now();
@@ -103,26 +104,19 @@ TEST(FusionAccuracy, GreenhouseAisleMeetsTheIssuesBounds) {
       f.stamp_ns = stamp;
       f.sequence_number = static_cast<std::uint64_t>(k);
       for (const auto& d : detections.detections) {
-        msg::TargetObservation o;
-        o.family = std::string(runtime::kAprilTagFamily);
-        o.code = static_cast<std::uint32_t>(d.id);
-        o.target_id = runtime::targetKey(o.family, o.code);
-        for (int c = 0; c < 4; ++c) {
-          o.corners_px[2 * c] = d.undistorted_corners_px[c].x();
-          o.corners_px[2 * c + 1] = d.undistorted_corners_px[c].y();
-          for (int e = 0; e < 4; ++e) o.corner_covariance_px2[4 * c + e] = d.undistorted_covariances_px2[c](e / 2, e % 2);
-        }
-        f.targets.push_back(o);
-        ++sightings[o.target_id];
+        const auto o = runtime::observationOf(d);  // as the feature service publishes it
+        if (!o) continue;
+        f.targets.push_back(*o);
+        ++sightings[o->target_id];
       }
-      frame_features.push_back(std::move(f));
+      frame_features.push_back(runtime::toFrameObservations(f));
     }
     ++instants;
     const Pose T_G_V_true = scenario::vehiclePoseAt(vehicle, t);
     for (auto& p : pipelines) {
-      std::vector<msg::HomographyEstimate> homographies;
+      std::vector<localization::StampedHomography> homographies;
       for (const auto& f : frame_features) {
-        for (auto& e : p.homography.process(f)) homographies.push_back(std::move(e));
+        for (auto& e : p.homography.processFrame(f).estimates) homographies.push_back(std::move(e));
       }
       const double cpu0 = threadCpuUs();
       for (const auto& f : frame_features) p.fusion.onFeatures(f, stamp);
@@ -145,11 +139,11 @@ TEST(FusionAccuracy, GreenhouseAisleMeetsTheIssuesBounds) {
           p.seed.add(e_p, e_y);
         }
         if (!r.poses.empty()) {
-          const auto [e_p, e_y] = error(toPose(r.poses.front().T_G_V));
+          const auto [e_p, e_y] = error(r.poses.front().estimate.T_G_V);
           p.primary.add(e_p, e_y);
         }
         for (auto id : r.changed_targets)
-          if (auto e = p.fusion.targetEstimate(id, stamp)) p.homography.setTarget(*e);
+          if (auto e = testing::publishedEstimate(p.fusion, id, stamp)) p.homography.setTarget(id, runtime::toExternalEstimate(*e));
       }
     }
   }

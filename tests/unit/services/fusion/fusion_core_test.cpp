@@ -25,12 +25,13 @@ class FusionCoreTest : public ::testing::Test {
     vehicle_ = &site_.vehicles.at(0);
   }
   FusionCore makeCore(Estimator primary = Estimator::kRig) {
-    FusionCore core(fusionOptionsFor(site_, vehicle_->id, primary), siteTargets(site_));
-    for (const auto& c : vehicle_->cameras) EXPECT_EQ(core.onCameraInfo(cameraInfo(*vehicle_, c)).kind, InputResult::Kind::kAccepted);
+    FusionCore core(fusionOptionsFor(site_, vehicle_->id, primary), localization::siteTargets(site_));
+    for (const auto& c : vehicle_->cameras)
+      EXPECT_EQ(core.onCameraInfo(cameraInfo(*vehicle_, c)), localization::CameraDecision::kAccepted);
     return core;
   }
   homography::HomographyCore makeHomographyCore() {
-    homography::HomographyCore h(homography::coreOptionsFor(site_, vehicle_->id, 2.0), homography::siteTargets(site_));
+    homography::HomographyCore h(homography::coreOptionsFor(site_, vehicle_->id, 2.0), localization::siteTargets(site_));
     for (const auto& c : vehicle_->cameras) h.setCamera(cameraInfo(*vehicle_, c));
     return h;
   }
@@ -38,16 +39,16 @@ class FusionCoreTest : public ::testing::Test {
   std::vector<InstantResult> feed(FusionCore& core, double t_s, homography::HomographyCore* h, std::int64_t now_ns) {
     for (const auto& c : vehicle_->cameras) {
       const auto f = exactFeatures(site_, *vehicle_, c, t_s, stampAt(t_s));
-      EXPECT_EQ(core.onFeatures(f, now_ns).kind, InputResult::Kind::kAccepted);
+      EXPECT_EQ(core.onFeatures(f, now_ns), InputDecision::kAccepted);
       if (h) {
-        for (const auto& e : h->process(f)) core.onHomography(e, now_ns);
+        for (const auto& e : h->processFrame(f).estimates) core.onHomography(e, now_ns);
       }
     }
     auto results = core.poll(now_ns + 1);
     if (h) {
       for (const auto& r : results)
         for (auto id : r.changed_targets)
-          if (auto e = core.targetEstimate(id, stampAt(t_s))) h->setTarget(*e);
+          if (auto e = testing::publishedEstimate(core, id, stampAt(t_s))) h->setTarget(id, runtime::toExternalEstimate(*e));
     }
     return results;
   }
@@ -63,7 +64,7 @@ class FusionCoreTest : public ::testing::Test {
 };
 
 TEST_F(FusionCoreTest, SiteCarriesOnlySurveyedPoses) {
-  const auto site = siteTargets(site_);
+  const auto site = localization::siteTargets(site_);
   ASSERT_EQ(site.size(), site_.targets.size());
   for (std::size_t i = 0; i < site.size(); ++i) EXPECT_EQ(site[i].surveyed_T_G_T.has_value(), site_.targets[i].surveyed);
 }
@@ -103,7 +104,7 @@ TEST_F(FusionCoreTest, ChainsTargetsAlongTheAisleWithinTwoMillimetresFromExactCo
       for (const auto& r : feed(core, t, &h, stampAt(t))) {
         if (r.poses.empty()) continue;
         ++poses;
-        worst = std::max(worst, positionError(toPose(r.poses[0].T_G_V), t));
+        worst = std::max(worst, positionError(r.poses[0].estimate.T_G_V, t));
       }
     }
     // The seed method loses the vehicle when a00 leaves the view unless a chained target is calibrated.
@@ -155,15 +156,15 @@ TEST_F(FusionCoreTest, WaitsForEveryCameraUntilTheTimeout) {
   core.onFeatures(exactFeatures(site_, *vehicle_, fwd, 0.5, stampAt(0.5)), now);
   EXPECT_TRUE(core.poll(now + 5'000'000).empty());
   ASSERT_TRUE(core.nextDeadline());
-  EXPECT_EQ(*core.nextDeadline(), now + core.options().wait_timeout_ns);
-  const auto results = core.poll(now + core.options().wait_timeout_ns);
+  EXPECT_EQ(*core.nextDeadline(), now + core.options().sync.wait_timeout_ns);
+  const auto results = core.poll(now + core.options().sync.wait_timeout_ns);
   ASSERT_EQ(results.size(), 1u);
   EXPECT_EQ(results[0].cameras, 1);
   EXPECT_TRUE(results[0].rig);
   // The reverse camera's late frame is stale now.
   const auto late = core.onFeatures(exactFeatures(site_, *vehicle_, rev, 0.5, stampAt(0.5)), now + 30'000'000);
-  EXPECT_EQ(late.kind, InputResult::Kind::kDropped);
-  EXPECT_EQ(late.reason, "stale");
+  EXPECT_EQ(late, InputDecision::kStale);
+  EXPECT_EQ(runtime::counterName(late), "dropped.stale");
 }
 
 TEST_F(FusionCoreTest, CompleteInstantIsEstimatedAtOnce) {
@@ -177,7 +178,7 @@ TEST_F(FusionCoreTest, CompleteInstantIsEstimatedAtOnce) {
     if (&c == &vehicle_->cameras.front()) {
       EXPECT_TRUE(core.poll(now).empty());  // the reverse camera is missing
     }
-    for (const auto& e : h.process(f)) core.onHomography(e, now);
+    for (const auto& e : h.processFrame(f).estimates) core.onHomography(e, now);
   }
   EXPECT_EQ(core.poll(now).size(), 1u);  // no timeout needed
 }
@@ -186,7 +187,7 @@ TEST_F(FusionCoreTest, DeadHomographyServiceIsNotWaitedFor) {
   FusionCore core = makeCore();
   auto h = makeHomographyCore();
   feed(core, 0.4, &h, stampAt(0.4));  // homographies alive at 0.4 s
-  const std::int64_t later = stampAt(0.4) + core.options().liveness_ns + 1;
+  const std::int64_t later = stampAt(0.4) + core.options().sync.liveness_ns + 1;
   for (const auto& c : vehicle_->cameras) core.onFeatures(exactFeatures(site_, *vehicle_, c, 1.0, stampAt(1.0)), later);
   const auto results = core.poll(later);
   ASSERT_EQ(results.size(), 1u);
@@ -203,41 +204,44 @@ TEST_F(FusionCoreTest, DropsBadInputByReason) {
 
   auto other = f;
   other.vehicle_id = runtime::stableId("someone-else");
-  EXPECT_EQ(core.onFeatures(other, now).kind, InputResult::Kind::kIgnored);
+  EXPECT_EQ(core.onFeatures(other, now), InputDecision::kOtherVehicle);
+  EXPECT_EQ(runtime::counterName(InputDecision::kOtherVehicle), "ignored.other_vehicle");
   auto unknown_camera = f;
   unknown_camera.camera_id = runtime::stableId("no-such-camera");
-  EXPECT_EQ(core.onFeatures(unknown_camera, now).reason, "unknown_camera");
+  EXPECT_EQ(core.onFeatures(unknown_camera, now), InputDecision::kUnknownCamera);
+  EXPECT_EQ(runtime::counterName(InputDecision::kUnknownCamera), "dropped.unknown_camera");
   auto future = f;
   future.stamp_ns = now + 10'000'000'000;
-  EXPECT_EQ(core.onFeatures(future, now).reason, "future_stamp");
+  EXPECT_EQ(core.onFeatures(future, now), InputDecision::kFutureStamp);
   auto nan = f;
   ASSERT_FALSE(nan.targets.empty());
-  nan.targets[0].corners_px[3] = std::nan("");
-  EXPECT_EQ(core.onFeatures(nan, now).reason, "non_finite");
-  EXPECT_EQ(core.onFeatures(f, now).kind, InputResult::Kind::kAccepted);
-  EXPECT_EQ(core.onFeatures(f, now).reason, "duplicate");
+  nan.targets[0].corners_px[1].y() = std::nan("");
+  EXPECT_EQ(core.onFeatures(nan, now), InputDecision::kNonFinite);
+  EXPECT_EQ(core.onFeatures(f, now), InputDecision::kAccepted);
+  EXPECT_EQ(runtime::counterName(InputDecision::kAccepted, "features"), "accepted.features");
+  EXPECT_EQ(core.onFeatures(f, now), InputDecision::kDuplicate);
 
-  msg::HomographyEstimate e;
+  localization::StampedHomography e;
   e.camera_id = runtime::stableId(fwd.id);
   e.vehicle_id = runtime::stableId(vehicle_->id);
   e.stamp_ns = stampAt(1.0);
-  e.target_id = runtime::targetKey("apriltag36h11", 400);
-  EXPECT_EQ(core.onHomography(e, now).reason, "unknown_target");
-  e.target_id = runtime::targetKey("apriltag36h11", 0);
+  e.homography.target_id = runtime::targetKey("apriltag36h11", 400);
+  EXPECT_EQ(core.onHomography(e, now), InputDecision::kUnknownTarget);
+  e.homography.target_id = runtime::targetKey("apriltag36h11", 0);
   e.camera_id = runtime::stableId("no-such-camera");
-  EXPECT_EQ(core.onHomography(e, now).reason, "unknown_camera");
+  EXPECT_EQ(core.onHomography(e, now), InputDecision::kUnknownCamera);
 
-  msg::CameraInfo bad = cameraInfo(*vehicle_, fwd);
+  auto bad = cameraInfo(*vehicle_, fwd);
   bad.fx_px = -1;
-  EXPECT_EQ(core.onCameraInfo(bad).reason, "invalid_camera_info");
+  EXPECT_EQ(core.onCameraInfo(bad), localization::CameraDecision::kInvalidIntrinsics);
 
   // After the instant at 1.0 s is estimated, anything at or before it is stale.
-  core.poll(now + core.options().wait_timeout_ns);
+  core.poll(now + core.options().sync.wait_timeout_ns);
   auto old = exactFeatures(site_, *vehicle_, fwd, 0.9, stampAt(0.9));
-  EXPECT_EQ(core.onFeatures(old, now + 30'000'000).reason, "stale");
+  EXPECT_EQ(core.onFeatures(old, now + 30'000'000), InputDecision::kStale);
   // A stream that restarts far in the past (a restarted simulator) is accepted again.
   auto restarted = exactFeatures(site_, *vehicle_, fwd, 0.1, stampAt(1.0) - 6'000'000'000);
-  EXPECT_EQ(core.onFeatures(restarted, now + 30'000'000).kind, InputResult::Kind::kAccepted);
+  EXPECT_EQ(core.onFeatures(restarted, now + 30'000'000), InputDecision::kRestarted);
 }
 
 TEST_F(FusionCoreTest, AnotherVehiclesCalibratedTargetsLocalize) {
@@ -250,38 +254,39 @@ TEST_F(FusionCoreTest, AnotherVehiclesCalibratedTargetsLocalize) {
   int shared = 0;
   for (const auto& [id, entry] : first.map().entries()) {
     (void)entry;
-    auto e = first.targetEstimate(id, stampAt(17));
+    auto e = testing::publishedEstimate(first, id, stampAt(17));
     if (!e) continue;
     e->source_id = runtime::stableId("fusion/wmr2");  // as published by another vehicle's fusion
-    shared += second.onMapTarget(*e).kind == InputResult::Kind::kAccepted;
+    shared += second.onMapTarget(id, runtime::toExternalEstimate(*e)) == InputDecision::kAccepted;
   }
   EXPECT_GE(shared, 6);
   const auto results = feed(second, t_far + 0.1, nullptr, stampAt(t_far + 0.1));
   ASSERT_EQ(results.size(), 1u);
   ASSERT_FALSE(results[0].poses.empty());
-  EXPECT_LT(positionError(toPose(results[0].poses[0].T_G_V), t_far + 0.1), 0.005);
+  EXPECT_LT(positionError(results[0].poses[0].estimate.T_G_V, t_far + 0.1), 0.005);
   // Its own echo is ignored.
-  auto own = second.targetEstimate(runtime::targetKey("apriltag36h11", 0), 1);
+  const std::uint64_t a00 = runtime::targetKey("apriltag36h11", 0);
+  auto own = testing::publishedEstimate(second, a00, 1);
   ASSERT_TRUE(own);
-  EXPECT_EQ(second.onMapTarget(*own).kind, InputResult::Kind::kIgnored);
+  EXPECT_EQ(second.onMapTarget(a00, runtime::toExternalEstimate(*own)), InputDecision::kOwnEstimate);
 }
 
 TEST_F(FusionCoreTest, MapCarriedOverARestartKeepsLocalizing) {
   FusionCore first = makeCore();
   for (double t = 0; t <= 17.0; t += 0.1) feed(first, t, nullptr, stampAt(t));
-  FusionCore restarted(fusionOptionsFor(site_, vehicle_->id, Estimator::kRig), siteTargets(site_), first.map());
+  FusionCore restarted(fusionOptionsFor(site_, vehicle_->id, Estimator::kRig), localization::siteTargets(site_), first.map());
   for (const auto& c : vehicle_->cameras) restarted.onCameraInfo(cameraInfo(*vehicle_, c));
   const auto results = feed(restarted, 13.0, nullptr, stampAt(13.0));
   ASSERT_EQ(results.size(), 1u);
   ASSERT_FALSE(results[0].poses.empty());
-  EXPECT_LT(positionError(toPose(results[0].poses[0].T_G_V), 13.0), 0.005);
+  EXPECT_LT(positionError(results[0].poses[0].estimate.T_G_V, 13.0), 0.005);
 }
 
 TEST(FusionFleet, ThreeRobotsSharingTheirMapsStayWithinAMillimetre) {
   const auto site = testing::loadOrDie("greenhouse-fleet.json");
   std::vector<FusionCore> cores;
   for (const auto& v : site.vehicles) {
-    cores.emplace_back(fusionOptionsFor(site, v.id, Estimator::kRig), siteTargets(site));
+    cores.emplace_back(fusionOptionsFor(site, v.id, Estimator::kRig), localization::siteTargets(site));
     for (const auto& c : v.cameras) cores.back().onCameraInfo(cameraInfo(v, c));
   }
   std::vector<int> poses(cores.size(), 0);
@@ -295,19 +300,19 @@ TEST(FusionFleet, ThreeRobotsSharingTheirMapsStayWithinAMillimetre) {
       for (const auto& c : v.cameras) cores[i].onFeatures(exactFeatures(site, v, c, t, stamp), stamp);
       for (const auto& r : cores[i].poll(stamp + 1)) {
         for (auto id : r.changed_targets)
-          if (auto e = cores[i].targetEstimate(id, stamp)) shared.push_back(*e);
+          if (auto e = testing::publishedEstimate(cores[i], id, stamp)) shared.push_back(*e);
         if (r.poses.empty()) continue;
         ++poses[i];
-        const Pose T = toPose(r.poses[0].T_G_V);
+        const Pose& T = r.poses[0].estimate.T_G_V;
         worst[i] = std::max(worst[i], (T.translation() - scenario::vehiclePoseAt(v, t).translation()).norm());
-        for (const auto& s : r.poses[0].sources) {
+        for (const auto& s : r.poses[0].estimate.sources) {
           const auto* own = cores[i].map().find(s.target_id);
           external_uses += own && !own->localizes();
         }
       }
     }
     for (auto& core : cores)
-      for (const auto& e : shared) core.onMapTarget(e);
+      for (const auto& e : shared) core.onMapTarget(e.target_id, runtime::toExternalEstimate(e));
   }
   for (std::size_t i = 0; i < cores.size(); ++i) {
     std::printf("%s: %d poses, worst %.3f mm\n", site.vehicles[i].id.c_str(), poses[i], worst[i] * 1e3);

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "fusion_test_support.hpp"
+#include "runtime/pose_message.hpp"
 #include "mapping/map_file.hpp"
 #include "runtime/service.hpp"
 #include "transport/child_process.hpp"
@@ -95,7 +96,7 @@ TEST(FusionNode, LocalizesCountsDropsAndKeepsItsMapOverKill9) {
         for (const auto& c : s.data.counters) received.counters[c.name] = c.value;
       });
   ASSERT_TRUE(features_writer.waitForReaders(1, 20s)) << child->errors();
-  for (const auto& c : vehicle.cameras) info_writer.write(testing::cameraInfo(vehicle, c));
+  for (const auto& c : vehicle.cameras) info_writer.write(runtime::toMessage(testing::cameraInfo(vehicle, c), 1));
   std::this_thread::sleep_for(500ms);
 
   // 3 s of the aisle run at 30 Hz, stamped with the wall clock: the robot sees a00 and chains a01.
@@ -104,11 +105,11 @@ TEST(FusionNode, LocalizesCountsDropsAndKeepsItsMapOverKill9) {
     const double t = k / 30.0;
     const std::int64_t stamp = epoch + static_cast<std::int64_t>(t * 1e9);
     while (runtime::nowNs() < stamp) std::this_thread::sleep_for(1ms);
-    for (const auto& c : vehicle.cameras) features_writer.write(testing::exactFeatures(site, vehicle, c, t, stamp));
+    for (const auto& c : vehicle.cameras) features_writer.write(testing::exactFeatureMessage(site, vehicle, c, t, stamp));
   }
   std::this_thread::sleep_for(300ms);
   // Faults: a stale frame, a homography of an unknown target and one of an unknown camera.
-  features_writer.write(testing::exactFeatures(site, vehicle, vehicle.cameras[0], 0.5, epoch + 500'000'000));
+  features_writer.write(testing::exactFeatureMessage(site, vehicle, vehicle.cameras[0], 0.5, epoch + 500'000'000));
   msg::HomographyEstimate h;
   h.vehicle_id = runtime::stableId("wmr1");
   h.camera_id = runtime::stableId(vehicle.cameras[0].id);
@@ -127,7 +128,7 @@ TEST(FusionNode, LocalizesCountsDropsAndKeepsItsMapOverKill9) {
       if (p.source_id != runtime::stableId("fusion/wmr1")) continue;
       ++primary;
       const double t = static_cast<double>(p.stamp_ns - epoch) * 1e-9;
-      worst = std::max(worst, (toPose(p.T_G_V).translation() - scenario::vehiclePoseAt(vehicle, t).translation()).norm());
+      worst = std::max(worst, (runtime::toPose(p.T_G_V).translation() - scenario::vehiclePoseAt(vehicle, t).translation()).norm());
     }
     EXPECT_GE(primary, 80) << child->errors();
     // Features to pose through DDS and the fusion process alone (no camera, feature or homography

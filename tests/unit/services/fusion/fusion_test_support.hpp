@@ -1,11 +1,14 @@
 #pragma once
-/// Helpers of the fusion tests: messages a camera and a feature service would publish for a scenario.
+/// Helpers of the fusion tests: what a camera and a feature service would publish for a scenario, as the
+/// fusion node hands it to the core, and map records as they travel between vehicles.
 
+#include <optional>
 #include <string>
 
 #include "fusion/fusion_core.hpp"
+#include "localization/site.hpp"
 #include "runtime/ids.hpp"
-#include "runtime/site_cameras.hpp"
+#include "runtime/localization_messages.hpp"
 #include "scenario/loader.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/truth.hpp"
@@ -21,20 +24,24 @@ inline scenario::Scenario loadOrDie(const std::string& name) {
   return *loaded.scenario;
 }
 
-inline msg::CameraInfo cameraInfo(const scenario::Vehicle& vehicle, const scenario::Camera& camera) {
-  return runtime::cameraInfoOf(runtime::stableId(camera.id), runtime::stableId(vehicle.id), camera.id, camera.intrinsics,
-                               camera.T_V_C, 1);
+inline localization::CameraCalibration cameraInfo(const scenario::Vehicle& vehicle, const scenario::Camera& camera) {
+  return localization::calibrationOf(runtime::stableId(camera.id), runtime::stableId(vehicle.id), camera.id,
+                                     camera.intrinsics, camera.T_V_C);
 }
 
-inline std::uint64_t targetIdOf(const scenario::Target& t) {
-  return t.family == scenario::TargetFamily::kAprilTag36h11
-             ? runtime::targetKey(runtime::kAprilTagFamily, static_cast<std::uint32_t>(t.code))
-             : runtime::targetKey(runtime::kColourFamily, static_cast<std::uint32_t>(t.colour));
+inline std::uint64_t targetIdOf(const scenario::Target& t) { return localization::targetId(t); }
+
+/// `core`'s estimate of `target_id` as daisy/map/targets carries it, or nullopt when it has none.
+inline std::optional<msg::TargetEstimate> publishedEstimate(const FusionCore& core, std::uint64_t target_id,
+                                                           std::int64_t fallback_stamp_ns) {
+  const mapping::MapEntry* entry = core.map().find(target_id);
+  if (!entry || entry->status == mapping::TargetStatus::kUnknown) return std::nullopt;
+  return runtime::toMessage(*entry, core.options().source_id, fallback_stamp_ns);
 }
 
-/// FrameFeatures with the exact projections of every target fully inside the image (no distortion in
+/// The exact projections of every target fully inside the image (no distortion in
 /// the scenarios used), each corner with covariance sigma² I.
-inline msg::FrameFeatures exactFeatures(const scenario::Scenario& site, const scenario::Vehicle& vehicle,
+inline msg::FrameFeatures exactFeatureMessage(const scenario::Scenario& site, const scenario::Vehicle& vehicle,
                                         const scenario::Camera& camera, double t_s, std::int64_t stamp_ns,
                                         double sigma_px = 0.05) {
   msg::FrameFeatures f;
@@ -58,6 +65,13 @@ inline msg::FrameFeatures exactFeatures(const scenario::Scenario& site, const sc
     f.targets.push_back(o);
   }
   return f;
+}
+
+/// The same as the fusion node hands it to the core.
+inline localization::FrameObservations exactFeatures(const scenario::Scenario& site, const scenario::Vehicle& vehicle,
+                                                     const scenario::Camera& camera, double t_s, std::int64_t stamp_ns,
+                                                     double sigma_px = 0.05) {
+  return runtime::toFrameObservations(exactFeatureMessage(site, vehicle, camera, t_s, stamp_ns, sigma_px));
 }
 
 }  // namespace daisy::services::fusion::testing

@@ -18,8 +18,14 @@ namespace {
 using geometry::Pose;
 using homography::UavGoal;
 using homography::UavHomographyCore;
-using homography::uavSiteFrom;
-using homography::UavSiteResult;
+using localization::UavSiteResult;
+
+/// The mothership's site, with the goal the homography service has (or none, as the fusion service).
+UavSiteResult uavSiteFrom(const scenario::Scenario& scenario, const std::string& vehicle, const UavGoal* goal) {
+  if (!goal) return localization::uavSiteFrom(scenario, vehicle, nullptr);
+  const localization::GoalContents contents = homography::contentsOf(*goal);
+  return localization::uavSiteFrom(scenario, vehicle, &contents);
+}
 using testing::MothershipSite;
 using testing::observe;
 

@@ -12,7 +12,10 @@
 #include "geometry/homography_decomposition.hpp"
 #include "geometry/rotation.hpp"
 #include "homography/homography_core.hpp"
+#include "homography_test_support.hpp"
+#include "localization/site.hpp"
 #include "runtime/ids.hpp"
+#include "runtime/pose_message.hpp"
 #include "scenario/loader.hpp"
 #include "scenario/truth.hpp"
 
@@ -37,22 +40,22 @@ RunStats runAisle(double sigma_px) {
   if (!loaded.ok()) return stats;
   const scenario::Scenario& site = *loaded.scenario;
   const scenario::Vehicle& vehicle = site.vehicles.front();
-  const auto targets = siteTargets(site);
+  const auto targets = localization::siteTargets(site);
   HomographyCore core(coreOptionsFor(site, vehicle.id, 2.0), targets);
   for (std::size_t k = 0; k < site.targets.size(); ++k) {
     msg::TargetEstimate e;
-    e.target_id = targets[k].target_id;
+    e.target_id = targets[k].info.target_id;
     e.source_id = 1;
     e.stamp_ns = 1;
     e.T_G_T = runtime::toMessage(site.targets[k].T_G_T);
     e.status = msg::TargetStatus::kCalibrated;
     e.revision = 1;
-    EXPECT_EQ(core.setTarget(e), UpdateStatus::kAccepted);
+    EXPECT_EQ(testing::setTarget(core, e), MapRecordDecision::kAccepted);
   }
   for (const auto& camera : vehicle.cameras) {
-    const msg::CameraInfo info = runtime::cameraInfoOf(runtime::stableId(camera.id), runtime::stableId(vehicle.id),
-                                                       camera.id, camera.intrinsics, camera.T_V_C, 1);
-    EXPECT_EQ(core.setCamera(info), UpdateStatus::kAccepted);
+    EXPECT_EQ(core.setCamera(localization::calibrationOf(runtime::stableId(camera.id), runtime::stableId(vehicle.id),
+                                                         camera.id, camera.intrinsics, camera.T_V_C)),
+              localization::CameraDecision::kAccepted);
   }
   std::mt19937 rng(9);
   std::normal_distribution<double> noise(0, sigma_px);
@@ -70,26 +73,26 @@ RunStats runAisle(double sigma_px) {
       for (const auto& seen : camera_truth.targets) {
         if (!seen.inside_image || seen.min_side_px < 20) continue;
         msg::TargetObservation o;
-        o.target_id = targets[seen.target_index].target_id;
-        o.family = targets[seen.target_index].family;
-        o.code = targets[seen.target_index].code;
+        o.target_id = targets[seen.target_index].info.target_id;
+        o.family = targets[seen.target_index].info.family;
+        o.code = targets[seen.target_index].info.code;
         for (std::size_t i = 0; i < 4; ++i) {
           o.corners_px[2 * i] = seen.corners_px[i].x() + noise(rng);
           o.corners_px[2 * i + 1] = seen.corners_px[i].y() + noise(rng);
         }
         frame.targets.push_back(o);
       }
-      for (const auto& e : core.process(frame)) {
+      for (const auto& e : testing::process(core, frame)) {
         ++stats.estimates;
         if (e.chosen_index < 0) continue;
         ++stats.chosen;
         if (e.choice_reason.rfind("planar constraint decided", 0) == 0) ++stats.planar_decided;
         const auto index = static_cast<std::size_t>(
             std::find_if(targets.begin(), targets.end(),
-                         [&](const SiteTarget& s) { return s.target_id == e.target_id; }) -
+                         [&](const localization::SiteTarget& s) { return s.info.target_id == e.target_id; }) -
             targets.begin());
         const Pose T_G_C =
-            site.targets[index].T_G_T * cameraInTarget(e, static_cast<std::size_t>(e.chosen_index));
+            site.targets[index].T_G_T * testing::cameraInTarget(e, static_cast<std::size_t>(e.chosen_index));
         const double error = (T_G_C.translation() - camera_truth.T_G_C.translation()).norm();
         {
           geometry::Points2 m_ref;
@@ -102,14 +105,14 @@ RunStats runAisle(double sigma_px) {
           T_Ccur_Cref.linear() = known.R;
           T_Ccur_Cref.translation() = 2.0 * known.t;
           const Pose T_known =
-              site.targets[index].T_G_T * referenceCameraInTarget(2.0) * T_Ccur_Cref.inverse();
+              site.targets[index].T_G_T * localization::canonicalReferenceCamera(2.0) * T_Ccur_Cref.inverse();
           stats.known_normal_errors_m.push_back(
               (T_known.translation() - camera_truth.T_G_C.translation()).norm());
         }
         stats.position_errors_m.push_back(error);
         for (std::size_t k = 0; k < e.candidates.size(); ++k) {
           if (!e.candidates[k].visible) continue;
-          const Pose T_other = site.targets[index].T_G_T * cameraInTarget(e, k);
+          const Pose T_other = site.targets[index].T_G_T * testing::cameraInTarget(e, k);
           const double loss = error - (T_other.translation() - camera_truth.T_G_C.translation()).norm();
           stats.worst_loss_m = std::max(stats.worst_loss_m, loss);
           if (loss > 0.01) ++stats.worse_than_other;

@@ -13,13 +13,25 @@
 
 #include "geometry/homography_decomposition.hpp"
 #include "geometry/rotation.hpp"
+#include "geometry/target_corners.hpp"
+#include "homography_test_support.hpp"
+#include "localization/site.hpp"
 #include "runtime/ids.hpp"
+#include "runtime/pose_message.hpp"
 
 namespace daisy::services::homography {
 namespace {
 
 using geometry::expSO3;
 using geometry::yawRotation;
+using localization::CameraDecision;
+using localization::SiteTarget;
+using testing::cameraInTarget;
+using testing::intrinsicMatrix;
+using testing::process;
+using testing::processFrame;
+using testing::setCamera;
+using testing::setTarget;
 
 constexpr std::uint64_t kVehicleId = 0x1234;
 constexpr std::uint64_t kCameraId = 0x55;
@@ -37,29 +49,26 @@ Pose overheadTarget(const Eigen::Vector3d& position, double yaw) {
   return makePose(yawRotation(yaw) * Eigen::Vector3d(1, -1, -1).asDiagonal(), position);
 }
 
-SiteTarget squareTarget(std::uint32_t code, double size, std::optional<Pose> surveyed) {
+SiteTarget siteTarget(const std::string& name, scenario::TargetFamily family, std::uint32_t code, double width,
+                      double height, std::optional<Pose> surveyed) {
   SiteTarget t;
-  t.name = "tag" + std::to_string(code);
-  t.family = "apriltag36h11";
-  t.code = code;
-  t.target_id = runtime::targetKey(t.family, code);
-  const double h = size / 2;
-  t.corners_T = {Eigen::Vector3d(-h, h, 0), Eigen::Vector3d(h, h, 0), Eigen::Vector3d(h, -h, 0),
-                 Eigen::Vector3d(-h, -h, 0)};
+  t.info.name = name;
+  t.info.family = localization::familyName(family);
+  t.info.code = code;
+  t.info.target_id = localization::targetId(family, code);
+  t.info.width_m = width;
+  t.info.height_m = height;
+  t.corners_T = geometry::targetCorners(width, height);
   t.surveyed_T_G_T = surveyed;
   return t;
 }
 
+SiteTarget squareTarget(std::uint32_t code, double size, std::optional<Pose> surveyed) {
+  return siteTarget("tag" + std::to_string(code), scenario::TargetFamily::kAprilTag36h11, code, size, size, surveyed);
+}
+
 SiteTarget rectangleTarget(std::uint32_t colour, double width, double height, std::optional<Pose> surveyed) {
-  SiteTarget t = squareTarget(0, 1.0, surveyed);
-  t.name = "rect" + std::to_string(colour);
-  t.family = "colour";
-  t.code = colour;
-  t.target_id = runtime::targetKey(t.family, colour);
-  const double w = width / 2, h = height / 2;
-  t.corners_T = {Eigen::Vector3d(-w, h, 0), Eigen::Vector3d(w, h, 0), Eigen::Vector3d(w, -h, 0),
-                 Eigen::Vector3d(-w, -h, 0)};
-  return t;
+  return siteTarget("rect" + std::to_string(colour), scenario::TargetFamily::kRectangle, colour, width, height, surveyed);
 }
 
 /// The greenhouse aisle's forward camera: 0.5 m up, looking up and tilted forward.
@@ -80,7 +89,6 @@ msg::CameraInfo cameraInfo(const Pose& T_V_C, std::uint64_t camera_id = kCameraI
   info.fy_px = 565;
   info.cx_px = 321;
   info.cy_px = 239;
-  info.skew_px = 0.3;
   info.T_V_C = runtime::toMessage(T_V_C);
   return info;
 }
@@ -89,9 +97,9 @@ msg::CameraInfo cameraInfo(const Pose& T_V_C, std::uint64_t camera_id = kCameraI
 msg::TargetObservation observe(const SiteTarget& target, const Pose& T_G_T, const Pose& T_G_C,
                                const Eigen::Matrix3d& K) {
   msg::TargetObservation o;
-  o.target_id = target.target_id;
-  o.family = target.family;
-  o.code = target.code;
+  o.target_id = target.info.target_id;
+  o.family = target.info.family;
+  o.code = target.info.code;
   const Pose T_C_T = T_G_C.inverse() * T_G_T;
   for (std::size_t i = 0; i < 4; ++i) {
     const Eigen::Vector3d p = K * (T_C_T * target.corners_T[i]);
@@ -155,7 +163,7 @@ TEST(HomographyCore, ChosenCandidateRecoversTrueCameraPoseGroundVehicle) {
   const Site site;
   HomographyCore core(options(true), site.targets());
   const Pose T_V_C = forwardCameraMount();
-  ASSERT_EQ(core.setCamera(cameraInfo(T_V_C)), UpdateStatus::kAccepted);
+  ASSERT_EQ(setCamera(core, cameraInfo(T_V_C)), CameraDecision::kAccepted);
   const Eigen::Matrix3d K = intrinsicMatrix(cameraInfo(T_V_C));
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -169,7 +177,7 @@ TEST(HomographyCore, ChosenCandidateRecoversTrueCameraPoseGroundVehicle) {
     if (inFront(site.tag0, site.T_G_tag0, T_G_C)) seen.push_back(observe(site.tag0, site.T_G_tag0, T_G_C, K));
     if (inFront(site.rect, site.T_G_rect, T_G_C)) seen.push_back(observe(site.rect, site.T_G_rect, T_G_C, K));
     if (seen.empty()) continue;
-    const auto estimates = core.process(frame(1000 + trial, seen));
+    const auto estimates = process(core, frame(1000 + trial, seen));
     ASSERT_EQ(estimates.size(), seen.size());
     for (const auto& e : estimates) {
       ASSERT_GE(e.chosen_index, 0) << e.choice_reason;
@@ -178,7 +186,7 @@ TEST(HomographyCore, ChosenCandidateRecoversTrueCameraPoseGroundVehicle) {
       EXPECT_EQ(e.reference_distance_m, kDRef);
       EXPECT_GT(e.margin, 0);
       EXPECT_EQ(e.candidates.size(), 4u);
-      const Pose T_G_T = e.target_id == site.tag0.target_id ? site.T_G_tag0 : site.T_G_rect;
+      const Pose T_G_T = e.target_id == site.tag0.info.target_id ? site.T_G_tag0 : site.T_G_rect;
       const Pose T_G_C_est = T_G_T * cameraInTarget(e, static_cast<std::size_t>(e.chosen_index));
       worst_position = std::max(worst_position, (T_G_C_est.translation() - T_G_C.translation()).norm());
       worst_rotation = std::max(worst_rotation, rotationError(T_G_C_est, T_G_C));
@@ -193,7 +201,7 @@ TEST(HomographyCore, ChosenCandidateRecoversTrueCameraPoseGroundVehicle) {
 TEST(HomographyCore, ChosenCandidateRecoversTrueCameraPoseAirVehicle) {
   const Site site;
   HomographyCore core(options(false), site.targets());
-  ASSERT_EQ(core.setCamera(cameraInfo(Pose::Identity())), UpdateStatus::kAccepted);
+  ASSERT_EQ(setCamera(core, cameraInfo(Pose::Identity())), CameraDecision::kAccepted);
   const Eigen::Matrix3d K = intrinsicMatrix(cameraInfo(Pose::Identity()));
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -206,7 +214,7 @@ TEST(HomographyCore, ChosenCandidateRecoversTrueCameraPoseAirVehicle) {
     const Eigen::Vector3d t(0.8 * u(rng), 0.8 * u(rng), 2.5 - (1.9 + 1.1 * u(rng)));
     const Pose T_G_C = makePose(R_G_C, t);
     if (!inFront(site.tag0, site.T_G_tag0, T_G_C)) continue;
-    const auto estimates = core.process(frame(1000 + trial, {observe(site.tag0, site.T_G_tag0, T_G_C, K)}));
+    const auto estimates = process(core, frame(1000 + trial, {observe(site.tag0, site.T_G_tag0, T_G_C, K)}));
     ASSERT_EQ(estimates.size(), 1u);
     const auto& e = estimates.front();
     ASSERT_GE(e.chosen_index, 0) << e.choice_reason;
@@ -228,16 +236,16 @@ TEST(HomographyCore, HomographiesMapTheirPointsAndAlphaIsTheCentreDepthRatio) {
   const Site site;
   HomographyCore core(options(true), site.targets());
   const Pose T_V_C = forwardCameraMount();
-  core.setCamera(cameraInfo(T_V_C));
+  setCamera(core, cameraInfo(T_V_C));
   const Eigen::Matrix3d K = intrinsicMatrix(cameraInfo(T_V_C));
   const Pose T_G_C = makePose(yawRotation(0.1), Eigen::Vector3d(-0.9, 0.1, 0)) * T_V_C;
   ASSERT_TRUE(inFront(site.rect, site.T_G_rect, T_G_C));
   const auto observation = observe(site.rect, site.T_G_rect, T_G_C, K);
-  const auto estimates = core.process(frame(10, {observation}));
+  const auto estimates = process(core, frame(10, {observation}));
   ASSERT_EQ(estimates.size(), 1u);
   const auto& e = estimates.front();
   const Eigen::Matrix3d G_plane = matrix(e.G_plane), G = matrix(e.G), H = matrix(e.H);
-  const auto p_ref = referencePixels(site.rect.corners_T, K, kDRef);
+  const auto p_ref = localization::canonicalReferenceView(site.rect.corners_T, K, kDRef).p_ref_px;
   for (std::size_t i = 0; i < 4; ++i) {
     const Eigen::Vector2d p(observation.corners_px[2 * i], observation.corners_px[2 * i + 1]);
     EXPECT_LT((geometry::applyHomography(G_plane, site.rect.corners_T[i].head<2>()) - p).norm(), 1e-9);
@@ -260,12 +268,12 @@ TEST(HomographyCore, UncalibratedTargetGetsPlaneHomographyOnly) {
   const Site site;
   HomographyCore core(options(true), site.targets());
   const Pose T_V_C = forwardCameraMount();
-  core.setCamera(cameraInfo(T_V_C));
+  setCamera(core, cameraInfo(T_V_C));
   const Eigen::Matrix3d K = intrinsicMatrix(cameraInfo(T_V_C));
   const Pose T_G_C = makePose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.6, 0, 0)) * T_V_C;
   ASSERT_TRUE(inFront(site.tag1, site.T_G_tag1, T_G_C));
   const auto observation = observe(site.tag1, site.T_G_tag1, T_G_C, K);
-  const auto estimates = core.process(frame(10, {observation}));
+  const auto estimates = process(core, frame(10, {observation}));
   ASSERT_EQ(estimates.size(), 1u);
   const auto& e = estimates.front();
   EXPECT_EQ(e.chosen_index, -1);
@@ -283,11 +291,11 @@ TEST(HomographyCore, UncalibratedTargetGetsPlaneHomographyOnly) {
 msg::TargetEstimate mapEstimate(const SiteTarget& target, const Pose& T_G_T, msg::TargetStatus status,
                                 std::uint64_t source, std::uint64_t revision, std::int64_t stamp_ns) {
   msg::TargetEstimate m;
-  m.target_id = target.target_id;
+  m.target_id = target.info.target_id;
   m.source_id = source;
-  m.target_name = target.name;
-  m.family = target.family;
-  m.code = target.code;
+  m.target_name = target.info.name;
+  m.family = target.info.family;
+  m.code = target.info.code;
   m.size_m = 0.3;
   m.stamp_ns = stamp_ns;
   m.T_G_T = runtime::toMessage(T_G_T);
@@ -299,55 +307,53 @@ msg::TargetEstimate mapEstimate(const SiteTarget& target, const Pose& T_G_T, msg
 TEST(HomographyCore, MapEstimatesCalibrateByStatusRevisionAndSource) {
   const Site site;
   HomographyCore core(options(true), site.targets());
-  const auto id = site.tag1.target_id;
+  const auto id = site.tag1.info.target_id;
   EXPECT_FALSE(core.calibratedPose(id));
   const Pose chained = overheadTarget({1.0, 0, 2.5}, 0.0), calibrated = overheadTarget({1.1, 0, 2.5}, 0.0);
-  EXPECT_EQ(core.setTarget(mapEstimate(site.tag1, chained, msg::TargetStatus::kChained, 7, 1, 100)),
-            UpdateStatus::kAccepted);
+  EXPECT_EQ(setTarget(core, mapEstimate(site.tag1, chained, msg::TargetStatus::kChained, 7, 1, 100)),
+            MapRecordDecision::kAccepted);
   EXPECT_FALSE(core.calibratedPose(id)) << "a chained target is not calibrated yet";
-  EXPECT_EQ(core.setTarget(mapEstimate(site.tag1, calibrated, msg::TargetStatus::kCalibrated, 7, 2, 200)),
-            UpdateStatus::kAccepted);
+  EXPECT_EQ(setTarget(core, mapEstimate(site.tag1, calibrated, msg::TargetStatus::kCalibrated, 7, 2, 200)),
+            MapRecordDecision::kAccepted);
   ASSERT_TRUE(core.calibratedPose(id));
   EXPECT_NEAR(core.calibratedPose(id)->translation().x(), 1.1, 1e-12);
-  EXPECT_EQ(core.setTarget(mapEstimate(site.tag1, chained, msg::TargetStatus::kCalibrated, 7, 2, 200)),
-            UpdateStatus::kNotNewer);
+  EXPECT_EQ(setTarget(core, mapEstimate(site.tag1, chained, msg::TargetStatus::kCalibrated, 7, 2, 200)),
+            MapRecordDecision::kNotNewer);
   // Another source, newer: it wins; a surveyed one wins over a newer calibrated one.
   const Pose other = overheadTarget({1.2, 0, 2.5}, 0.0), surveyed = overheadTarget({1.15, 0, 2.5}, 0.0);
-  core.setTarget(mapEstimate(site.tag1, other, msg::TargetStatus::kCalibrated, 8, 1, 300));
+  setTarget(core, mapEstimate(site.tag1, other, msg::TargetStatus::kCalibrated, 8, 1, 300));
   EXPECT_NEAR(core.calibratedPose(id)->translation().x(), 1.2, 1e-12);
-  core.setTarget(mapEstimate(site.tag1, surveyed, msg::TargetStatus::kSurveyed, 9, 1, 50));
+  setTarget(core, mapEstimate(site.tag1, surveyed, msg::TargetStatus::kSurveyed, 9, 1, 50));
   EXPECT_NEAR(core.calibratedPose(id)->translation().x(), 1.15, 1e-12);
   // The surveyed source retires it: the newest calibrated one (source 8) is used again.
-  core.setTarget(mapEstimate(site.tag1, surveyed, msg::TargetStatus::kRetired, 9, 2, 60));
+  setTarget(core, mapEstimate(site.tag1, surveyed, msg::TargetStatus::kRetired, 9, 2, 60));
   EXPECT_NEAR(core.calibratedPose(id)->translation().x(), 1.2, 1e-12);
   // A restarted source (revisions from 1 again) with newer stamps is taken.
-  EXPECT_EQ(core.setTarget(mapEstimate(site.tag1, calibrated, msg::TargetStatus::kCalibrated, 8, 1, 400)),
-            UpdateStatus::kAccepted);
+  EXPECT_EQ(setTarget(core, mapEstimate(site.tag1, calibrated, msg::TargetStatus::kCalibrated, 8, 1, 400)),
+            MapRecordDecision::kAccepted);
   EXPECT_NEAR(core.calibratedPose(id)->translation().x(), 1.1, 1e-12);
   // The site's surveyed pose is overridden by a surveyed map estimate only.
-  core.setTarget(mapEstimate(site.tag0, other, msg::TargetStatus::kCalibrated, 7, 5, 500));
-  EXPECT_NEAR(core.calibratedPose(site.tag0.target_id)->translation().x(), 0.0, 1e-12);
-  core.setTarget(mapEstimate(site.tag0, other, msg::TargetStatus::kSurveyed, 7, 6, 600));
-  EXPECT_NEAR(core.calibratedPose(site.tag0.target_id)->translation().x(), 1.2, 1e-12);
-  // Not in the site, or a broken quaternion.
+  setTarget(core, mapEstimate(site.tag0, other, msg::TargetStatus::kCalibrated, 7, 5, 500));
+  EXPECT_NEAR(core.calibratedPose(site.tag0.info.target_id)->translation().x(), 0.0, 1e-12);
+  setTarget(core, mapEstimate(site.tag0, other, msg::TargetStatus::kSurveyed, 7, 6, 600));
+  EXPECT_NEAR(core.calibratedPose(site.tag0.info.target_id)->translation().x(), 1.2, 1e-12);
+  // Not in the site.
   SiteTarget stranger = squareTarget(99, 0.3, std::nullopt);
-  EXPECT_EQ(core.setTarget(mapEstimate(stranger, other, msg::TargetStatus::kSurveyed, 7, 1, 1)),
-            UpdateStatus::kUnknownTarget);
-  auto broken = mapEstimate(site.tag1, other, msg::TargetStatus::kSurveyed, 7, 9, 900);
-  broken.T_G_T.quaternion_wxyz = {0.5, 0.5, 0, 0};
-  EXPECT_EQ(core.setTarget(broken), UpdateStatus::kInvalid);
+  EXPECT_EQ(setTarget(core, mapEstimate(stranger, other, msg::TargetStatus::kSurveyed, 7, 1, 1)),
+            MapRecordDecision::kUnknownTarget);
+  // (A record with a broken quaternion never reaches the core: the transport's validation drops it.)
 }
 
 TEST(HomographyCore, MapCalibratedTargetLocalizesTheCamera) {
   const Site site;
   HomographyCore core(options(true), site.targets());
   const Pose T_V_C = forwardCameraMount();
-  core.setCamera(cameraInfo(T_V_C));
+  setCamera(core, cameraInfo(T_V_C));
   const Eigen::Matrix3d K = intrinsicMatrix(cameraInfo(T_V_C));
-  core.setTarget(mapEstimate(site.tag1, site.T_G_tag1, msg::TargetStatus::kCalibrated, 7, 1, 10));
+  setTarget(core, mapEstimate(site.tag1, site.T_G_tag1, msg::TargetStatus::kCalibrated, 7, 1, 10));
   const Pose T_G_C = makePose(yawRotation(-0.2), Eigen::Vector3d(0.5, -0.1, 0)) * T_V_C;
   ASSERT_TRUE(inFront(site.tag1, site.T_G_tag1, T_G_C));
-  const auto estimates = core.process(frame(10, {observe(site.tag1, site.T_G_tag1, T_G_C, K)}));
+  const auto estimates = process(core, frame(10, {observe(site.tag1, site.T_G_tag1, T_G_C, K)}));
   ASSERT_EQ(estimates.size(), 1u);
   ASSERT_GE(estimates[0].chosen_index, 0);
   const Pose T_G_C_est =
@@ -363,64 +369,64 @@ TEST(HomographyCore, DropsAndCountsFramesItCannotUse) {
   const Pose T_G_C = makePose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-0.8, 0, 0)) * T_V_C;
   const auto tag0 = observe(site.tag0, site.T_G_tag0, T_G_C, K);
 
-  auto r = core.processFrame(frame(100, {tag0}));
+  auto r = processFrame(core, frame(100, {tag0}));
   EXPECT_TRUE(r.estimates.empty());
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.unknown_camera"});
-  core.setCamera(cameraInfo(T_V_C));
+  setCamera(core, cameraInfo(T_V_C));
 
   auto other_vehicle = frame(100, {tag0});
   other_vehicle.vehicle_id = kVehicleId + 1;
-  r = core.processFrame(other_vehicle);
+  r = processFrame(core, other_vehicle);
   EXPECT_TRUE(r.estimates.empty());
   EXPECT_EQ(r.counters, std::vector<std::string>{"ignored.other_vehicle"});
 
   auto stranger = tag0;
-  stranger.target_id = runtime::targetKey("apriltag36h11", 77);
+  stranger.target_id = runtime::targetKey("apriltag36h11", 77);  // a tag the site does not have
   stranger.code = 77;
-  r = core.processFrame(frame(100, {stranger, tag0, tag0}));
+  r = processFrame(core, frame(100, {stranger, tag0, tag0}));
   ASSERT_EQ(r.estimates.size(), 1u);
-  EXPECT_EQ(r.estimates[0].target_id, site.tag0.target_id);
+  EXPECT_EQ(r.estimates[0].target_id, site.tag0.info.target_id);
   EXPECT_TRUE(contains(r.counters, "processed.frames"));
   EXPECT_TRUE(contains(r.counters, "dropped.unknown_target"));
   EXPECT_TRUE(contains(r.counters, "dropped.duplicate_target"));
   EXPECT_TRUE(contains(r.counters, "estimates.chosen"));
 
-  r = core.processFrame(frame(100, {tag0}));
+  r = processFrame(core, frame(100, {tag0}));
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.duplicate_frame"});
-  r = core.processFrame(frame(99, {tag0}));
+  r = processFrame(core, frame(99, {tag0}));
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
   // Far back (a stale frame): dropped without a clock, and with a clock that says it is old.
-  r = core.processFrame(frame(200'000'000'000, {tag0}));
+  r = processFrame(core, frame(200'000'000'000, {tag0}));
   EXPECT_EQ(r.estimates.size(), 1u);
   // The wall clock is behind the old stream (a simulator that ran faster than real time).
   const std::int64_t now = 150'000'000'000;
-  r = core.processFrame(frame(90'000'000'000, {tag0}), now);
+  r = processFrame(core, frame(90'000'000'000, {tag0}), now);
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
-  r = core.processFrame(frame(90'100'000'000, {tag0}));
+  r = processFrame(core, frame(90'100'000'000, {tag0}));
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
   // Half a second back, near the clock: a stale frame, not a restart.
-  r = core.processFrame(frame(199'500'000'000, {tag0}), 199'600'000'000);
+  r = processFrame(core, frame(199'500'000'000, {tag0}), 199'600'000'000);
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
   // A restarted camera stamping with the clock again: taken.
-  r = core.processFrame(frame(now - 50'000'000, {tag0}));
+  r = processFrame(core, frame(now - 50'000'000, {tag0}));
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"}) << "no clock, no restart";
-  r = core.processFrame(frame(now - 50'000'000, {tag0}), now);
+  r = processFrame(core, frame(now - 50'000'000, {tag0}), now);
   EXPECT_EQ(r.estimates.size(), 1u);
   EXPECT_TRUE(contains(r.counters, "restarted.camera_stream"));
   // A restarted stream on an old epoch: taken once only older frames came for 3 s of wall clock.
-  r = core.processFrame(frame(1'000, {tag0}), now + 1'000'000'000);
+  r = processFrame(core, frame(1'000, {tag0}), now + 1'000'000'000);
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
-  r = core.processFrame(frame(2'000, {tag0}), now + 3'500'000'000);
+  r = processFrame(core, frame(2'000, {tag0}), now + 3'500'000'000);
   EXPECT_EQ(r.counters, std::vector<std::string>{"dropped.out_of_order_frame"});
-  r = core.processFrame(frame(3'000, {tag0}), now + 4'100'000'000);
+  r = processFrame(core, frame(3'000, {tag0}), now + 4'100'000'000);
   EXPECT_EQ(r.estimates.size(), 1u);
   EXPECT_TRUE(contains(r.counters, "restarted.camera_stream"));
-  r = core.processFrame(frame(4'000, {tag0}), now + 4'200'000'000);
+  r = processFrame(core, frame(4'000, {tag0}), now + 4'200'000'000);
   EXPECT_EQ(r.estimates.size(), 1u);
   EXPECT_FALSE(contains(r.counters, "restarted.camera_stream"));
 
   // An empty frame is processed and yields nothing.
-  r = core.processFrame(frame(5'000, {}));
+  r = processFrame(core, frame(5'000, {}));
   EXPECT_TRUE(r.estimates.empty());
   EXPECT_EQ(r.counters, std::vector<std::string>{"processed.frames"});
 }
@@ -428,11 +434,11 @@ TEST(HomographyCore, DropsAndCountsFramesItCannotUse) {
 TEST(HomographyCore, DegenerateCornersGiveAStatusNotACrash) {
   const Site site;
   HomographyCore core(options(true), site.targets());
-  core.setCamera(cameraInfo(forwardCameraMount()));
+  setCamera(core, cameraInfo(forwardCameraMount()));
   auto make = [&](std::array<double, 8> corners) {
     msg::TargetObservation o;
-    o.target_id = site.tag0.target_id;
-    o.family = site.tag0.family;
+    o.target_id = site.tag0.info.target_id;
+    o.family = site.tag0.info.family;
     o.code = 0;
     o.corners_px = corners;
     return o;
@@ -453,7 +459,7 @@ TEST(HomographyCore, DegenerateCornersGiveAStatusNotACrash) {
   };
   std::int64_t stamp = 1;
   for (const auto& c : cases) {
-    const auto estimates = core.process(frame(stamp++, {make(c.corners)}));
+    const auto estimates = process(core, frame(stamp++, {make(c.corners)}));
     ASSERT_EQ(estimates.size(), 1u);
     EXPECT_EQ(estimates[0].chosen_index, -1);
     EXPECT_EQ(estimates[0].choice_reason, std::string("degenerate corners: ") + c.status);
@@ -467,7 +473,7 @@ TEST(HomographyCore, DegenerateCornersGiveAStatusNotACrash) {
   auto mirrored = observe(site.tag0, site.T_G_tag0, T_G_C, K);
   std::swap(mirrored.corners_px[2], mirrored.corners_px[6]);
   std::swap(mirrored.corners_px[3], mirrored.corners_px[7]);
-  const auto estimates = core.process(frame(stamp++, {mirrored}));
+  const auto estimates = process(core, frame(stamp++, {mirrored}));
   ASSERT_EQ(estimates.size(), 1u);
   EXPECT_EQ(estimates[0].chosen_index, -1);
   EXPECT_EQ(
@@ -480,28 +486,31 @@ TEST(HomographyCore, RejectsBadCameraInfo) {
   HomographyCore core(options(true), site.targets());
   auto info = cameraInfo(forwardCameraMount());
   info.fx_px = 0;
-  EXPECT_EQ(core.setCamera(info), UpdateStatus::kInvalid);
+  EXPECT_EQ(setCamera(core, info), CameraDecision::kInvalidIntrinsics);
   info = cameraInfo(forwardCameraMount());
   info.cy_px = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(core.setCamera(info), UpdateStatus::kInvalid);
+  EXPECT_EQ(setCamera(core, info), CameraDecision::kInvalidIntrinsics);
   info = cameraInfo(forwardCameraMount());
   info.T_V_C.quaternion_wxyz = {1, 1, 0, 0};
-  EXPECT_EQ(core.setCamera(info), UpdateStatus::kInvalid);
+  EXPECT_EQ(setCamera(core, info), CameraDecision::kInvalidMounting);
+  info = cameraInfo(forwardCameraMount());
+  info.skew_px = 0.3;  // the feature service cannot undistort it: no service takes it
+  EXPECT_EQ(setCamera(core, info), CameraDecision::kUnsupportedDistortion);
   info = cameraInfo(forwardCameraMount());
   info.vehicle_id = kVehicleId + 1;
-  EXPECT_EQ(core.setCamera(info), UpdateStatus::kOtherVehicle);
+  EXPECT_EQ(setCamera(core, info), CameraDecision::kOtherVehicle);
   // None of them made the camera known.
-  EXPECT_EQ(core.processFrame(frame(5, {})).counters, std::vector<std::string>{"dropped.unknown_camera"});
+  EXPECT_EQ(processFrame(core, frame(5, {})).counters, std::vector<std::string>{"dropped.unknown_camera"});
 }
 
 TEST(HomographyCore, PureRotationAtTheReferenceCentre) {
   const Site site;
   HomographyCore core(options(false), site.targets());
-  core.setCamera(cameraInfo(Pose::Identity()));
+  setCamera(core, cameraInfo(Pose::Identity()));
   const Eigen::Matrix3d K = intrinsicMatrix(cameraInfo(Pose::Identity()));
-  const Pose T_G_C = site.T_G_tag0 * referenceCameraInTarget(kDRef) *
+  const Pose T_G_C = site.T_G_tag0 * localization::canonicalReferenceCamera(kDRef) *
                      makePose(expSO3(Eigen::Vector3d(0.1, -0.05, 0.4)), Eigen::Vector3d::Zero());
-  const auto estimates = core.process(frame(10, {observe(site.tag0, site.T_G_tag0, T_G_C, K)}));
+  const auto estimates = process(core, frame(10, {observe(site.tag0, site.T_G_tag0, T_G_C, K)}));
   ASSERT_EQ(estimates.size(), 1u);
   ASSERT_EQ(estimates[0].chosen_index, 0) << estimates[0].choice_reason;
   EXPECT_EQ(estimates[0].candidates.size(), 1u);
@@ -518,8 +527,8 @@ TEST(HomographyCore, PlanarConstraintDecidesWhenTheNormalPriorIsWrongUnderNoise)
   // Straight up: camera x to the vehicle's right, y forward, z up.
   const Pose T_V_C = makePose(yawRotation(-M_PI / 2), Eigen::Vector3d(0.0, 0, 1.5));
   HomographyCore ground(options(true), site.targets()), air(options(false), site.targets());
-  ground.setCamera(cameraInfo(T_V_C));
-  air.setCamera(cameraInfo(T_V_C));
+  setCamera(ground, cameraInfo(T_V_C));
+  setCamera(air, cameraInfo(T_V_C));
   const Eigen::Matrix3d K = intrinsicMatrix(cameraInfo(T_V_C));
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -531,7 +540,7 @@ TEST(HomographyCore, PlanarConstraintDecidesWhenTheNormalPriorIsWrongUnderNoise)
         makePose(yawRotation(M_PI * u(rng)), Eigen::Vector3d(0.15 * u(rng), 0.15 * u(rng), 0)) * T_V_C;
     auto o = observe(site.tag0, site.T_G_tag0, T_G_C, K);
     for (double& c : o.corners_px) c += noise(rng);
-    const auto g = ground.process(frame(10 + trial, {o})), a = air.process(frame(10 + trial, {o}));
+    const auto g = process(ground, frame(10 + trial, {o})), a = process(air, frame(10 + trial, {o}));
     ASSERT_EQ(g.size(), 1u);
     ASSERT_EQ(a.size(), 1u);
     if (g[0].chosen_index < 0 || a[0].chosen_index < 0) continue;
@@ -586,13 +595,13 @@ TEST(HomographyCore, SiteTargetsCarryOnlySurveyedPoses) {
   vehicle.kind = scenario::VehicleKind::kAir;
   site.vehicles = {vehicle};
 
-  const auto targets = siteTargets(site);
+  const auto targets = localization::siteTargets(site);
   ASSERT_EQ(targets.size(), 3u);
-  EXPECT_EQ(targets[0].target_id, runtime::targetKey("apriltag36h11", 4));
+  EXPECT_EQ(targets[0].info.target_id, runtime::targetKey("apriltag36h11", 4));
   ASSERT_TRUE(targets[0].surveyed_T_G_T);
   EXPECT_NEAR(targets[0].surveyed_T_G_T->translation().y(), 2.0, 1e-15);
   EXPECT_FALSE(targets[1].surveyed_T_G_T);
-  EXPECT_EQ(targets[2].target_id,
+  EXPECT_EQ(targets[2].info.target_id,
             runtime::targetKey("colour", static_cast<std::uint32_t>(scenario::Colour::kBlue)));
   EXPECT_NEAR(targets[2].corners_T[1].x(), 0.2, 1e-15);
   EXPECT_NEAR(targets[2].corners_T[1].y(), 0.1, 1e-15);
@@ -607,13 +616,13 @@ TEST(HomographyCore, SiteTargetsCarryOnlySurveyedPoses) {
   camera.intrinsics.cy = 240;
   camera.T_V_C = overheadTarget({0.1, 0.2, 0.3}, 0.5);
   site.vehicles[0].cameras = {camera};
-  const auto cameras = siteCameras(site, "wmr1");
+  const auto cameras = localization::siteCameras(site, "wmr1");
   ASSERT_EQ(cameras.size(), 1u);
   EXPECT_EQ(cameras[0].camera_id, runtime::stableId("wmr1-up"));
   EXPECT_EQ(cameras[0].vehicle_id, runtime::stableId("wmr1"));
   EXPECT_EQ(cameras[0].fy_px, 501);
-  EXPECT_TRUE(toPose(cameras[0].T_V_C).isApprox(camera.T_V_C, 1e-12));
-  EXPECT_TRUE(siteCameras(site, "nope").empty());
+  EXPECT_TRUE(localization::checkCamera(cameras[0]).camera->T_V_C.isApprox(camera.T_V_C, 1e-12));
+  EXPECT_TRUE(localization::siteCameras(site, "nope").empty());
 
   const auto o = coreOptionsFor(site, "wmr1", 1.5);
   EXPECT_EQ(o.vehicle_id, runtime::stableId("wmr1"));

@@ -16,7 +16,9 @@
 #include "child_process.hpp"
 #include "geometry/homography.hpp"
 #include "homography/homography_core.hpp"
+#include "homography_test_support.hpp"
 #include "runtime/ids.hpp"
+#include "runtime/pose_message.hpp"
 #include "scenario/loader.hpp"
 #include "scenario/truth.hpp"
 #include "transport/participant.hpp"
@@ -172,7 +174,7 @@ TEST_P(HomographyProcess, PublishesHomographiesCountsDropsAndStopsCleanly) {
     if (e.target_id == runtime::targetKey("apriltag36h11", 0)) {
       ASSERT_GE(e.chosen_index, 0) << e.choice_reason;
       const Pose T_G_C_est =
-          site.targets[0].T_G_T * cameraInTarget(e, static_cast<std::size_t>(e.chosen_index));
+          site.targets[0].T_G_T * testing::cameraInTarget(e, static_cast<std::size_t>(e.chosen_index));
       EXPECT_LT((T_G_C_est.translation() - T_G_C.translation()).norm(), 1e-8);
     } else {
       EXPECT_EQ(e.target_id, runtime::targetKey("apriltag36h11", 1));
@@ -209,7 +211,7 @@ TEST_P(HomographyProcess, PublishesHomographiesCountsDropsAndStopsCleanly) {
         ++received;
         if (s.data.target_id == calibrated.target_id && s.data.chosen_index >= 0) {
           const Pose T_est =
-              site.targets[1].T_G_T * cameraInTarget(s.data, static_cast<std::size_t>(s.data.chosen_index));
+              site.targets[1].T_G_T * testing::cameraInTarget(s.data, static_cast<std::size_t>(s.data.chosen_index));
           EXPECT_LT((T_est.translation() - scenario::cameraPoseAt(vehicle, camera, t).translation()).norm(),
                     1e-8);
           localized_by_t1 = true;
@@ -272,7 +274,7 @@ TEST_P(HomographyProcess, PublishesHomographiesCountsDropsAndStopsCleanly) {
       counted = counterOf(last, "dropped.unknown_target") >= 1 &&
                 counterOf(last, "dropped.features.non_finite") >= 1 &&
                 counterOf(last, "ignored.other_vehicle") >= 1 &&
-                counterOf(last, "dropped.unknown_camera") >= 1 && counterOf(last, "estimates.no_choice") >= 1;
+                counterOf(last, "dropped.unknown_camera") >= 1 && counterOf(last, "estimates.degenerate_corners") >= 1;
     }
   }
   std::string counters;

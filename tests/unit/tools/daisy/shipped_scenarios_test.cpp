@@ -1,4 +1,4 @@
-// The shipped greenhouse scenarios make the goals reachable: every camera frame is computed
+// The shipped greenhouse scenarios make the accuracy goals reachable: every camera frame is computed
 // from the scenario's truth (no images), counting the targets a detector can find (all four corners
 // inside the image with a quiet zone of one tag cell, at least kMinSidePx on the shortest side).
 #include <gtest/gtest.h>
