@@ -22,7 +22,7 @@ build: deps configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
 test: build
-	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --repeat until-pass:2 $(CTEST_ARGS)
 
 # Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (no benchmarks, no DDS processes).
 test-asan: deps

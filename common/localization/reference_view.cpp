@@ -39,6 +39,13 @@ ReferenceView measuredReferenceView(const geometry::Points2& p_ref_px, const Eig
   return view;
 }
 
+Pose referenceMotion(const Eigen::Matrix3d& R, const Eigen::Vector3d& x_h, double reference_distance_m) {
+  Pose T_Ccur_Cref = Pose::Identity();
+  T_Ccur_Cref.linear() = R;
+  T_Ccur_Cref.translation() = reference_distance_m * x_h;
+  return T_Ccur_Cref;
+}
+
 Pose vehicleFromReferenceMotion(const Pose& T_G_T, const Pose& T_T_Cref, const Pose& T_Ccur_Cref,
                                 const Pose& T_V_C) {
   return geometry::greenhouse::vehicleFromCamera(T_G_T * T_T_Cref * T_Ccur_Cref.inverse(), T_V_C);

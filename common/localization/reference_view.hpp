@@ -40,6 +40,9 @@ ReferenceView canonicalReferenceView(const std::array<Eigen::Vector3d, 4>& corne
 ReferenceView measuredReferenceView(const geometry::Points2& p_ref_px, const Eigen::Matrix3d& A, double d_ref,
                                     const geometry::Points3& corners_T, const Eigen::Matrix3d& R_ref_target);
 
+/// T_Ccur_Cref = [R, d* x_h] of a decomposition solution {R, x_h = t / d*} (greenhouse eq. (26)).
+Pose referenceMotion(const Eigen::Matrix3d& R, const Eigen::Vector3d& x_h, double reference_distance_m);
+
 /// T_G_V from the motion T_Ccur_Cref of the current camera against the reference view of a target at
 /// T_G_T: T_G_C = T_G_T T_T_Cref T_Ccur_Cref⁻¹, T_G_V = T_G_C T_V_C⁻¹ (greenhouse eqs. (28)-(29) for the
 /// forward camera, (37)-(38) for the reverse one, frame-correct).

@@ -34,10 +34,8 @@ std::optional<Pose> seedFromPixels(const ReferenceView& reference, const geometr
     }
   }
   if (!s) return std::nullopt;
-  Pose T_Ccur_Cref = Pose::Identity();
-  T_Ccur_Cref.linear() = s->R;
-  T_Ccur_Cref.translation() = reference.distance_m * s->t;
-  return vehicleFromReferenceMotion(T_G_T, reference.T_T_Cref, T_Ccur_Cref, camera.T_V_C);
+  return vehicleFromReferenceMotion(T_G_T, reference.T_T_Cref, referenceMotion(s->R, s->t, reference.distance_m),
+                                    camera.T_V_C);
 }
 
 }  // namespace
@@ -75,7 +73,9 @@ std::optional<VehicleEstimate> seedViewEstimate(const Sighting& v, const Referen
                                                 int candidate, bool planar, SeedEvent* event) {
   const RigCamera& camera = *v.camera;
   const Pose& T_G_T = v.localizer->T_G_T;
-  const Pose T_Ccur_Cref = v.homography->cameraMotion(static_cast<std::size_t>(candidate));  // eq. (26)
+  // Eq. (26) at the reference view's d* (a homography that carries none was given the default).
+  const DecompositionCandidate& c = v.homography->candidates.at(static_cast<std::size_t>(candidate));
+  const Pose T_Ccur_Cref = referenceMotion(c.R, c.x_h, reference.distance_m);
   if (!T_Ccur_Cref.matrix().allFinite()) {
     if (event) *event = SeedEvent::kNoCandidate;
     return std::nullopt;

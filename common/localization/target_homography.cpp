@@ -42,10 +42,7 @@ const char* toString(HomographyChoice choice) {
 
 Pose TargetHomography::cameraMotion(std::size_t index) const {
   const DecompositionCandidate& c = candidates.at(index);
-  Pose T_Ccur_Cref = Pose::Identity();
-  T_Ccur_Cref.linear() = c.R;
-  T_Ccur_Cref.translation() = reference_distance_m * c.x_h;
-  return T_Ccur_Cref;
+  return referenceMotion(c.R, c.x_h, reference_distance_m);
 }
 
 TargetHomography estimateTargetHomography(const TargetView& view, const RigCamera& camera,

@@ -40,7 +40,7 @@ struct UavGoalResult {
 /// goal images) and averages each target's corners over the images it was found in (the covariance
 /// shrinks with the count). The errors are carried through the reference object's homography to every
 /// drone, so a goal's corner error is a bias of every drone's final pose: several images of the goal
-/// shrink it (DESIGN.md, "Mothership").
+/// shrink its random part, not the detector's own bias (deploy/scenarios/README.md, the mothership).
 UavGoalResult goalFromImages(const std::vector<cv::Mat>& images, const geometry::CameraModel& camera,
                              const std::string& source);
 

@@ -174,6 +174,21 @@ TEST(Estimators, SeedRigAndChainingRecoverTheTruth) {
   }
 }
 
+TEST(Estimators, SeedUsesTheDefaultDistanceForAHomographyWithoutOne) {
+  const Rig rig;
+  Sighting s;
+  s.camera = &rig.reverse;
+  s.view = rig.view(10, rig.reverse, rig.T_G_Fstar);
+  s.corners_T = rig.corners;
+  s.localizer = mapping::Localizer{rig.T_G_Fstar, Matrix6::Zero(), 0, 0};
+  TargetHomography h = estimateTargetHomography(s.view, rig.reverse, rig.corners, rig.T_G_Fstar, kDistance, true);
+  h.reference_distance_m = 0;  // a sample that carries no d*: x_h is still t / d* of the default view
+  s.homography = &h;
+  const SeedResult seed = seedEstimate({&s}, true, kDistance);
+  ASSERT_TRUE(seed.estimate);
+  EXPECT_LT(distance(seed.estimate->T_G_V, rig.T_G_V), 1e-8);
+}
+
 TEST(Estimators, CaseIVRefusesVirtualPointsBehindTheForwardCamera) {
   Rig rig;
   rig.T_G_Fstar.translation() = Eigen::Vector3d(-3, 0, 0.6);  // far behind and barely above the cameras
