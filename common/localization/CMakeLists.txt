@@ -12,6 +12,7 @@ add_library(daisy_localization
   target_chaining.cpp
   target_homography.cpp
   target_view.cpp
+  uav_homography.cpp
   uav_site.cpp
 )
 target_include_directories(daisy_localization PUBLIC ${PROJECT_SOURCE_DIR}/common)

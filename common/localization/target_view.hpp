@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "geometry/homography.hpp"
@@ -15,10 +16,14 @@ namespace daisy::localization {
 
 /// One target seen by one camera.
 struct TargetView {
-  std::uint64_t target_id = 0;
-  std::array<Eigen::Vector2d, 4> corners_px{};
+  std::uint64_t target_id = 0;  ///< runtime::targetKey(family, code)
+  std::string family;           ///< the detector's tag family, e.g. "apriltag36h11"
+  std::uint32_t code = 0;       ///< the tag's code within its family
+  std::array<Eigen::Vector2d, 4> corners_px{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                                            Eigen::Vector2d::Zero()};
   /// Covariance of each corner (px²), symmetric positive definite when it came through intake.
-  std::array<Eigen::Matrix2d, 4> covariances_px2{};
+  std::array<Eigen::Matrix2d, 4> covariances_px2{Eigen::Matrix2d::Zero(), Eigen::Matrix2d::Zero(),
+                                                 Eigen::Matrix2d::Zero(), Eigen::Matrix2d::Zero()};
 };
 
 /// Every target one camera saw in one frame.

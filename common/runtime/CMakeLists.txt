@@ -30,6 +30,6 @@ target_compile_options(daisy_runtime PRIVATE ${DAISY_WARNINGS})
 # Detections (common/vision) as daisy/features observations: the feature core and the mothership's goal.
 add_library(daisy_detection_message detection_message.cpp)
 target_include_directories(daisy_detection_message PUBLIC ${PROJECT_SOURCE_DIR}/common)
-target_link_libraries(daisy_detection_message PUBLIC daisy_vision daisy_localization daisy_runtime_base)
+target_link_libraries(daisy_detection_message PUBLIC daisy_vision daisy_localization_messages)
 target_compile_options(daisy_detection_message PRIVATE ${DAISY_WARNINGS})
 daisy_forbid_dds(daisy_detection_message)

@@ -1,27 +1,30 @@
 #include "runtime/detection_message.hpp"
 
 #include "localization/site.hpp"
+#include "runtime/localization_messages.hpp"
 
 namespace daisy::runtime {
 
-std::optional<msg::TargetObservation> observationOf(const vision::TargetDetection& d) {
+std::optional<localization::TargetView> targetViewOf(const vision::TargetDetection& d) {
   if (d.id < 0) return std::nullopt;
-  msg::TargetObservation obs;
-  obs.family = localization::familyName(d.family);
-  obs.code = static_cast<std::uint32_t>(d.id);
-  obs.target_id = localization::targetId(d.family, obs.code);
-  for (int i = 0; i < 4; ++i) {
-    obs.corners_px[2 * i] = d.undistorted_corners_px[i].x();
-    obs.corners_px[2 * i + 1] = d.undistorted_corners_px[i].y();
+  localization::TargetView view;
+  view.family = localization::familyName(d.family);
+  view.code = static_cast<std::uint32_t>(d.id);
+  view.target_id = localization::targetId(d.family, view.code);
+  for (std::size_t i = 0; i < 4; ++i) {
+    view.corners_px[i] = d.undistorted_corners_px[i];
     const Eigen::Matrix2d& C = d.undistorted_covariances_px2[i];
-    obs.corner_covariance_px2[4 * i + 0] = C(0, 0);
     // Symmetric to the last bit (the propagation J C J^T leaves rounding asymmetry).
     const double xy = 0.5 * (C(0, 1) + C(1, 0));
-    obs.corner_covariance_px2[4 * i + 1] = xy;
-    obs.corner_covariance_px2[4 * i + 2] = xy;
-    obs.corner_covariance_px2[4 * i + 3] = C(1, 1);
+    view.covariances_px2[i] << C(0, 0), xy, xy, C(1, 1);
   }
-  return obs;
+  return view;
+}
+
+std::optional<msg::TargetObservation> observationOf(const vision::TargetDetection& d) {
+  const std::optional<localization::TargetView> view = targetViewOf(d);
+  if (!view) return std::nullopt;
+  return toMessage(*view);
 }
 
 }  // namespace daisy::runtime

@@ -29,20 +29,53 @@ std::optional<Eigen::Matrix3d> optionalMatrix(const std::array<double, 9>& a) {
   return M;
 }
 
-geometry::HomographyDecomposition decompositionOf(const msg::UavPlaneHomography& p) {
-  geometry::HomographyDecomposition d;
-  geometry::HomographySolution s;
-  s.R = matrixFromRowMajor(p.known_normal.R);
-  s.t = asVector(p.known_normal.x_h);
-  s.n = asVector(p.known_normal.n);
-  s.positive_depth = p.known_normal.visible;
-  d.solutions = {s};
-  d.chosen = 0;
-  d.H = matrixFromRowMajor(p.H);
-  d.depth_ratios.assign(p.alpha.begin(), p.alpha.end());
-  d.margin_rad = std::numeric_limits<double>::infinity();
-  d.status = geometry::DecompositionStatus::kOk;
-  return d;
+msg::DecompositionCandidate toMessage(const localization::UavDecompositionCandidate& c) {
+  msg::DecompositionCandidate out;
+  out.R = rowMajor(c.R);
+  out.x_h = asArray(c.x_h);
+  out.n = asArray(c.n);
+  out.reprojection_error_px = c.reprojection_error_px;
+  out.visible = c.visible;
+  return out;
+}
+
+localization::UavDecompositionCandidate toCandidate(const msg::DecompositionCandidate& c) {
+  localization::UavDecompositionCandidate out;
+  out.R = matrixFromRowMajor(c.R);
+  out.x_h = asVector(c.x_h);
+  out.n = asVector(c.n);
+  out.reprojection_error_px = c.reprojection_error_px;
+  out.visible = c.visible;
+  return out;
+}
+
+msg::UavPlaneHomography toMessage(const localization::UavPlaneHomography& p) {
+  msg::UavPlaneHomography out;
+  out.G = rowMajor(p.G);
+  out.H = rowMajor(p.H);
+  out.alpha = p.alpha;
+  out.known_normal = toMessage(p.known_normal);
+  for (const auto& c : p.candidates) out.candidates.push_back(toMessage(c));
+  out.chosen_index = p.chosen_index;
+  out.margin = p.margin_rad;
+  return out;
+}
+
+localization::UavPlaneHomography toPlaneHomography(const msg::UavPlaneHomography& p) {
+  localization::UavPlaneHomography out;
+  out.G = matrixFromRowMajor(p.G);
+  out.H = matrixFromRowMajor(p.H);
+  out.alpha = p.alpha;
+  out.known_normal = toCandidate(p.known_normal);
+  for (const auto& c : p.candidates) out.candidates.push_back(toCandidate(c));
+  out.chosen_index = p.chosen_index;
+  out.margin_rad = p.margin;
+  return out;
+}
+
+std::optional<localization::TargetView> seenView(const msg::TargetObservation& o) {
+  if (o.target_id == 0) return std::nullopt;
+  return toTargetView(o);
 }
 
 }  // namespace
@@ -116,6 +149,8 @@ msg::CameraInfo toMessage(const localization::CameraCalibration& c, std::int64_t
 localization::TargetView toTargetView(const msg::TargetObservation& o) {
   localization::TargetView v;
   v.target_id = o.target_id;
+  v.family = o.family;
+  v.code = o.code;
   for (std::size_t k = 0; k < 4; ++k) {
     v.corners_px[k] = Eigen::Vector2d(o.corners_px[2 * k], o.corners_px[2 * k + 1]);
     const double* c = &o.corner_covariance_px2[4 * k];
@@ -124,12 +159,21 @@ localization::TargetView toTargetView(const msg::TargetObservation& o) {
   return v;
 }
 
-geometry::Points2 cornersOf(const msg::TargetObservation& observation) {
-  return localization::pixelsOf(toTargetView(observation));
-}
-
-double meanCornerSigma(const msg::TargetObservation& observation) {
-  return localization::meanCornerSigma(toTargetView(observation));
+msg::TargetObservation toMessage(const localization::TargetView& v) {
+  msg::TargetObservation o;
+  o.target_id = v.target_id;
+  o.family = v.family;
+  o.code = v.code;
+  for (std::size_t k = 0; k < 4; ++k) {
+    o.corners_px[2 * k] = v.corners_px[k].x();
+    o.corners_px[2 * k + 1] = v.corners_px[k].y();
+    const Eigen::Matrix2d& c = v.covariances_px2[k];
+    o.corner_covariance_px2[4 * k] = c(0, 0);
+    o.corner_covariance_px2[4 * k + 1] = c(0, 1);
+    o.corner_covariance_px2[4 * k + 2] = c(1, 0);
+    o.corner_covariance_px2[4 * k + 3] = c(1, 1);
+  }
+  return o;
 }
 
 localization::FrameObservations toFrameObservations(const msg::FrameFeatures& f) {
@@ -140,6 +184,17 @@ localization::FrameObservations toFrameObservations(const msg::FrameFeatures& f)
   out.sequence_number = f.sequence_number;
   out.targets.reserve(f.targets.size());
   for (const auto& t : f.targets) out.targets.push_back(toTargetView(t));
+  return out;
+}
+
+msg::FrameFeatures toMessage(const localization::FrameObservations& o) {
+  msg::FrameFeatures out;
+  out.camera_id = o.camera_id;
+  out.vehicle_id = o.vehicle_id;
+  out.stamp_ns = o.stamp_ns;
+  out.sequence_number = o.sequence_number;
+  out.targets.reserve(o.targets.size());
+  for (const auto& t : o.targets) out.targets.push_back(toMessage(t));
   return out;
 }
 
@@ -250,27 +305,88 @@ msg::VehiclePose toMessage(const localization::VehicleEstimate& estimate, std::u
   return pose;
 }
 
-geometry::uav::UavImagePoints imagePointsOf(const msg::UavHomography& h) {
-  return {cornersOf(h.drone), cornersOf(h.reference), cornersOf(h.desired), cornersOf(h.reference_apriori)};
+localization::UavTrack toUavTrack(msg::UavStatus status) {
+  switch (status) {
+    case msg::UavStatus::kTracked:
+      return localization::UavTrack::kTracked;
+    case msg::UavStatus::kLost:
+      return localization::UavTrack::kLost;
+    case msg::UavStatus::kAmbiguous:
+      break;
+  }
+  return localization::UavTrack::kAmbiguous;
 }
 
-geometry::uav::UavHomographies homographiesOf(const msg::UavHomography& h) {
-  geometry::uav::UavHomographies out;
-  if (h.status != msg::UavStatus::kTracked) {
-    out.status = geometry::uav::RegulationStatus::kBadHomography;
-    out.detail = h.detail;
-    return out;
+msg::UavStatus toMessage(localization::UavTrack track) {
+  switch (track) {
+    case localization::UavTrack::kTracked:
+      return msg::UavStatus::kTracked;
+    case localization::UavTrack::kLost:
+      return msg::UavStatus::kLost;
+    case localization::UavTrack::kAmbiguous:
+      break;
   }
-  out.G = matrixFromRowMajor(h.G.G);
-  out.G_rd = matrixFromRowMajor(h.G_rd.G);
-  out.G_r = matrixFromRowMajor(h.G_r.G);
-  out.H = decompositionOf(h.G);
-  out.H_rd = decompositionOf(h.G_rd);
-  out.H_r = decompositionOf(h.G_r);
-  out.status = geometry::uav::RegulationStatus::kOk;
+  return msg::UavStatus::kAmbiguous;
+}
+
+localization::UavHomographySample toUavHomographySample(const msg::UavHomography& h) {
+  localization::UavHomographySample out;
+  out.uav_id = h.uav_id;
+  out.camera_id = h.camera_id;
+  out.vehicle_id = h.vehicle_id;
+  out.stamp_ns = h.stamp_ns;
+  out.sequence_number = h.sequence_number;
+  out.status = toUavTrack(h.status);
+  out.detail = h.detail;
+  out.drone = seenView(h.drone);
+  out.reference = seenView(h.reference);
+  out.desired = toTargetView(h.desired);
+  out.reference_apriori = toTargetView(h.reference_apriori);
+  out.R_star_r = matrixFromRowMajor(h.R_star_r);
+  out.reference_depth_m = h.reference_depth_m;
+  out.G = toPlaneHomography(h.G);
+  out.G_rd = toPlaneHomography(h.G_rd);
+  out.G_r = toPlaneHomography(h.G_r);
   return out;
 }
 
-Eigen::Matrix3d referenceRotationOf(const msg::UavHomography& h) { return matrixFromRowMajor(h.R_star_r); }
+msg::UavHomography toMessage(const localization::UavHomographySample& s) {
+  msg::UavHomography out;
+  out.uav_id = s.uav_id;
+  out.camera_id = s.camera_id;
+  out.vehicle_id = s.vehicle_id;
+  out.stamp_ns = s.stamp_ns;
+  out.sequence_number = s.sequence_number;
+  out.status = toMessage(s.status);
+  out.detail = s.detail;
+  if (s.drone) out.drone = toMessage(*s.drone);
+  if (s.reference) out.reference = toMessage(*s.reference);
+  out.desired = toMessage(s.desired);
+  out.reference_apriori = toMessage(s.reference_apriori);
+  out.R_star_r = rowMajor(s.R_star_r);
+  out.reference_depth_m = s.reference_depth_m;
+  out.G = toMessage(s.G);
+  out.G_rd = toMessage(s.G_rd);
+  out.G_r = toMessage(s.G_r);
+  return out;
+}
+
+msg::UavError toMessage(const localization::UavErrorEstimate& e, std::uint64_t source_id) {
+  msg::UavError out;
+  out.uav_id = e.uav_id;
+  out.source_id = source_id;
+  out.stamp_ns = e.stamp_ns;
+  out.status = toMessage(e.status);
+  out.detail = e.detail;
+  out.e_v = asArray(e.e_v);
+  out.e_omega = asArray(e.e_omega);
+  out.m_e = asArray(e.m_e);
+  out.covariance = rowMajor(e.covariance);
+  out.R_prime = rowMajor(e.R_prime);
+  out.R_rd = rowMajor(e.R_rd);
+  out.reference_depth_m = e.reference_depth_m;
+  out.depth_ratios = e.depth_ratios;
+  return out;
+}
 
 }  // namespace daisy::runtime

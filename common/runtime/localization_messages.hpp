@@ -6,10 +6,11 @@
 
 #include <cstdint>
 
-#include "geometry/uav_regulation.hpp"
 #include "localization/camera_intake.hpp"
 #include "localization/target_homography.hpp"
 #include "localization/target_view.hpp"
+#include "localization/uav_error.hpp"
+#include "localization/uav_homography.hpp"
 #include "localization/vehicle_estimate.hpp"
 #include "mapping/target_map.hpp"
 #include "transport/messages.hpp"
@@ -24,11 +25,9 @@ localization::CameraCalibration toCalibration(const msg::CameraInfo& info);
 msg::CameraInfo toMessage(const localization::CameraCalibration& calibration, std::int64_t stamp_ns);
 
 localization::TargetView toTargetView(const msg::TargetObservation& observation);
-/// The four corners of an observation (px).
-geometry::Points2 cornersOf(const msg::TargetObservation& observation);
-/// localization::meanCornerSigma of an observation (px).
-double meanCornerSigma(const msg::TargetObservation& observation);
+msg::TargetObservation toMessage(const localization::TargetView& view);
 localization::FrameObservations toFrameObservations(const msg::FrameFeatures& features);
+msg::FrameFeatures toMessage(const localization::FrameObservations& observations);
 
 localization::StampedHomography toStampedHomography(const msg::HomographyEstimate& estimate);
 msg::HomographyEstimate toMessage(const localization::StampedHomography& homography);
@@ -40,12 +39,12 @@ mapping::ExternalEstimate toExternalEstimate(const msg::TargetEstimate& estimate
 msg::TargetEstimate toMessage(const mapping::MapEntry& entry, std::uint64_t source_id,
                               std::int64_t fallback_stamp_ns);
 
-/// A daisy/uav/homography sample's pieces as geometry::uav takes them (the reverse of what the homography
-/// service's UavHomographyCore fills in).
-geometry::uav::UavImagePoints imagePointsOf(const msg::UavHomography& h);
-geometry::uav::UavHomographies homographiesOf(const msg::UavHomography& h);
-/// R*_r, the paper's frames.
-Eigen::Matrix3d referenceRotationOf(const msg::UavHomography& h);
+localization::UavTrack toUavTrack(msg::UavStatus status);
+msg::UavStatus toMessage(localization::UavTrack track);
+/// daisy/uav/homography, field for field; a view the wire leaves empty (target id 0) is unseen.
+localization::UavHomographySample toUavHomographySample(const msg::UavHomography& sample);
+msg::UavHomography toMessage(const localization::UavHomographySample& sample);
+msg::UavError toMessage(const localization::UavErrorEstimate& error, std::uint64_t source_id);
 
 msg::VehiclePose toMessage(const localization::VehicleEstimate& estimate, std::uint64_t vehicle_id,
                            std::uint64_t source_id, std::int64_t stamp_ns);

@@ -10,14 +10,6 @@
 
 namespace daisy::feature {
 
-namespace {
-
-bool allFinite(std::initializer_list<double> values) {
-  return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
-}
-
-}  // namespace
-
 std::optional<DetectorKind> parseDetector(const std::string& text, DetectorKind fallback) {
   if (text == "apriltag") return DetectorKind::kAprilTag;
   if (text == "rectangle") return DetectorKind::kRectangle;

@@ -10,7 +10,7 @@ daisy_forbid_dds(daisy_fusion_core)
 
 add_library(daisy_uav_core uav_core.cpp)
 target_include_directories(daisy_uav_core PUBLIC ${PROJECT_SOURCE_DIR}/services)
-target_link_libraries(daisy_uav_core PUBLIC daisy_localization daisy_localization_messages)
+target_link_libraries(daisy_uav_core PUBLIC daisy_localization)
 target_compile_options(daisy_uav_core PRIVATE ${DAISY_WARNINGS})
 daisy_forbid_dds(daisy_uav_core)
 

@@ -8,19 +8,16 @@
 #include "geometry/uav_regulation.hpp"
 #include "geometry/target_corners.hpp"
 #include "runtime/ids.hpp"
-#include "runtime/localization_messages.hpp"
-#include "runtime/matrix_message.hpp"
-#include "runtime/pose_message.hpp"
 
 namespace daisy::services::fusion {
 namespace {
 
 using geometry::Points2;
 using geometry::Pose;
-using runtime::cornersOf;
-using runtime::meanCornerSigma;
-using runtime::rowMajor;
-using runtime::toMessage;
+using localization::TargetView;
+using localization::UavErrorEstimate;
+using localization::UavHomographySample;
+using localization::UavTrack;
 
 Eigen::Matrix<double, 6, 1> errorVector(const geometry::uav::RegulationError& e) {
   Eigen::Matrix<double, 6, 1> v;
@@ -39,16 +36,16 @@ Eigen::Matrix<double, 6, 6> rotatedCovariance(const Eigen::Matrix<double, 6, 6>&
 /// First order: J C Jᵀ over the 32 corner coordinates (current drone, current reference, goal drone, goal
 /// reference), J by forward differences of the whole chain from the corners (homographies included). nullopt when a perturbed
 /// chain fails (degenerate corners).
-std::optional<Eigen::Matrix<double, 6, 6>> errorCovariance(const msg::UavHomography& h,
+std::optional<Eigen::Matrix<double, 6, 6>> errorCovariance(const UavHomographySample& h,
                                                            const geometry::uav::RegulationError& e,
                                                            const Eigen::Matrix3d& A, const Eigen::Matrix3d& R_star_r,
                                                            bool level) {
-  geometry::uav::UavImagePoints points = runtime::imagePointsOf(h);
-  const std::array<const msg::TargetObservation*, 4> sources{&h.drone, &h.reference, &h.desired, &h.reference_apriori};
+  geometry::uav::UavImagePoints points = localization::imagePointsOf(h);
+  const std::array<const TargetView*, 4> sources{&*h.drone, &*h.reference, &h.desired, &h.reference_apriori};
   std::array<Points2*, 4> sets{&points.uav_px, &points.reference_px, &points.desired_px, &points.reference_apriori_px};
   using namespace geometry::uav;
   const std::array<unsigned, 4> set_bits{kUavPoints, kReferencePoints, kDesiredPoints, kReferenceAprioriPoints};
-  const UavHomographies base = runtime::homographiesOf(h);
+  const UavHomographies base = localization::homographiesOf(h);
   const Eigen::Matrix<double, 6, 1> e0 = errorVector(e);
   Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
   constexpr double kStep_px = 1e-3;
@@ -64,10 +61,7 @@ std::optional<Eigen::Matrix<double, 6, 6>> errorCovariance(const msg::UavHomogra
         if (!ep.ok()) return std::nullopt;
         J.col(axis) = (errorVector(ep) - e0) / kStep_px;
       }
-      const double* C = &sources[s]->corner_covariance_px2[4 * c];
-      Eigen::Matrix2d Cc;
-      Cc << C[0], C[1], C[2], C[3];
-      cov += J * Cc * J.transpose();
+      cov += J * sources[s]->covariances_px2[c] * J.transpose();
     }
   }
   if (!cov.allFinite()) return std::nullopt;
@@ -79,95 +73,90 @@ std::optional<Eigen::Matrix<double, 6, 6>> errorCovariance(const msg::UavHomogra
 UavCore::UavCore(UavSite site, UavOptions options)
     : site_(std::move(site)), options_(options), source_id_(runtime::stableId("fusion/" + site_.mothership)) {}
 
-UavOutcome UavCore::onHomography(const msg::UavHomography& h) {
+UavOutcome UavCore::onHomography(const UavHomographySample& h) {
   UavOutcome out;
   const localization::UavDrone* drone = site_.drone(h.uav_id);
   if (h.camera_id != site_.camera_id || drone == nullptr) return out;
   const Eigen::Matrix3d A = site_.camera.K();
   const Eigen::Matrix3d flip = localization::paperFrameFlip();
   const Points2 plane = geometry::planeCorners(site_.target_width_m, site_.target_height_m);
-  const bool reference_seen = h.reference.target_id == site_.reference_id;
+  const bool reference_seen = h.reference && h.reference->target_id == site_.reference_id;
 
   // The camera in G from the reference object; every drone's pose hangs on it.
   std::optional<geometry::PlanePoseResult> camera_from_ref;
   Pose T_G_C = Pose::Identity();
   if (reference_seen) {
-    camera_from_ref = geometry::estimatePlanePose(plane, cornersOf(h.reference), A, meanCornerSigma(h.reference));
+    camera_from_ref = geometry::estimatePlanePose(plane, localization::pixelsOf(*h.reference), A,
+                                                  localization::meanCornerSigma(*h.reference));
     if (camera_from_ref->ok()) {
       T_G_C = site_.T_G_Fstar * camera_from_ref->T_C_T.inverse();
       if (h.stamp_ns > mothership_stamp_ns_) {
         mothership_stamp_ns_ = h.stamp_ns;
-        msg::VehiclePose mothership;
+        UavPose mothership;
         mothership.vehicle_id = site_.mothership_id;
-        mothership.source_id = source_id_;
         mothership.stamp_ns = h.stamp_ns;
-        mothership.T_G_V = toMessage(T_G_C * site_.T_V_C.inverse());
-        mothership.covariance = rowMajor(rotatedCovariance(camera_from_ref->covariance, T_G_C.linear()));
-        mothership.sources.push_back({site_.reference_id, site_.camera_id, 0});
+        mothership.estimate.T_G_V = T_G_C * site_.T_V_C.inverse();
+        mothership.estimate.covariance = rotatedCovariance(camera_from_ref->covariance, T_G_C.linear());
+        mothership.estimate.sources.push_back({site_.reference_id, site_.camera_id, 0});
         out.poses.push_back(std::move(mothership));
       }
     }
   }
 
-  msg::UavError error;
+  UavErrorEstimate error;
   error.uav_id = drone->uav_id;
-  error.source_id = source_id_;
   error.stamp_ns = h.stamp_ns;
   error.reference_depth_m = h.reference_depth_m;
-  if (h.status != msg::UavStatus::kTracked) {
-    error.status = h.status;
-    error.detail = h.detail;
+  if (h.status != UavTrack::kTracked || !h.drone || !reference_seen) {
+    error.status = h.status == UavTrack::kTracked ? UavTrack::kLost : h.status;
+    error.detail = h.status == UavTrack::kTracked ? "the sample lacks the drone's or the reference object's corners" : h.detail;
     out.errors.push_back(std::move(error));
     return out;
   }
-  const Eigen::Matrix3d R_star_r = runtime::referenceRotationOf(h);
   const geometry::uav::RegulationError e = geometry::uav::regulationErrorFromHomographies(
-      runtime::homographiesOf(h), runtime::imagePointsOf(h), A, R_star_r, options_.level);
+      localization::homographiesOf(h), localization::imagePointsOf(h), A, h.R_star_r, options_.level);
   const auto finite = [](const auto& m) { return m.allFinite(); };
   if (!e.ok() || !finite(e.e_v) || !finite(e.e_w) || !(e.depth_ratio_1 > 0) || !(e.alpha_1 > 0)) {
-    error.status = msg::UavStatus::kAmbiguous;
+    error.status = UavTrack::kAmbiguous;
     error.detail = e.ok() ? "depth ratios not positive" : e.detail;
     out.errors.push_back(std::move(error));
     return out;
   }
-  error.status = msg::UavStatus::kTracked;
-  for (int i = 0; i < 3; ++i) {
-    error.e_v[static_cast<std::size_t>(i)] = e.e_v[i];
-    error.e_omega[static_cast<std::size_t>(i)] = e.e_w[i];
-    error.m_e[static_cast<std::size_t>(i)] = e.m_e[i];
-  }
-  error.R_prime = rowMajor(Eigen::Matrix3d(e.R_prime * flip));
-  error.R_rd = rowMajor(Eigen::Matrix3d(e.R_rd * flip));
+  error.status = UavTrack::kTracked;
+  error.e_v = e.e_v;
+  error.e_omega = e.e_w;
+  error.m_e = e.m_e;
+  error.R_prime = e.R_prime * flip;
+  error.R_rd = e.R_rd * flip;
   error.depth_ratios = {e.alpha_1, e.alpha_r1, e.alpha_rd1, e.depth_ratio_1};
 
   if (options_.covariance) {
-    const auto cov = errorCovariance(h, e, A, R_star_r, options_.level);
+    const auto cov = errorCovariance(h, e, A, h.R_star_r, options_.level);
     if (!cov) {
-      error.status = msg::UavStatus::kAmbiguous;
+      error.status = UavTrack::kAmbiguous;
       error.detail = "the errors' uncertainty could not be propagated (degenerate corners)";
       out.errors.push_back(std::move(error));
       return out;
     }
-    error.covariance = rowMajor(*cov);
+    error.covariance = *cov;
     const double sigma_max = std::sqrt(cov->diagonal().maxCoeff());
     if (sigma_max > options_.max_sigma) {
-      error.status = msg::UavStatus::kAmbiguous;
+      error.status = UavTrack::kAmbiguous;
       error.detail = "uncertainty " + std::to_string(sigma_max) + " above " + std::to_string(options_.max_sigma);
     }
   }
 
-  if (error.status == msg::UavStatus::kTracked && camera_from_ref && camera_from_ref->ok()) {
-    const geometry::PlanePoseResult drone_pose =
-        geometry::estimatePlanePose(plane, cornersOf(h.drone), A, meanCornerSigma(h.drone));
+  if (error.status == UavTrack::kTracked && camera_from_ref && camera_from_ref->ok()) {
+    const geometry::PlanePoseResult drone_pose = geometry::estimatePlanePose(
+        plane, localization::pixelsOf(*h.drone), A, localization::meanCornerSigma(*h.drone));
     if (drone_pose.ok()) {
-      msg::VehiclePose pose;
+      UavPose pose;
       pose.vehicle_id = drone->uav_id;
-      pose.source_id = source_id_;
       pose.stamp_ns = h.stamp_ns;
-      pose.T_G_V = toMessage(T_G_C * drone_pose.T_C_T * drone->T_V_F.inverse());
+      pose.estimate.T_G_V = T_G_C * drone_pose.T_C_T * drone->T_V_F.inverse();
       // Both plane poses' covariances, turned into G.
-      pose.covariance = rowMajor(rotatedCovariance(drone_pose.covariance + camera_from_ref->covariance, T_G_C.linear()));
-      pose.sources.push_back({drone->target_id, site_.camera_id, 0});
+      pose.estimate.covariance = rotatedCovariance(drone_pose.covariance + camera_from_ref->covariance, T_G_C.linear());
+      pose.estimate.sources.push_back({drone->target_id, site_.camera_id, 0});
       out.poses.push_back(std::move(pose));
     }
   }

@@ -12,8 +12,10 @@
 #include <vector>
 
 #include "geometry/camera.hpp"
+#include "localization/uav_error.hpp"
+#include "localization/uav_homography.hpp"
 #include "localization/uav_site.hpp"
-#include "transport/messages.hpp"
+#include "localization/vehicle_estimate.hpp"
 
 namespace daisy::services::fusion {
 
@@ -28,11 +30,18 @@ struct UavOptions {
   bool level = true;
 };
 
+/// A pose in G of a drone or of the mothership.
+struct UavPose {
+  std::uint64_t vehicle_id = 0;
+  std::int64_t stamp_ns = 0;
+  localization::VehicleEstimate estimate;
+};
+
 /// What one drone's homographies give: its error (tracked, lost or ambiguous), the pose in G of the
 /// tracked drone and, once per image, of the mothership.
 struct UavOutcome {
-  std::vector<msg::UavError> errors;
-  std::vector<msg::VehiclePose> poses;
+  std::vector<localization::UavErrorEstimate> errors;
+  std::vector<UavPose> poses;
 };
 
 class UavCore {
@@ -41,7 +50,7 @@ class UavCore {
 
   /// One drone's homographies (others' cameras or drones: empty outcome). The mothership's pose goes out
   /// with the first sample of each image.
-  UavOutcome onHomography(const msg::UavHomography& homography);
+  UavOutcome onHomography(const localization::UavHomographySample& homography);
 
   const UavSite& site() const { return site_; }
   std::uint64_t sourceId() const { return source_id_; }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "fusion/uav_core.hpp"
+#include "runtime/localization_messages.hpp"
 #include "runtime/rate_limited_log.hpp"
 
 namespace daisy::services::fusion {
@@ -25,8 +26,9 @@ int runUavFusion(runtime::Service& service, const UavNodeOptions& options) {
 
   auto participant = service.makeParticipant();
   service.startHeartbeat(participant);
-  for (const char* name : {"processed.homographies", "uav.tracked", "uav.lost", "uav.ambiguous", "dropped.stale"})
-    health.count(name, 0);
+  for (const char* name : {"processed.homographies", "dropped.stale"}) health.count(name, 0);
+  for (const auto track : {localization::UavTrack::kTracked, localization::UavTrack::kLost, localization::UavTrack::kAmbiguous})
+    health.count(std::string("uav.") + localization::toString(track), 0);
   auto error_writer = participant.createWriter<msg::UavError>(transport::topics::kUavError);
   auto pose_writer = participant.createWriter<msg::VehiclePose>(transport::topics::kVehiclePose);
   std::mutex mutex;  // the core and the writers: callbacks come from DDS threads
@@ -42,23 +44,20 @@ int runUavFusion(runtime::Service& service, const UavNodeOptions& options) {
     }
     last = h.stamp_ns;
     const auto start = std::chrono::steady_clock::now();
-    const UavOutcome outcome = core.onHomography(h);
+    const UavOutcome outcome = core.onHomography(runtime::toUavHomographySample(h));
     health.count("time_us.uav_total", static_cast<std::uint64_t>(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count()));
-    for (const msg::UavError& e : outcome.errors) {
-      if (!error_writer.write(e)) health.drop("write_failed");
-      switch (e.status) {
-        case msg::UavStatus::kTracked: health.count("uav.tracked"); break;
-        case msg::UavStatus::kLost: health.count("uav.lost"); break;
-        case msg::UavStatus::kAmbiguous: health.count("uav.ambiguous"); break;
-      }
-      if (e.status != msg::UavStatus::kTracked && status_log.allow())
-        log.info("drone {:016x}: {} ({})", e.uav_id, e.status == msg::UavStatus::kLost ? "lost" : "ambiguous", e.detail);
+    for (const localization::UavErrorEstimate& e : outcome.errors) {
+      if (!error_writer.write(runtime::toMessage(e, core.sourceId()))) health.drop("write_failed");
+      health.count(std::string("uav.") + localization::toString(e.status));
+      if (e.status != localization::UavTrack::kTracked && status_log.allow())
+        log.info("drone {:016x}: {} ({})", e.uav_id, localization::toString(e.status), e.detail);
       health.count("latency_us.stamp_to_error_total",
                    static_cast<std::uint64_t>(std::max<std::int64_t>(0, runtime::nowNs() - e.stamp_ns) / 1000));
     }
-    for (const msg::VehiclePose& pose : outcome.poses)
-      if (!pose_writer.write(pose)) health.drop("write_failed");
+    for (const UavPose& pose : outcome.poses)
+      if (!pose_writer.write(runtime::toMessage(pose.estimate, pose.vehicle_id, core.sourceId(), pose.stamp_ns)))
+        health.drop("write_failed");
     health.count("processed.homographies");
   };
   auto reader = participant.createReader<msg::UavHomography>(

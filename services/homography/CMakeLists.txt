@@ -13,7 +13,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 # The mothership's goal (the a-priori image, detected once) and the UAV homographies.
 add_library(daisy_uav_homography_core uav_goal.cpp uav_homography_core.cpp)
 target_include_directories(daisy_uav_homography_core PUBLIC ${PROJECT_SOURCE_DIR}/services)
-target_link_libraries(daisy_uav_homography_core PUBLIC daisy_localization_messages daisy_vision daisy_detection_message
+target_link_libraries(daisy_uav_homography_core PUBLIC daisy_localization daisy_vision daisy_detection_message
   PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(daisy_uav_homography_core PRIVATE ${DAISY_WARNINGS})
 daisy_forbid_dds(daisy_uav_homography_core)

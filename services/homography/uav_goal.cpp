@@ -18,9 +18,36 @@ namespace {
 using nlohmann::json;
 constexpr const char* kFormat = "daisy-uav-goal/1";
 
+// The file keeps a target's corners and covariances flat, as daisy/features does: x0 y0 x1 ... and the
+// four 2x2 matrices row by row.
+std::array<double, 8> flatCorners(const localization::TargetView& view) {
+  std::array<double, 8> out{};
+  for (std::size_t k = 0; k < 4; ++k) {
+    out[2 * k] = view.corners_px[k].x();
+    out[2 * k + 1] = view.corners_px[k].y();
+  }
+  return out;
+}
+
+std::array<double, 16> flatCovariances(const localization::TargetView& view) {
+  std::array<double, 16> out{};
+  for (std::size_t k = 0; k < 4; ++k)
+    for (int e = 0; e < 4; ++e) out[4 * k + static_cast<std::size_t>(e)] = view.covariances_px2[k](e / 2, e % 2);
+  return out;
+}
+
+localization::TargetView viewFromFlat(const std::array<double, 8>& corners, const std::array<double, 16>& covariances) {
+  localization::TargetView view;
+  for (std::size_t k = 0; k < 4; ++k) {
+    view.corners_px[k] = Eigen::Vector2d(corners[2 * k], corners[2 * k + 1]);
+    for (int e = 0; e < 4; ++e) view.covariances_px2[k](e / 2, e % 2) = covariances[4 * k + static_cast<std::size_t>(e)];
+  }
+  return view;
+}
+
 }  // namespace
 
-const msg::TargetObservation* UavGoal::find(std::uint64_t target_id) const {
+const localization::TargetView* UavGoal::find(std::uint64_t target_id) const {
   for (const auto& t : targets)
     if (t.target_id == target_id) return &t;
   return nullptr;
@@ -30,7 +57,7 @@ UavGoalResult goalFromImages(const std::vector<cv::Mat>& images, const geometry:
                              const std::string& source) {
   UavGoalResult out;
   vision::AprilTagDetector detector;
-  std::map<std::uint64_t, std::vector<msg::TargetObservation>> seen;
+  std::map<std::uint64_t, std::vector<localization::TargetView>> seen;
   for (std::size_t i = 0; i < images.size(); ++i) {
     const vision::DetectionResult detected = detector.detect(images[i], camera);
     if (!detected.ok()) {
@@ -38,24 +65,24 @@ UavGoalResult goalFromImages(const std::vector<cv::Mat>& images, const geometry:
       return out;
     }
     for (const auto& d : detected.detections)
-      if (auto obs = runtime::observationOf(d)) seen[obs->target_id].push_back(std::move(*obs));
+      if (auto view = runtime::targetViewOf(d)) seen[view->target_id].push_back(std::move(*view));
   }
   UavGoal goal;
   goal.camera = camera;
   goal.camera.distortion = {};  // the corners are undistorted
   goal.source = source + (images.size() > 1 ? " (" + std::to_string(images.size()) + " images)" : "");
-  for (auto& [id, observations] : seen) {
-    msg::TargetObservation mean = observations.front();
-    const double n = static_cast<double>(observations.size());
-    for (std::size_t k = 0; k < 8; ++k) {
-      double sum = 0;
-      for (const auto& o : observations) sum += o.corners_px[k];
-      mean.corners_px[k] = sum / n;
-    }
-    for (std::size_t k = 0; k < 16; ++k) {
-      double sum = 0;
-      for (const auto& o : observations) sum += o.corner_covariance_px2[k];
-      mean.corner_covariance_px2[k] = sum / (n * n);
+  for (auto& [id, views] : seen) {
+    localization::TargetView mean = views.front();
+    const double n = static_cast<double>(views.size());
+    for (std::size_t k = 0; k < 4; ++k) {
+      Eigen::Vector2d corner = Eigen::Vector2d::Zero();
+      Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+      for (const auto& v : views) {
+        corner += v.corners_px[k];
+        covariance += v.covariances_px2[k];
+      }
+      mean.corners_px[k] = corner / n;
+      mean.covariances_px2[k] = covariance / (n * n);  // the mean of n independent corners
     }
     goal.targets.push_back(std::move(mean));
   }
@@ -117,8 +144,8 @@ UavGoalResult goalFromScenario(const scenario::Scenario& scenario, const std::st
 std::string goalToJson(const UavGoal& goal) {
   json targets = json::array();
   for (const auto& t : goal.targets)
-    targets.push_back({{"family", t.family}, {"code", t.code}, {"corners_px", t.corners_px},
-                       {"corner_covariance_px2", t.corner_covariance_px2}});
+    targets.push_back({{"family", t.family}, {"code", t.code}, {"corners_px", flatCorners(t)},
+                       {"corner_covariance_px2", flatCovariances(t)}});
   const auto& c = goal.camera;
   json extra = json::object();
   if (goal.reference_rotation) {
@@ -165,18 +192,17 @@ UavGoalResult goalFromJson(const std::string& text, const std::string& source_na
       goal.reference_rotation = rotation;
     }
     for (const json& t : j.at("targets")) {
-      msg::TargetObservation obs;
-      obs.family = t.at("family").get<std::string>();
-      obs.code = t.at("code").get<std::uint32_t>();
-      obs.target_id = runtime::targetKey(obs.family, obs.code);
-      obs.corners_px = t.at("corners_px").get<std::array<double, 8>>();
-      obs.corner_covariance_px2 = t.at("corner_covariance_px2").get<std::array<double, 16>>();
-      for (double v : obs.corners_px)
-        if (!std::isfinite(v)) {
-          out.error = source_name + ": target " + std::to_string(obs.code) + ": corners_px must be finite";
-          return out;
-        }
-      goal.targets.push_back(std::move(obs));
+      localization::TargetView view = viewFromFlat(t.at("corners_px").get<std::array<double, 8>>(),
+                                                   t.at("corner_covariance_px2").get<std::array<double, 16>>());
+      view.family = t.at("family").get<std::string>();
+      view.code = t.at("code").get<std::uint32_t>();
+      view.target_id = runtime::targetKey(view.family, view.code);
+      if (!localization::isFinite(view)) {
+        out.error = source_name + ": target " + std::to_string(view.code) +
+                    ": corners_px and corner_covariance_px2 must be finite";
+        return out;
+      }
+      goal.targets.push_back(std::move(view));
     }
     out.goal = std::move(goal);
   } catch (const json::exception& e) {

@@ -13,22 +13,22 @@
 #include <opencv2/core/mat.hpp>
 
 #include "geometry/camera.hpp"
+#include "localization/target_view.hpp"
 #include "localization/uav_site.hpp"
 #include "scenario/scenario.hpp"
-#include "transport/messages.hpp"
 
 namespace daisy::services::homography {
 
 struct UavGoal {
   geometry::CameraModel camera;                  ///< intrinsics of I_R (corners are undistorted: ideal pinhole)
-  std::vector<msg::TargetObservation> targets;   ///< every target found in I_R
+  std::vector<localization::TargetView> targets;  ///< every target found in I_R
   std::string source;                            ///< where it came from, for people
   /// R*_r, the reference object's rotation in I_R (daisy's target frame), when it is known a priori (the
   /// UAV paper's Remark 1: e.g. from the attitude of the camera that took the goal); else it is estimated
   /// from the goal image.
   std::optional<Eigen::Quaterniond> reference_rotation;
   /// The observation of `target_id`, or nullptr.
-  const msg::TargetObservation* find(std::uint64_t target_id) const;
+  const localization::TargetView* find(std::uint64_t target_id) const;
 };
 
 struct UavGoalResult {

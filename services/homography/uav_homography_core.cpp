@@ -7,8 +7,6 @@
 
 #include "geometry/plane_pose.hpp"
 #include "geometry/target_corners.hpp"
-#include "runtime/localization_messages.hpp"
-#include "runtime/matrix_message.hpp"
 
 namespace daisy::services::homography {
 namespace {
@@ -19,12 +17,13 @@ using geometry::Points2;
 
 constexpr double kPi = 3.14159265358979323846;
 
-using runtime::asArray;
-using runtime::asVector;
-using runtime::rowMajor;
-using runtime::matrixFromRowMajor;
+using localization::TargetView;
+using localization::UavDecompositionCandidate;
+using localization::UavHomographySample;
+using localization::UavPlaneHomography;
+using localization::UavTrack;
 
-const msg::TargetObservation* findTarget(const msg::FrameFeatures& f, std::uint64_t id) {
+const TargetView* findTarget(const localization::FrameObservations& f, std::uint64_t id) {
   for (const auto& t : f.targets)
     if (t.target_id == id) return &t;
   return nullptr;
@@ -42,12 +41,12 @@ double reprojectionErrorPx(const HomographySolution& s, const Eigen::Matrix3d& A
   return std::sqrt(sum2 / static_cast<double>(p_a.size()));
 }
 
-msg::DecompositionCandidate candidateOf(const HomographySolution& s, const Eigen::Matrix3d& A, const Points2& p_a,
-                                        const Points2& p_b) {
-  msg::DecompositionCandidate c;
-  c.R = rowMajor(s.R);
-  c.x_h = asArray(s.t);
-  c.n = asArray(s.n);
+UavDecompositionCandidate candidateOf(const HomographySolution& s, const Eigen::Matrix3d& A, const Points2& p_a,
+                                      const Points2& p_b) {
+  UavDecompositionCandidate c;
+  c.R = s.R;
+  c.x_h = s.t;
+  c.n = s.n;
   c.reprojection_error_px = reprojectionErrorPx(s, A, p_a, p_b);
   if (!std::isfinite(c.reprojection_error_px)) c.reprojection_error_px = 1e6;
   c.visible = s.positive_depth;
@@ -56,11 +55,11 @@ msg::DecompositionCandidate candidateOf(const HomographySolution& s, const Eigen
 
 /// One homography of the sample: G, the known-normal decomposition `known` (from p_a to p_b), and every
 /// candidate of the free decomposition, the one whose normal is nearest the known normal chosen.
-msg::UavPlaneHomography planeOf(const Eigen::Matrix3d& G, const HomographyDecomposition& known, const Eigen::Matrix3d& A,
-                                const Points2& p_a, const Points2& p_b) {
-  msg::UavPlaneHomography out;
-  out.G = rowMajor(G);
-  out.H = rowMajor(known.H);
+UavPlaneHomography planeOf(const Eigen::Matrix3d& G, const HomographyDecomposition& known, const Eigen::Matrix3d& A,
+                           const Points2& p_a, const Points2& p_b) {
+  UavPlaneHomography out;
+  out.G = G;
+  out.H = known.H;
   for (std::size_t i = 0; i < 4 && i < known.depth_ratios.size(); ++i) out.alpha[i] = known.depth_ratios[i];
   const HomographySolution& solution = known.best();
   out.known_normal = candidateOf(solution, A, p_a, p_b);
@@ -71,17 +70,18 @@ msg::UavPlaneHomography planeOf(const Eigen::Matrix3d& G, const HomographyDecomp
   for (std::size_t k = 0; k < free.solutions.size() && k < 8; ++k)
     out.candidates.push_back(candidateOf(free.solutions[k], A, p_a, p_b));
   out.chosen_index = free.ok() ? free.chosen : -1;
-  out.margin = std::isfinite(free.margin_rad) ? free.margin_rad : kPi;
+  out.margin_rad = std::isfinite(free.margin_rad) ? free.margin_rad : kPi;
   return out;
 }
 
 }  // namespace
 
 UavHomographyCore::UavHomographyCore(UavSite site, UavGoal goal) : site_(std::move(site)), goal_(std::move(goal)) {
-  const msg::TargetObservation* ref = goal_.find(site_.reference_id);
+  const TargetView* ref = goal_.find(site_.reference_id);
   if (ref == nullptr) throw std::invalid_argument("the goal image has no reference object");
-  const geometry::PlanePoseResult pose = geometry::estimatePlanePose(
-      geometry::planeCorners(site_.target_width_m, site_.target_height_m), runtime::cornersOf(*ref), goal_.camera.K(), runtime::meanCornerSigma(*ref));
+  const geometry::PlanePoseResult pose =
+      geometry::estimatePlanePose(geometry::planeCorners(site_.target_width_m, site_.target_height_m),
+                                  localization::pixelsOf(*ref), goal_.camera.K(), localization::meanCornerSigma(*ref));
   if (!pose.ok()) throw std::invalid_argument("the reference object's pose in the goal image: not found");
   T_IR_Fstar_ = pose.T_C_T;
   if (goal_.reference_rotation) T_IR_Fstar_.linear() = goal_.reference_rotation->toRotationMatrix();
@@ -89,41 +89,41 @@ UavHomographyCore::UavHomographyCore(UavSite site, UavGoal goal) : site_(std::mo
   z_star_r1_ = (T_IR_Fstar_ * Eigen::Vector3d(-site_.target_width_m / 2, site_.target_height_m / 2, 0)).z();
 }
 
-std::vector<msg::UavHomography> UavHomographyCore::onFeatures(const msg::FrameFeatures& features) const {
-  std::vector<msg::UavHomography> out;
+std::vector<UavHomographySample> UavHomographyCore::onFeatures(const localization::FrameObservations& features) const {
+  std::vector<UavHomographySample> out;
   if (features.camera_id != site_.camera_id) return out;
   const Eigen::Matrix3d A = site_.camera.K();
-  const msg::TargetObservation* ref = findTarget(features, site_.reference_id);
-  const msg::TargetObservation* ref_goal = goal_.find(site_.reference_id);
+  const TargetView* ref = findTarget(features, site_.reference_id);
+  const TargetView* ref_goal = goal_.find(site_.reference_id);
   for (const UavDrone& drone : site_.drones) {
-    msg::UavHomography h;
+    UavHomographySample h;
     h.uav_id = drone.uav_id;
     h.camera_id = site_.camera_id;
     h.vehicle_id = site_.mothership_id;
     h.stamp_ns = features.stamp_ns;
     h.sequence_number = features.sequence_number;
-    h.R_star_r = rowMajor(R_star_r_);
+    h.R_star_r = R_star_r_;
     h.reference_depth_m = z_star_r1_;
     h.reference_apriori = *ref_goal;
     h.desired = *goal_.find(drone.target_id);  // uavSiteFrom checked that the goal has every drone
     if (ref != nullptr) h.reference = *ref;
-    const msg::TargetObservation* seen = findTarget(features, drone.target_id);
+    const TargetView* seen = findTarget(features, drone.target_id);
     if (seen != nullptr) h.drone = *seen;
     if (ref == nullptr || seen == nullptr) {
-      h.status = msg::UavStatus::kLost;
+      h.status = UavTrack::kLost;
       h.detail = ref == nullptr ? "the reference object is not in the image" : "the drone's target is not in the image";
       out.push_back(std::move(h));
       continue;
     }
-    const geometry::uav::UavImagePoints points = runtime::imagePointsOf(h);
+    const geometry::uav::UavImagePoints points = localization::imagePointsOf(h);
     const geometry::uav::UavHomographies homographies = geometry::uav::uavHomographies(points, A, R_star_r_);
     if (!homographies.ok()) {
-      h.status = msg::UavStatus::kAmbiguous;
+      h.status = UavTrack::kAmbiguous;
       h.detail = homographies.detail;
       out.push_back(std::move(h));
       continue;
     }
-    h.status = msg::UavStatus::kTracked;
+    h.status = UavTrack::kTracked;
     h.G = planeOf(homographies.G, homographies.H, A, points.reference_px, points.uav_px);
     h.G_rd = planeOf(homographies.G_rd, homographies.H_rd, A, points.reference_apriori_px, points.desired_px);
     h.G_r = planeOf(homographies.G_r, homographies.H_r, A, points.reference_px, points.reference_apriori_px);

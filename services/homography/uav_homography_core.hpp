@@ -5,7 +5,8 @@
 ///   G: p_i ~ G p*_i (within I), G_rd: p_rd,i ~ G_rd p*_r,i (within I_R), G_r: p*_r,i ~ G_r p*_i (I to I_R),
 /// each with its Euclidean homography decomposed with the plane's known normal (what the relations take,
 /// geometry::uav::uavHomographies) and freely (every candidate, the one nearest the known normal chosen).
-/// The sample carries the four images' corners and R*_r, so the fusion service needs nothing else.
+/// The sample (localization/uav_homography.hpp) carries the four images' corners and R*_r, so the fusion
+/// service needs nothing else.
 ///
 /// R*_r, the rotation of F* in I_R (Remark 1), is the goal's when it knows it (a goal rendered from a
 /// scenario does), else the pose of F* in the goal image from its corners and known size; z*_r1 always
@@ -15,8 +16,9 @@
 
 #include "geometry/uav_regulation.hpp"
 #include "homography/uav_goal.hpp"
+#include "localization/target_view.hpp"
+#include "localization/uav_homography.hpp"
 #include "localization/uav_site.hpp"
-#include "transport/messages.hpp"
 
 namespace daisy::services::homography {
 
@@ -30,7 +32,7 @@ class UavHomographyCore {
 
   /// One sample per drone for an image of the mothership's camera (others: none): tracked, lost (the
   /// drone's target or F* not in the image) or ambiguous (a homography could not be estimated).
-  std::vector<msg::UavHomography> onFeatures(const msg::FrameFeatures& features) const;
+  std::vector<localization::UavHomographySample> onFeatures(const localization::FrameObservations& features) const;
 
   const UavSite& site() const { return site_; }
   const UavGoal& goal() const { return goal_; }

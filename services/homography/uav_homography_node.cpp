@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "homography/uav_homography_core.hpp"
+#include "runtime/localization_messages.hpp"
 #include "runtime/rate_limited_log.hpp"
 
 namespace daisy::services::homography {
@@ -41,8 +42,9 @@ int runUavHomography(runtime::Service& service, const UavHomographyNodeOptions& 
 
   auto participant = service.makeParticipant();
   service.startHeartbeat(participant);
-  for (const char* name : {"processed.frames", "uav.tracked", "uav.lost", "uav.ambiguous", "dropped.stale"})
-    health.count(name, 0);
+  for (const char* name : {"processed.frames", "dropped.stale"}) health.count(name, 0);
+  for (const auto track : {localization::UavTrack::kTracked, localization::UavTrack::kLost, localization::UavTrack::kAmbiguous})
+    health.count(std::string("uav.") + localization::toString(track), 0);
   auto writer = participant.createWriter<msg::UavHomography>(transport::topics::kUavHomography);
   std::mutex mutex;  // the writer and the stamp: callbacks come from DDS threads
   std::int64_t last_stamp_ns = 0;
@@ -56,18 +58,14 @@ int runUavHomography(runtime::Service& service, const UavHomographyNodeOptions& 
     }
     last_stamp_ns = features.stamp_ns;
     const auto start = std::chrono::steady_clock::now();
-    const std::vector<msg::UavHomography> homographies = core.onFeatures(features);
+    const std::vector<localization::UavHomographySample> samples = core.onFeatures(runtime::toFrameObservations(features));
     health.count("time_us.uav_total", static_cast<std::uint64_t>(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count()));
-    for (const msg::UavHomography& h : homographies) {
-      if (!writer.write(h)) health.drop("write_failed");
-      switch (h.status) {
-        case msg::UavStatus::kTracked: health.count("uav.tracked"); break;
-        case msg::UavStatus::kLost: health.count("uav.lost"); break;
-        case msg::UavStatus::kAmbiguous: health.count("uav.ambiguous"); break;
-      }
-      if (h.status != msg::UavStatus::kTracked && status_log.allow())
-        log.info("drone {:016x}: {} ({})", h.uav_id, h.status == msg::UavStatus::kLost ? "lost" : "ambiguous", h.detail);
+    for (const localization::UavHomographySample& h : samples) {
+      if (!writer.write(runtime::toMessage(h))) health.drop("write_failed");
+      health.count(std::string("uav.") + localization::toString(h.status));
+      if (h.status != localization::UavTrack::kTracked && status_log.allow())
+        log.info("drone {:016x}: {} ({})", h.uav_id, localization::toString(h.status), h.detail);
     }
     health.count("processed.frames");
   };

@@ -93,12 +93,12 @@ int main(int argc, char** argv) {
         const double d = msSince(t0);
         if (outcome.status != daisy::feature::InputStatus::kOk) continue;
         t0 = Clock::now();
-        const auto samples = hom.onFeatures(outcome.features);
+        const auto samples = hom.onFeatures(daisy::runtime::toFrameObservations(outcome.features));
         const double h = msSince(t0);
         t0 = Clock::now();
         std::vector<daisy::msg::UavError> errors;
         for (const auto& sample : samples)
-          for (auto& e : fus.onHomography(sample).errors) errors.push_back(std::move(e));
+          for (const auto& e : fus.onHomography(sample).errors) errors.push_back(daisy::runtime::toMessage(e, fus.sourceId()));
         const double f = msSince(t0);
         t0 = Clock::now();
         const double t_s = static_cast<double>(tick->t_ns) * 1e-9;

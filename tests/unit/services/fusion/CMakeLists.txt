@@ -10,7 +10,8 @@ target_include_directories(services_fusion_node_test PRIVATE ${PROJECT_SOURCE_DI
 target_compile_definitions(services_fusion_node_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DAISY_FUSION="$<TARGET_FILE:daisy-fusion>")
 add_dependencies(services_fusion_node_test daisy-fusion)
-daisy_test(services_uav_core_test SOURCES uav_core_test.cpp LIBS daisy_uav_core daisy_uav_homography_core LABELS unit)
+daisy_test(services_uav_core_test SOURCES uav_core_test.cpp LIBS daisy_uav_core daisy_uav_homography_core
+  daisy_localization_messages LABELS unit)
 target_compile_definitions(services_uav_core_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The mothership's homography, fusion and servo services as processes (DDS domains 210-212).
 daisy_test(services_uav_process_test SOURCES uav_process_test.cpp LIBS daisy_uav_homography_core daisy_runtime

@@ -10,6 +10,7 @@
 #include "fusion_test_support.hpp"
 #include "geometry/uav_regulation.hpp"
 #include "homography/uav_homography_core.hpp"
+#include "runtime/localization_messages.hpp"
 #include "uav_test_support.hpp"
 
 namespace daisy::services::fusion {
@@ -30,8 +31,8 @@ using testing::MothershipSite;
 using testing::observe;
 
 /// Features through the homography core, each drone's sample through the fusion core.
-UavOutcome process(const UavHomographyCore& homographies, UavCore& fusion, const msg::FrameFeatures& f,
-                   std::vector<msg::UavHomography>* samples = nullptr) {
+UavOutcome process(const UavHomographyCore& homographies, UavCore& fusion, const localization::FrameObservations& f,
+                   std::vector<localization::UavHomographySample>* samples = nullptr) {
   UavOutcome out;
   const auto hs = homographies.onFeatures(f);
   for (const auto& h : hs) {
@@ -44,14 +45,10 @@ UavOutcome process(const UavHomographyCore& homographies, UavCore& fusion, const
 }
 
 /// RMS of p_b - G p_a (px).
-double transferErrorPx(const std::array<double, 9>& G_rm, const msg::TargetObservation& a, const msg::TargetObservation& b) {
-  Eigen::Matrix3d G;
-  for (int i = 0; i < 9; ++i) G(i / 3, i % 3) = G_rm[static_cast<std::size_t>(i)];
+double transferErrorPx(const Eigen::Matrix3d& G, const localization::TargetView& a, const localization::TargetView& b) {
   double sum2 = 0;
-  for (int k = 0; k < 4; ++k) {
-    const Eigen::Vector2d pa(a.corners_px[2 * k], a.corners_px[2 * k + 1]), pb(b.corners_px[2 * k], b.corners_px[2 * k + 1]);
-    sum2 += ((G * pa.homogeneous()).hnormalized() - pb).squaredNorm();
-  }
+  for (std::size_t k = 0; k < 4; ++k)
+    sum2 += ((G * a.corners_px[k].homogeneous()).hnormalized() - b.corners_px[k]).squaredNorm();
   return std::sqrt(sum2 / 4);
 }
 
@@ -69,36 +66,37 @@ TEST(UavCore, ExactCornersGiveThePapersErrorsOfTheTrueGeometry) {
     std::mt19937 rng(7);
     for (int trial = 0; trial < 50; ++trial) {
       std::vector<Pose> T_G_V;
-      const msg::FrameFeatures f = s.randomFrame(40.0 * (trial + 0.5) / 50, 1'000'000'000 + trial, rng, T_G_V);
-      std::vector<msg::UavHomography> samples;
+      const localization::FrameObservations f = s.randomFrame(40.0 * (trial + 0.5) / 50, 1'000'000'000 + trial, rng, T_G_V);
+      std::vector<localization::UavHomographySample> samples;
       const UavOutcome out = process(homographies, core, f, &samples);
       ASSERT_EQ(out.errors.size(), 3u);
       ASSERT_EQ(samples.size(), 3u);
       for (std::size_t i = 0; i < 3; ++i) {
         // The homographies carry the corners (eqs. (32)-(33)), and one free candidate is the known normal's.
-        const msg::UavHomography& h = samples[i];
-        EXPECT_LT(transferErrorPx(h.G.G, h.reference, h.drone), 1e-6);
+        const localization::UavHomographySample& h = samples[i];
+        ASSERT_TRUE(h.drone && h.reference);
+        EXPECT_LT(transferErrorPx(h.G.G, *h.reference, *h.drone), 1e-6);
         EXPECT_LT(transferErrorPx(h.G_rd.G, h.reference_apriori, h.desired), 1e-6);
-        EXPECT_LT(transferErrorPx(h.G_r.G, h.reference, h.reference_apriori), 1e-6);
-        for (const msg::UavPlaneHomography* plane : {&h.G, &h.G_rd, &h.G_r}) {
+        EXPECT_LT(transferErrorPx(h.G_r.G, *h.reference, h.reference_apriori), 1e-6);
+        for (const localization::UavPlaneHomography* plane : {&h.G, &h.G_rd, &h.G_r}) {
           ASSERT_GE(plane->chosen_index, 0);
           ASSERT_LT(static_cast<std::size_t>(plane->chosen_index), plane->candidates.size());
           const auto& chosen = plane->candidates[static_cast<std::size_t>(plane->chosen_index)];
-          EXPECT_GT(Eigen::Vector3d(chosen.n.data()).dot(Eigen::Vector3d(plane->known_normal.n.data())), 0.999);
+          EXPECT_GT(chosen.n.dot(plane->known_normal.n), 0.999);
           EXPECT_LT(plane->known_normal.reprojection_error_px, 1e-6);
         }
-        const msg::UavError& e = out.errors[i];
-        ASSERT_EQ(e.status, msg::UavStatus::kTracked) << e.detail;
+        const localization::UavErrorEstimate& e = out.errors[i];
+        ASSERT_EQ(e.status, localization::UavTrack::kTracked) << e.detail;
         const auto truth = s.trueErrors(i, T_G_V[i]);
-        EXPECT_LT((Eigen::Vector3d(e.e_v.data()) - truth.e_v).norm(), 1e-6) << "trial " << trial << " drone " << i;
-        EXPECT_LT((Eigen::Vector3d(e.e_omega.data()) - truth.e_w).norm(), 1e-6) << "trial " << trial << " drone " << i;
+        EXPECT_LT((e.e_v - truth.e_v).norm(), 1e-6) << "trial " << trial << " drone " << i;
+        EXPECT_LT((e.e_omega - truth.e_w).norm(), 1e-6) << "trial " << trial << " drone " << i;
       }
       // Each drone's pose in G, from the reference object's, and the mothership's once.
       EXPECT_EQ(out.poses.size(), 4u);
-      for (const msg::VehiclePose& p : out.poses) {
+      for (const UavPose& p : out.poses) {
         for (std::size_t i = 0; i < 3; ++i) {
           if (p.vehicle_id != runtime::stableId(s.drone(i).id)) continue;
-          EXPECT_LT((Eigen::Vector3d(p.T_G_V.position_m.data()) - T_G_V[i].translation()).norm(), 1e-6);
+          EXPECT_LT((p.estimate.T_G_V.translation() - T_G_V[i].translation()).norm(), 1e-6);
         }
       }
     }
@@ -111,7 +109,7 @@ TEST(UavCore, ADroneOutOfViewIsLostAndTheOthersAreTracked) {
   const UavHomographyCore homographies(*uavSiteFrom(s.site, "mothership", &goal).site, goal);
   UavCore core(*uavSiteFrom(s.site, "mothership", nullptr).site);
   const Pose T_G_C = scenario::cameraPoseAt(s.mothership(), s.camera(), 0);
-  msg::FrameFeatures f;
+  localization::FrameObservations f;
   f.camera_id = runtime::stableId(s.camera().id);
   f.stamp_ns = 5;
   f.targets.push_back(observe(s.reference(), s.reference().T_G_T, s.camera().intrinsics, T_G_C, 0.05));
@@ -119,16 +117,16 @@ TEST(UavCore, ADroneOutOfViewIsLostAndTheOthersAreTracked) {
                               T_G_C, 0.05));
   const UavOutcome out = process(homographies, core, f);
   ASSERT_EQ(out.errors.size(), 3u);
-  EXPECT_EQ(out.errors[0].status, msg::UavStatus::kLost);
-  EXPECT_EQ(out.errors[1].status, msg::UavStatus::kTracked) << out.errors[1].detail;
+  EXPECT_EQ(out.errors[0].status, localization::UavTrack::kLost);
+  EXPECT_EQ(out.errors[1].status, localization::UavTrack::kTracked) << out.errors[1].detail;
   EXPECT_LT(Eigen::Vector3d(out.errors[1].e_v.data()).norm(), 1e-6);  // at its desired pose
-  EXPECT_EQ(out.errors[2].status, msg::UavStatus::kLost);
+  EXPECT_EQ(out.errors[2].status, localization::UavTrack::kLost);
   // Without the reference object nobody is tracked.
   f.targets.erase(f.targets.begin());
   f.stamp_ns = 6;
   const UavOutcome without = process(homographies, core, f);
   ASSERT_EQ(without.errors.size(), 3u);
-  for (const auto& e : without.errors) EXPECT_EQ(e.status, msg::UavStatus::kLost);
+  for (const auto& e : without.errors) EXPECT_EQ(e.status, localization::UavTrack::kLost);
   EXPECT_TRUE(without.poses.empty());
 }
 
@@ -138,14 +136,14 @@ TEST(UavCore, ADroneThatCannotBeSolvedOrIsTooUncertainIsAmbiguousAndHasNoPose) {
   const UavHomographyCore homographies(*uavSiteFrom(s.site, "mothership", &goal).site, goal);
   std::mt19937 rng(5);
   std::vector<Pose> T_G_V;
-  msg::FrameFeatures f = s.randomFrame(3.0, 10, rng, T_G_V);
+  localization::FrameObservations f = s.randomFrame(3.0, 10, rng, T_G_V);
   // Drone 1's corners on one line: its G cannot be estimated.
   auto& c = f.targets[1].corners_px;
-  for (int k = 0; k < 4; ++k) c[2 * k + 1] = c[1] + 0.5 * (c[2 * k] - c[0]);
+  for (std::size_t k = 0; k < 4; ++k) c[k].y() = c[0].y() + 0.5 * (c[k].x() - c[0].x());
   UavCore core(*uavSiteFrom(s.site, "mothership", nullptr).site);
   const auto samples = homographies.onFeatures(f);
   ASSERT_EQ(samples.size(), 3u);
-  EXPECT_EQ(samples[0].status, msg::UavStatus::kAmbiguous);
+  EXPECT_EQ(samples[0].status, localization::UavTrack::kAmbiguous);
   EXPECT_NE(samples[0].detail.find("G"), std::string::npos) << samples[0].detail;
   UavOutcome out;
   for (const auto& h : samples) {
@@ -154,8 +152,8 @@ TEST(UavCore, ADroneThatCannotBeSolvedOrIsTooUncertainIsAmbiguousAndHasNoPose) {
     out.poses.insert(out.poses.end(), one.poses.begin(), one.poses.end());
   }
   ASSERT_EQ(out.errors.size(), 3u);
-  EXPECT_EQ(out.errors[0].status, msg::UavStatus::kAmbiguous);
-  EXPECT_EQ(out.errors[1].status, msg::UavStatus::kTracked) << out.errors[1].detail;
+  EXPECT_EQ(out.errors[0].status, localization::UavTrack::kAmbiguous);
+  EXPECT_EQ(out.errors[1].status, localization::UavTrack::kTracked) << out.errors[1].detail;
   for (const auto& p : out.poses) EXPECT_NE(p.vehicle_id, runtime::stableId(s.drone(0).id));
   // Errors whose uncertainty exceeds max_sigma: ambiguous, not steered by.
   UavOptions strict;
@@ -163,9 +161,57 @@ TEST(UavCore, ADroneThatCannotBeSolvedOrIsTooUncertainIsAmbiguousAndHasNoPose) {
   UavCore doubtful(*uavSiteFrom(s.site, "mothership", nullptr).site, strict);
   const UavOutcome uncertain = doubtful.onHomography(samples[1]);
   ASSERT_EQ(uncertain.errors.size(), 1u);
-  EXPECT_EQ(uncertain.errors[0].status, msg::UavStatus::kAmbiguous);
+  EXPECT_EQ(uncertain.errors[0].status, localization::UavTrack::kAmbiguous);
   EXPECT_NE(uncertain.errors[0].detail.find("uncertainty"), std::string::npos) << uncertain.errors[0].detail;
   for (const auto& p : uncertain.poses) EXPECT_NE(p.vehicle_id, runtime::stableId(s.drone(1).id));
+}
+
+TEST(UavCore, ASampleReadOffTheWireGivesTheFusionWhatTheInProcessOneDoes) {
+  const MothershipSite s;
+  const UavGoal goal = s.goal(0.3);
+  const UavHomographyCore homographies(*uavSiteFrom(s.site, "mothership", &goal).site, goal);
+  std::mt19937 rng(3);
+  std::vector<Pose> T_G_V;
+  localization::FrameObservations f = s.randomFrame(12.0, 77, rng, T_G_V);
+  f.targets.erase(f.targets.begin() + 3);  // drone 3 lost
+  const auto samples = homographies.onFeatures(runtime::toFrameObservations(runtime::toMessage(f)));
+  ASSERT_EQ(samples.size(), 3u);
+  UavCore in_process(*uavSiteFrom(s.site, "mothership", nullptr).site);
+  UavCore off_the_wire(*uavSiteFrom(s.site, "mothership", nullptr).site);
+  for (const auto& sample : samples) {
+    const localization::UavHomographySample read = runtime::toUavHomographySample(runtime::toMessage(sample));
+    EXPECT_EQ(read.drone.has_value(), sample.drone.has_value());
+    EXPECT_EQ(read.status, sample.status);
+    const UavOutcome a = in_process.onHomography(sample);
+    const UavOutcome b = off_the_wire.onHomography(read);
+    ASSERT_EQ(a.errors.size(), 1u);
+    ASSERT_EQ(b.errors.size(), 1u);
+    // The wire carries every field the fusion uses, bit for bit.
+    EXPECT_EQ(runtime::toMessage(a.errors[0], 1), runtime::toMessage(b.errors[0], 1));
+    ASSERT_EQ(a.poses.size(), b.poses.size());
+    for (std::size_t k = 0; k < a.poses.size(); ++k)
+      EXPECT_EQ(runtime::toMessage(a.poses[k].estimate, a.poses[k].vehicle_id, 1, a.poses[k].stamp_ns),
+                runtime::toMessage(b.poses[k].estimate, b.poses[k].vehicle_id, 1, b.poses[k].stamp_ns));
+  }
+  EXPECT_EQ(samples[2].status, localization::UavTrack::kLost);
+  // A goal's corners keep their family and code through the goal file and the wire.
+  const localization::TargetView& view = goal.targets[0];
+  const msg::TargetObservation o = runtime::toMessage(view);
+  EXPECT_EQ(o.family, "apriltag36h11");
+  EXPECT_EQ(o.code, view.code);
+  const auto back = runtime::toTargetView(o);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(back.corners_px[k], view.corners_px[k]);
+    EXPECT_EQ(back.covariances_px2[k], view.covariances_px2[k]);
+  }
+  const auto reread = homography::goalFromJson(homography::goalToJson(goal), "goal");
+  ASSERT_TRUE(reread.goal) << reread.error;
+  ASSERT_EQ(reread.goal->targets.size(), goal.targets.size());
+  for (std::size_t t = 0; t < goal.targets.size(); ++t) {
+    EXPECT_EQ(reread.goal->targets[t].target_id, goal.targets[t].target_id);
+    EXPECT_EQ(reread.goal->targets[t].code, goal.targets[t].code);
+    EXPECT_LT((reread.goal->targets[t].corners_px[2] - goal.targets[t].corners_px[2]).norm(), 1e-9);
+  }
 }
 
 TEST(UavCore, ASiteWithoutADronesDesiredPoseOrWithOtherIntrinsicsIsRefused) {

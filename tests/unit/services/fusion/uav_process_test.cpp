@@ -16,6 +16,7 @@
 #include "runtime/service.hpp"
 #include "transport/child_process.hpp"
 #include "transport/participant.hpp"
+#include "runtime/localization_messages.hpp"
 #include "uav_test_support.hpp"
 
 namespace daisy::services::fusion {
@@ -88,7 +89,7 @@ TEST_P(UavProcess, ExactFeaturesGiveTheTrueErrorsThroughBothServices) {
   bool through = false;
   for (int k = 0; k < 200 && !through; ++k) {
     std::vector<Pose> ignored;
-    features_writer.write(s.randomFrame(0.0, runtime::nowNs() - 10'000'000'000, rng, ignored));
+    features_writer.write(runtime::toMessage(s.randomFrame(0.0, runtime::nowNs() - 10'000'000'000, rng, ignored)));
     std::this_thread::sleep_for(100ms);
     std::lock_guard<std::mutex> lock(mutex);
     through = !errors.empty() && !commands.empty();
@@ -111,7 +112,7 @@ TEST_P(UavProcess, ExactFeaturesGiveTheTrueErrorsThroughBothServices) {
   for (int k = 0; k < kImages; ++k) {
     const std::int64_t stamp = epoch + k * 33'333'333;
     std::vector<Pose> T_G_V;
-    msg::FrameFeatures f = s.randomFrame(40.0 * (k + 0.5) / kImages, stamp, rng, T_G_V);
+    msg::FrameFeatures f = runtime::toMessage(s.randomFrame(40.0 * (k + 0.5) / kImages, stamp, rng, T_G_V));
     truth[stamp] = T_G_V;
     if (k >= kFrames && k < kFrames + kOut) {
       f.targets.erase(f.targets.begin() + 2);

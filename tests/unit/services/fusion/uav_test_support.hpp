@@ -33,20 +33,19 @@ inline bool inView(const scenario::Target& target, const Pose& T_G_T, const geom
 }
 
 /// The exact corners of `target` placed at T_G_T, seen from T_G_C, with corner covariance sigma_px².
-inline msg::TargetObservation observe(const scenario::Target& target, const Pose& T_G_T,
-                                      const geometry::CameraModel& camera, const Pose& T_G_C, double sigma_px) {
+inline localization::TargetView observe(const scenario::Target& target, const Pose& T_G_T,
+                                        const geometry::CameraModel& camera, const Pose& T_G_C, double sigma_px) {
   scenario::Target placed = target;
   placed.T_G_T = T_G_T;
   const auto seen = scenario::projectTarget(camera, T_G_C, placed);
   EXPECT_TRUE(seen.in_front && seen.facing && seen.inside_image) << target.id;
-  msg::TargetObservation o;
+  localization::TargetView o;
   o.family = "apriltag36h11";
   o.code = static_cast<std::uint32_t>(target.code);
   o.target_id = targetIdOf(target);
-  for (int k = 0; k < 4; ++k) {
-    o.corners_px[2 * k] = seen.corners_px[k].x();
-    o.corners_px[2 * k + 1] = seen.corners_px[k].y();
-    o.corner_covariance_px2[4 * k] = o.corner_covariance_px2[4 * k + 3] = sigma_px * sigma_px;
+  for (std::size_t k = 0; k < 4; ++k) {
+    o.corners_px[k] = seen.corners_px[k];
+    o.covariances_px2[k] = Eigen::Matrix2d::Identity() * sigma_px * sigma_px;
   }
   return o;
 }
@@ -82,10 +81,11 @@ struct MothershipSite {
 
   /// One image of the mothership's camera at scenario time t with every drone at a random level pose near
   /// its desired one and in view (T_G_V receives the drones' poses): exact corners, sigma 0.05 px.
-  msg::FrameFeatures randomFrame(double t, std::int64_t stamp_ns, std::mt19937& rng, std::vector<Pose>& T_G_V) const {
+  localization::FrameObservations randomFrame(double t, std::int64_t stamp_ns, std::mt19937& rng,
+                                              std::vector<Pose>& T_G_V) const {
     std::uniform_real_distribution<double> u(-1, 1);
     const Pose T_G_C = scenario::cameraPoseAt(mothership(), camera(), t);
-    msg::FrameFeatures f;
+    localization::FrameObservations f;
     f.camera_id = runtime::stableId(camera().id);
     f.vehicle_id = runtime::stableId(mothership().id);
     f.stamp_ns = stamp_ns;
