@@ -27,6 +27,7 @@ enum class UavTrack {
   kAmbiguous,  ///< a homography, a decomposition or the errors' uncertainty came out unusable
 };
 const char* toString(UavTrack track);
+inline constexpr std::array<UavTrack, 3> kUavTracks{UavTrack::kTracked, UavTrack::kLost, UavTrack::kAmbiguous};
 
 /// One solution of a Euclidean homography's decomposition, H = R + x_h nᵀ (the paper's frames), with the
 /// RMS distance (px) at which A H A⁻¹ carries the points.

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "camera/camera_core.hpp"
+#include "runtime/stream_clock.hpp"
 #include "runtime/latest_slot.hpp"
 
 namespace daisy::camera {
@@ -54,22 +55,21 @@ int runSynthetic(runtime::Service& service, const CameraOptions& options, Synthe
   log.info("camera {} renders from daisy/sim/truth ({})", options.camera, encodingName(synthetic.encoding()));
 
   std::uint64_t sequence = 0;
-  std::int64_t last_stamp_ns = 0;
+  runtime::StreamClock truth_clock;
   while (!service.stopRequested()) {
     auto truth = mailbox.take(std::chrono::milliseconds(200));
     if (!truth) continue;
-    if (truth->stamp_ns <= last_stamp_ns) {
-      // A duplicate or slightly older truth is stale; a jump back by more than a second is a restarted
-      // simulator, whose new clock is followed.
-      if (last_stamp_ns - truth->stamp_ns < 1'000'000'000) {
-        health.drop("stale_truth");
-        continue;
-      }
+    const std::int64_t previous_ns = truth_clock.last();
+    const runtime::StampOrder order = truth_clock.admit(truth->stamp_ns);
+    if (order == runtime::StampOrder::kStale) {
+      health.drop("stale_truth");
+      continue;
+    }
+    if (order == runtime::StampOrder::kRestarted) {
       health.count("restarts.truth_clock");
       log.warn("truth clock went back by {:.3f} s (simulator restarted?); following it",
-               static_cast<double>(last_stamp_ns - truth->stamp_ns) * 1e-9);
+               static_cast<double>(previous_ns - truth->stamp_ns) * 1e-9);
     }
-    last_stamp_ns = truth->stamp_ns;
     {
       std::lock_guard<std::mutex> lock(moved_mutex);
       for (const auto& [index, pose] : moved) synthetic.moveTarget(index, pose);

@@ -8,6 +8,7 @@
 #include "fusion/uav_core.hpp"
 #include "runtime/localization_messages.hpp"
 #include "runtime/rate_limited_log.hpp"
+#include "runtime/stream_clock.hpp"
 
 namespace daisy::services::fusion {
 
@@ -27,22 +28,18 @@ int runUavFusion(runtime::Service& service, const UavNodeOptions& options) {
   auto participant = service.makeParticipant();
   service.startHeartbeat(participant);
   for (const char* name : {"processed.homographies", "dropped.stale"}) health.count(name, 0);
-  for (const auto track : {localization::UavTrack::kTracked, localization::UavTrack::kLost, localization::UavTrack::kAmbiguous})
-    health.count(std::string("uav.") + localization::toString(track), 0);
+  for (const auto track : localization::kUavTracks) health.count(std::string("uav.") + localization::toString(track), 0);
   auto error_writer = participant.createWriter<msg::UavError>(transport::topics::kUavError);
   auto pose_writer = participant.createWriter<msg::VehiclePose>(transport::topics::kVehiclePose);
   std::mutex mutex;  // the core and the writers: callbacks come from DDS threads
-  std::map<std::uint64_t, std::int64_t> last_stamp_ns;  // by drone
+  std::map<std::uint64_t, runtime::StreamClock> clocks;  // by drone
   runtime::RateLimitedLog status_log;
   const auto onHomography = [&](const msg::UavHomography& h) {
     const std::lock_guard<std::mutex> lock(mutex);
-    std::int64_t& last = last_stamp_ns[h.uav_id];
-    // An older image than the last of this drone is stale, unless the stream restarted (1 s back).
-    if (h.stamp_ns <= last && last - h.stamp_ns < 1'000'000'000) {
+    if (clocks[h.uav_id].admit(h.stamp_ns) == runtime::StampOrder::kStale) {
       health.drop("stale");
       return;
     }
-    last = h.stamp_ns;
     const auto start = std::chrono::steady_clock::now();
     const UavOutcome outcome = core.onHomography(runtime::toUavHomographySample(h));
     health.count("time_us.uav_total", static_cast<std::uint64_t>(

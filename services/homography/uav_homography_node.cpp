@@ -7,6 +7,7 @@
 #include "homography/uav_homography_core.hpp"
 #include "runtime/localization_messages.hpp"
 #include "runtime/rate_limited_log.hpp"
+#include "runtime/stream_clock.hpp"
 
 namespace daisy::services::homography {
 
@@ -43,20 +44,17 @@ int runUavHomography(runtime::Service& service, const UavHomographyNodeOptions& 
   auto participant = service.makeParticipant();
   service.startHeartbeat(participant);
   for (const char* name : {"processed.frames", "dropped.stale"}) health.count(name, 0);
-  for (const auto track : {localization::UavTrack::kTracked, localization::UavTrack::kLost, localization::UavTrack::kAmbiguous})
-    health.count(std::string("uav.") + localization::toString(track), 0);
+  for (const auto track : localization::kUavTracks) health.count(std::string("uav.") + localization::toString(track), 0);
   auto writer = participant.createWriter<msg::UavHomography>(transport::topics::kUavHomography);
   std::mutex mutex;  // the writer and the stamp: callbacks come from DDS threads
-  std::int64_t last_stamp_ns = 0;
+  runtime::StreamClock clock;
   runtime::RateLimitedLog status_log;
   const auto onFeatures = [&](const msg::FrameFeatures& features) {
     const std::lock_guard<std::mutex> lock(mutex);
-    // An older image than the last is stale, unless the stream restarted (1 s back).
-    if (features.stamp_ns <= last_stamp_ns && last_stamp_ns - features.stamp_ns < 1'000'000'000) {
+    if (clock.admit(features.stamp_ns) == runtime::StampOrder::kStale) {
       health.drop("stale");
       return;
     }
-    last_stamp_ns = features.stamp_ns;
     const auto start = std::chrono::steady_clock::now();
     const std::vector<localization::UavHomographySample> samples = core.onFeatures(runtime::toFrameObservations(features));
     health.count("time_us.uav_total", static_cast<std::uint64_t>(

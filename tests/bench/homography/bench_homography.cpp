@@ -46,9 +46,7 @@ localization::SiteTarget tag(std::uint32_t code, const Eigen::Vector3d& position
 }
 
 Eigen::Matrix3d intrinsicMatrix(const msg::CameraInfo& info) {
-  Eigen::Matrix3d K;
-  K << info.fx_px, info.skew_px, info.cx_px, 0, info.fy_px, info.cy_px, 0, 0, 1;
-  return K;
+  return localization::checkCamera(runtime::toCalibration(info)).camera.value().K;  // as the services take it
 }
 
 /// What the core is handed, converted from the messages once (as the node converts each sample).

@@ -12,6 +12,7 @@
 #include "runtime/ids.hpp"
 #include "runtime/service.hpp"
 #include "runtime/stop_signal.hpp"
+#include "runtime/stream_clock.hpp"
 
 namespace daisy::runtime {
 namespace {
@@ -27,6 +28,19 @@ TEST(Ids, StableAndDistinct) {
   EXPECT_EQ(keys.size(), 587u + 7u);
   EXPECT_EQ(targetKey(kAprilTagFamily, 5) >> 32, 1u);
   EXPECT_EQ(targetKey("other", 5) >> 32 & 0x80000000u, 0x80000000u);
+}
+
+TEST(StreamClock, NewerIsTakenOlderIsStaleAndAJumpBackIsARestart) {
+  runtime::StreamClock clock(1'000'000'000);
+  EXPECT_EQ(clock.admit(5'000'000'000), runtime::StampOrder::kNewer);
+  EXPECT_EQ(clock.admit(5'000'000'000), runtime::StampOrder::kStale);  // a duplicate
+  EXPECT_EQ(clock.admit(4'100'000'000), runtime::StampOrder::kStale);  // 0.9 s back
+  EXPECT_EQ(clock.last(), 5'000'000'000);
+  EXPECT_EQ(clock.admit(5'000'000'001), runtime::StampOrder::kNewer);
+  EXPECT_EQ(clock.admit(1'000'000), runtime::StampOrder::kRestarted);  // the source began again
+  EXPECT_EQ(clock.last(), 1'000'000);
+  EXPECT_EQ(clock.admit(2'000'000), runtime::StampOrder::kNewer);  // its new clock is followed
+  EXPECT_STREQ(runtime::toString(runtime::StampOrder::kStale), "stale");
 }
 
 TEST(Health, CountsAndSources) {

@@ -19,9 +19,7 @@ inline Pose cameraInTarget(const msg::HomographyEstimate& estimate, std::size_t 
 
 /// K of a CameraInfo.
 inline Eigen::Matrix3d intrinsicMatrix(const msg::CameraInfo& info) {
-  Eigen::Matrix3d K;
-  K << info.fx_px, info.skew_px, info.cx_px, 0, info.fy_px, info.cy_px, 0, 0, 1;
-  return K;
+  return localization::checkCamera(runtime::toCalibration(info)).camera.value().K;  // as the services take it
 }
 
 /// What the node publishes for a frame, and the counters it adds.
