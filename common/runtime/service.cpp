@@ -1,4 +1,5 @@
 #include "runtime/service.hpp"
+#include "runtime/number_checks.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <unistd.h>
@@ -104,7 +105,7 @@ Service::Service(std::string name, std::string description) : name_(std::move(na
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   app_.add_option("--instance", options_.instance, "Instance name in heartbeats and logs (default: the service's)");
   app_.add_option("--heartbeat-period", options_.heartbeat_period_s, "Seconds between heartbeats")
-      ->check(CLI::Range(0.05, 60.0));
+      ->check(runtime::finiteRange(0.05, 60.0));
 }
 
 Service::~Service() {

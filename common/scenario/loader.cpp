@@ -376,8 +376,9 @@ ScenarioLoadResult parseScenario(const std::string& json_text, const std::string
   };
   try {
     json = Json::parse(json_text, find_duplicates);
-  } catch (const Json::parse_error& error) {
-    // nlohmann's text names line and column: "[json.exception.parse_error.101] parse error at line 3, ..."
+  } catch (const Json::exception& error) {
+    // A syntax error (parse_error) or a number no double holds, such as 1e400 (out_of_range). nlohmann's
+    // text names line and column: "[json.exception.parse_error.101] parse error at line 3, ..."
     const std::string what = error.what();
     const auto pos = what.find("] ");
     result.problem = "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2));
@@ -398,6 +399,9 @@ ScenarioLoadResult parseScenario(const std::string& json_text, const std::string
   } catch (const FieldError& error) {
     result.field = error.field;
     result.problem = error.problem;
+  } catch (const std::exception& error) {
+    // Whatever else a value can make a library throw is still one line about the file, not an abort.
+    result.problem = error.what();
   }
   return result;
 }

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "camera/camera_node.hpp"
+#include "runtime/number_checks.hpp"
 #include "runtime/service.hpp"
 
 int main(int argc, char** argv) {
@@ -12,7 +13,7 @@ int main(int argc, char** argv) {
   service.nameInstanceBy(options.camera);
   cli.add_option("--source", options.source, "synthetic, folder:DIR, video:FILE or device:N")->capture_default_str();
   cli.add_option("--fps", options.fps, "frame rate of folder/video/device sources (default: folder 10, video its own)")
-      ->check(CLI::PositiveNumber);
+      ->check(daisy::runtime::finitePositive());
   cli.add_option("--on-end", options.on_end, "when the source ends or fails: exit or wait")
       ->check(CLI::IsMember({"exit", "wait"}))
       ->capture_default_str();

@@ -1,6 +1,7 @@
 // daisy-fusion: localizes one vehicle from the targets its cameras see and daisy-chains new targets; for a
 // mothership, the regulation errors of the drones it sees against their desired poses.
 #include "fusion/fusion_node.hpp"
+#include "runtime/number_checks.hpp"
 #include "localization/uav_site.hpp"
 #include "fusion/uav_node.hpp"
 #include "runtime/service.hpp"
@@ -21,16 +22,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cli.add_option("--map-file", options.map_file, "the vehicle's target map (JSON), loaded at start, written on change");
   cli.add_option("--reference-distance", options.reference_distance_m, "d* of the reference views (m)")
-      ->check(CLI::PositiveNumber)
+      ->check(daisy::runtime::finitePositive())
       ->capture_default_str();
   cli.add_option("--wait-ms", options.wait_ms, "longest wait for an instant's pieces (ms)")
-      ->check(CLI::Range(0.0, 1000.0))
+      ->check(daisy::runtime::finiteRange(0.0, 1000.0))
       ->capture_default_str();
   cli.add_option("--map-publish-hz", options.map_publish_hz, "most map samples per target and second")
-      ->check(CLI::PositiveNumber)
+      ->check(daisy::runtime::finitePositive())
       ->capture_default_str();
   cli.add_option("--max-sigma", uav.max_sigma, "mothership: a drone whose errors' sigma exceeds it is ambiguous")
-      ->check(CLI::PositiveNumber)
+      ->check(daisy::runtime::finitePositive())
       ->capture_default_str();
   cli.add_flag("--free-tilt", uav.free_tilt,
                "mothership: estimate each drone's tilt from its image instead of taking it level (the paper's assumption)");

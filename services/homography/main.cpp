@@ -10,6 +10,7 @@
 #include <string>
 
 #include "homography/homography_core.hpp"
+#include "runtime/number_checks.hpp"
 #include "homography/homography_node.hpp"
 #include "homography/uav_homography_node.hpp"
 #include "localization/site.hpp"
@@ -65,17 +66,7 @@ int main(int argc, char** argv) {
   service.cli()
       .add_option("--reference-distance", reference_distance_m,
                   "d*: distance of a target's reference camera to the target plane (m)")
-      ->check(CLI::Validator(
-          [](std::string& value) {
-            double d = 0;
-            try {
-              d = std::stod(value);
-            } catch (const std::exception&) {
-            }
-            return d > 0 && std::isfinite(d) ? std::string()
-                                             : "must be a distance in metres > 0, not '" + value + "'";
-          },
-          "METRES > 0"));
+      ->check(runtime::finitePositive());
   UavHomographyNodeOptions uav;
   std::string write_goal;
   std::vector<std::string> goal_images;

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "runtime/service.hpp"
+#include "runtime/number_checks.hpp"
 #include "sim/sim_node.hpp"
 
 int main(int argc, char** argv) {
@@ -9,12 +10,12 @@ int main(int argc, char** argv) {
   daisy::sim::SimOptions options;
   auto& cli = service.cli();
   cli.add_option("--rate", options.rate, "simulated seconds per wall-clock second")
-      ->check(CLI::PositiveNumber)
+      ->check(daisy::runtime::finitePositive())
       ->capture_default_str();
   auto* epoch = cli.add_option("--epoch-ns", options.epoch_ns, "stamp of t = 0 in ns (default: now + 0.5 s)")
-                    ->check(CLI::PositiveNumber);
+                    ->check(daisy::runtime::finitePositive());
   cli.add_option("--duration", options.duration_s, "simulated seconds to play (default: last waypoint time)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(daisy::runtime::finiteNonNegative());
   cli.add_option("--on-end", options.on_end, "after the last tick: exit or wait")
       ->check(CLI::IsMember({"exit", "wait"}))
       ->capture_default_str();

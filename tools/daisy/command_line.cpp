@@ -1,4 +1,5 @@
 #include "command_line.hpp"
+#include "runtime/number_checks.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cstdlib>
@@ -39,7 +40,7 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
       ->check(CLI::ExistingFile);
   double duration = 0;
   CLI::Option* duration_opt =
-      demo_cmd->add_option("--duration", duration, "Simulated seconds to run (default: the scenario's)")->check(CLI::PositiveNumber);
+      demo_cmd->add_option("--duration", duration, "Simulated seconds to run (default: the scenario's)")->check(runtime::finitePositive());
   demo_cmd->add_option("--dds", demo.dds, "fastdds, cyclonedds or mixed (camera and feature on cyclonedds)")
       ->check(CLI::IsMember({"fastdds", "cyclonedds", "mixed"}))
       ->capture_default_str();
@@ -49,7 +50,7 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
   demo_cmd->add_option("--estimator", demo.estimator, "Fusion's primary estimator: rig or seed")
       ->check(CLI::IsMember({"rig", "seed"}))
       ->capture_default_str();
-  demo_cmd->add_option("--rate", demo.rate, "Simulated seconds per wall second")->check(CLI::PositiveNumber)->capture_default_str();
+  demo_cmd->add_option("--rate", demo.rate, "Simulated seconds per wall second")->check(runtime::finitePositive())->capture_default_str();
   demo_cmd->add_option("--bin-dir", demo.bin_dir, "Directory of the daisy-<service> executables (default: daisy's own)")
       ->check(CLI::ExistingDirectory);
   demo_cmd->add_option("--goal", demo.goal_path,
@@ -60,7 +61,7 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
   demo_cmd->add_option("--startup-timeout", demo.startup_timeout_s, "Seconds to wait for every service's heartbeat")
-      ->check(CLI::PositiveNumber)
+      ->check(runtime::finitePositive())
       ->capture_default_str();
 
   auto addInspect = [&](CLI::App* cmd) {
@@ -71,12 +72,12 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
   };
   CLI::App* topics_cmd = app.add_subcommand("topics", "Writers and samples/s of every daisy topic");
   addInspect(topics_cmd);
-  topics_cmd->add_option("--seconds", inspect.seconds, "How long to count")->check(CLI::PositiveNumber)->capture_default_str();
+  topics_cmd->add_option("--seconds", inspect.seconds, "How long to count")->check(runtime::finitePositive())->capture_default_str();
   CLI::App* echo_cmd = app.add_subcommand("echo", "Print every sample of a topic as one JSON object per line");
   echo_cmd->add_option("topic", inspect.topic, "e.g. daisy/vehicle/pose or daisy/camera/wmr1-fwd/image")->required();
   addInspect(echo_cmd);
   echo_cmd->add_option("--count", inspect.count, "Stop after this many samples (default: until Ctrl-C)");
-  echo_cmd->add_option("--timeout", inspect.timeout_s, "Stop after this many seconds (default: no limit)")->check(CLI::NonNegativeNumber);
+  echo_cmd->add_option("--timeout", inspect.timeout_s, "Stop after this many seconds (default: no limit)")->check(runtime::finiteNonNegative());
 
   ParseOutcome outcome;
   std::vector<std::string> reversed(args.rbegin(), args.rend());

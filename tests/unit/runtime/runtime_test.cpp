@@ -10,6 +10,7 @@
 
 #include "runtime/health.hpp"
 #include "runtime/ids.hpp"
+#include "runtime/number_checks.hpp"
 #include "runtime/service.hpp"
 #include "runtime/stop_signal.hpp"
 #include "runtime/stream_clock.hpp"
@@ -41,6 +42,19 @@ TEST(StreamClock, NewerIsTakenOlderIsStaleAndAJumpBackIsARestart) {
   EXPECT_EQ(clock.last(), 1'000'000);
   EXPECT_EQ(clock.admit(2'000'000), runtime::StampOrder::kNewer);  // its new clock is followed
   EXPECT_STREQ(runtime::toString(runtime::StampOrder::kStale), "stale");
+}
+
+TEST(NumberChecks, RefuseWhatIsNotAFiniteNumberInBounds) {
+  const auto check = [&](const CLI::Validator& c, std::string value) { return c(value); };
+  EXPECT_EQ(check(runtime::finitePositive(), "2.5"), "");
+  for (const char* bad : {"nan", "inf", "-1", "0", "", "3m", "1e400"})
+    EXPECT_NE(check(runtime::finitePositive(), bad), "") << bad;
+  EXPECT_EQ(check(runtime::finiteNonNegative(), "0"), "");
+  EXPECT_NE(check(runtime::finiteNonNegative(), "-0.1"), "");
+  EXPECT_NE(check(runtime::finiteNonNegative(), "nan"), "");
+  EXPECT_EQ(check(runtime::finiteRange(0.05, 60.0), "60"), "");
+  for (const char* bad : {"nan", "0.01", "60.5", "-inf"})
+    EXPECT_NE(check(runtime::finiteRange(0.05, 60.0), bad), "") << bad;
 }
 
 TEST(Health, CountsAndSources) {
@@ -114,6 +128,27 @@ TEST(Service, BadInputEndsWithExitCode2) {
     const std::string err = testing::internal::GetCapturedStderr();
     EXPECT_NE(err.find("daisy-d: "), std::string::npos) << err;
     EXPECT_NE(err.find("bad.json"), std::string::npos) << err;
+  }
+  // NaN and infinity are not numbers an option can mean, on the command line or in a config file.
+  for (const char* value : {"nan", "NaN", "inf", "-inf", "1e400", "0.01", "61"}) {
+    Service service("f", "test");
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(parseArgs(service, {"--heartbeat-period", value}), 2) << value;
+    testing::internal::GetCapturedStderr();
+  }
+  {
+    const auto config = dir / "nan.toml";
+    std::ofstream(config) << "heartbeat-period = nan\n";
+    Service service("g", "test");
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(parseArgs(service, {"--config", config.string()}), 2);
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_NE(err.find("finite"), std::string::npos) << err;
+  }
+  {
+    Service service("h", "test");
+    EXPECT_EQ(parseArgs(service, {"--heartbeat-period", "0.5"}), std::nullopt);
+    EXPECT_DOUBLE_EQ(service.options().heartbeat_period_s, 0.5);
   }
   {
     Service service("e", "test");

@@ -397,6 +397,22 @@ TEST(ScenarioLoader, ReportsJsonSyntaxErrorWithLine) {
       << result.message();
 }
 
+TEST(ScenarioLoader, ANumberNoDoubleHoldsIsAnErrorNotAnAbort) {
+  for (const char* number : {"1e400", "-1e400"}) {
+    Json json = validScenario();
+    const std::string text = json.dump();
+    const std::string key = "\"blur_sigma_px\":";
+    const auto at = text.find(key);
+    ASSERT_NE(at, std::string::npos);
+    const auto end = text.find_first_of(",}", at + key.size());
+    const std::string hostile = text.substr(0, at + key.size()) + number + text.substr(end);
+    const ScenarioLoadResult result = parseScenario(hostile, "big.json");
+    ASSERT_FALSE(result.ok()) << number;
+    EXPECT_EQ(result.message().rfind("big.json: invalid JSON: ", 0), 0u) << result.message();
+    EXPECT_NE(result.message().find(number), std::string::npos) << result.message();
+  }
+}
+
 TEST(ScenarioLoader, RejectsRepeatedKey) {
   const ScenarioLoadResult result =
       parseScenario(R"({"name": "a", "targets": [{"id": "x", "id": "y"}]})", "dup.json");
