@@ -5,6 +5,7 @@ add_library(daisy_localization
   camera_intake.cpp
   gated_mean.cpp
   pose_jacobians.cpp
+  pose_track.cpp
   reference_view.cpp
   rig_estimator.cpp
   seed_estimator.cpp

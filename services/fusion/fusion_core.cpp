@@ -34,6 +34,16 @@ const char* toString(InstantEvent event) {
   return "unknown";
 }
 
+namespace {
+
+localization::TrackOptions trackOptionsOf(const FusionOptions& options) {
+  localization::TrackOptions track = options.track;
+  track.planar = !options.air_vehicle;
+  return track;
+}
+
+}  // namespace
+
 FusionOptions fusionOptionsFor(const scenario::Scenario& site, const std::string& vehicle_name,
                                Estimator primary) {
   const auto vehicle = localization::siteVehicle(site, vehicle_name);
@@ -52,7 +62,7 @@ FusionOptions fusionOptionsFor(const scenario::Scenario& site, const std::string
 
 FusionCore::FusionCore(FusionOptions options, const std::vector<localization::SiteTarget>& site,
                        mapping::TargetMap map)
-    : options_(std::move(options)), map_(options_.promotion), sync_(options_.sync) {
+    : options_(std::move(options)), map_(options_.promotion), sync_(options_.sync), track_(trackOptionsOf(options_)) {
   for (const auto& target : site) {
     if (target.surveyed_T_G_T) {
       map_.addSurveyed(target.info, *target.surveyed_T_G_T);
@@ -195,6 +205,9 @@ InstantResult FusionCore::estimate(const PendingInstant& pending) {
     result.counters.push_back(toString(InstantEvent::kSkippedNoEstimate));
     return result;
   }
+  result.track = track_.update(pending.stamp_ns, primary->T_G_V, primary->covariance);
+  result.counters.push_back(std::string("track.") + localization::toString(result.track->decision));
+  if (!localization::isTaken(result.track->decision)) return result;
   result.poses.push_back({options_.source_id, *primary});
   if (result.rig && !rig_first) result.poses.push_back({options_.rig_source_id, *result.rig});
   if (result.seed && rig_first) result.poses.push_back({options_.seed_source_id, *result.seed});

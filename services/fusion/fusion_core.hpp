@@ -5,6 +5,9 @@
 /// (localization/rig_estimator.hpp), and the daisy-chaining of new targets into the vehicle's target map
 /// (localization/target_chaining.hpp, case IV; mapping/target_map.hpp).
 ///
+/// Every primary pose is checked against the vehicle's track (localization/pose_track.hpp): an outlier
+/// ("track.outlier") goes out as no pose at all, primary or the estimators' own, and chains no target.
+///
 /// Primary: the selected estimator's pose; when it has none at an instant (the seed method without
 /// homographies), the other estimator's, counted as "fallback.primary_from_<rig|seed>", so poses keep
 /// coming while the homography service restarts. The rig estimator starts from the previous pose (when at
@@ -21,6 +24,7 @@
 
 #include "fusion/instant_sync.hpp"
 #include "localization/camera_intake.hpp"
+#include "localization/pose_track.hpp"
 #include "localization/site.hpp"
 #include "localization/target_chaining.hpp"
 #include "localization/vehicle_estimate.hpp"
@@ -52,6 +56,8 @@ struct FusionOptions {
   /// Target observations with a larger reprojection RMS are not fused.
   double max_target_rms_px = 2.0;
   mapping::PromotionRule promotion;
+  /// The track the primary pose is checked against (its `planar` follows air_vehicle).
+  localization::TrackOptions track;
 };
 
 /// The options for vehicle `vehicle_name` of `site`. Throws std::invalid_argument naming the vehicle
@@ -88,10 +94,12 @@ struct InstantResult {
   std::optional<VehicleEstimate> seed;
   /// Which estimator produced the primary pose.
   std::optional<Estimator> primary_from;
+  /// What the track made of the primary pose (an outlier is not in `poses`).
+  std::optional<localization::TrackCheck> track;
   /// Targets whose map entry changed.
   std::vector<std::uint64_t> changed_targets;
   /// Heartbeat counters to add 1 to, each derived from an event enum (InstantEvent, SeedEvent,
-  /// ChainEvent, mapping::ObserveResult).
+  /// ChainEvent, TrackDecision, mapping::ObserveResult).
   std::vector<std::string> counters;
   int cameras = 0;
   int homographies = 0;
@@ -131,6 +139,7 @@ class FusionCore {
   InstantSynchronizer sync_;
   std::map<std::uint64_t, localization::RigCamera> cameras_;
   std::optional<std::pair<std::int64_t, Pose>> previous_pose_;
+  localization::PoseTrack track_;
 };
 
 }  // namespace daisy::services::fusion

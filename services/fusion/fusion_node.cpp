@@ -42,6 +42,7 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
   std::condition_variable wake;
   bool input_arrived = false;
   RateLimitedLog drop_log;
+  RateLimitedLog track_log;
 
   // Every input's decision is counted under the name its enum gives ("accepted.<topic>",
   // "ignored.<reason>", "dropped.<reason>"); drops are logged at a limited rate.
@@ -70,6 +71,8 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
                            "dropped.unknown_camera", "dropped.future_stamp"}) {
     health.count(name, 0);
   }
+  for (const auto decision : localization::kTrackDecisions)
+    health.count(std::string("track.") + localization::toString(decision), 0);
   auto pose_writer = participant.createWriter<msg::VehiclePose>(transport::topics::kVehiclePose);
   auto map_writer = participant.createWriter<msg::TargetEstimate>(transport::topics::kMapTargets);
 
@@ -166,6 +169,11 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
       if (!results.empty()) health.count("time_us.fusion_total", static_cast<std::uint64_t>(fusion_us));
       for (auto& r : results) {
         for (const auto& c : r.counters) health.count(c);
+        if (r.track && r.track->decision == localization::TrackDecision::kOutlier && track_log.allow())
+          log.warn("stamp {}: pose gated out, d² {:.1f} from the track's prediction", r.stamp_ns, r.track->mahalanobis2);
+        if (r.track && r.track->decision == localization::TrackDecision::kReinitialised)
+          log.warn("stamp {}: the track restarts where {} agreeing poses put the vehicle", r.stamp_ns,
+                   core_options.track.reinitialise_after);
         for (const auto& pose : r.poses) {
           if (!pose_writer.write(runtime::toMessage(pose.estimate, core_options.vehicle_id, pose.source_id, r.stamp_ns)))
             health.drop("write_failed");

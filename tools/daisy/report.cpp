@@ -595,6 +595,19 @@ std::string summaryText(const json& report) {
     dropped << "\n";
   }
   out << "dropped input (last heartbeat): " << (dropped.str().empty() ? "none\n" : "\n" + dropped.str());
+  // The fusion services' tracks: poses gated out (not published) and tracks restarted.
+  std::ostringstream gated;
+  for (const json& s : summary.at("services")) {
+    const json& c = s.at("counters");
+    const auto outliers = c.value("track.outlier", std::uint64_t{0});
+    const auto restarts = c.value("track.reinitialised", std::uint64_t{0});
+    if (!c.contains("track.outlier")) continue;
+    gated << "  " << s.value("name", "?") << ": " << outliers << " gated out, " << restarts << " restarts of "
+          << c.value("track.consistent", std::uint64_t{0}) + c.value("track.started", std::uint64_t{0}) + outliers +
+                 restarts
+          << " poses\n";
+  }
+  if (!gated.str().empty()) out << "poses checked against each vehicle's track (last heartbeat):\n" << gated.str();
   const json& died = summary.at("services_died");
   out << "services: " << summary.at("services").size() << ", ";
   if (died.empty()) {

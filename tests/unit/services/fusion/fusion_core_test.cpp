@@ -129,6 +129,44 @@ TEST_F(FusionCoreTest, ChainsTargetsAlongTheAisleWithinTwoMillimetresFromExactCo
   }
 }
 
+TEST_F(FusionCoreTest, AMisreadTargetIsGatedOutPublishesNothingAndChainsNothing) {
+  FusionCore core = makeCore();
+  auto h = makeHomographyCore();
+  for (double t = 0; t <= 3.0; t += 1.0 / 30) feed(core, t, &h, stampAt(t));
+  // One camera's instant sees one target, misread as another localizing target of the map: the pose from
+  // it is as exact as ever, but where that other target would put the vehicle.
+  const double t = 3.0 + 1.0 / 30;
+  auto f = exactFeatures(site_, *vehicle_, vehicle_->cameras.front(), t, stampAt(t));
+  ASSERT_FALSE(f.targets.empty());
+  f.targets.resize(1);
+  std::uint64_t misread = 0;
+  for (const auto& [id, entry] : core.map().entries())
+    if (entry.localizes() && id != f.targets[0].target_id &&
+        (entry.T_G_T.translation() - core.map().find(f.targets[0].target_id)->T_G_T.translation()).norm() > 0.3)
+      misread = id;
+  ASSERT_NE(misread, 0u) << "no other localizing target";
+  f.targets[0].target_id = misread;
+  const std::map<std::uint64_t, mapping::MapEntry> before = core.map().entries();
+  EXPECT_EQ(core.onFeatures(f, stampAt(t)), InputDecision::kAccepted);
+  const auto misled = core.poll(stampAt(t) + 100'000'000);  // past the wait for the other camera
+  ASSERT_EQ(misled.size(), 1u);
+  ASSERT_TRUE(misled[0].rig);
+  EXPECT_GT(positionError(misled[0].rig->T_G_V, t), 0.3);
+  ASSERT_TRUE(misled[0].track);
+  EXPECT_EQ(misled[0].track->decision, localization::TrackDecision::kOutlier);
+  EXPECT_TRUE(misled[0].poses.empty());
+  EXPECT_TRUE(misled[0].changed_targets.empty());
+  EXPECT_NE(std::find(misled[0].counters.begin(), misled[0].counters.end(), "track.outlier"), misled[0].counters.end());
+  for (const auto& [id, entry] : core.map().entries()) EXPECT_EQ(entry.revision, before.at(id).revision) << id;
+  // The next right instant goes out as before.
+  const double next = t + 1.0 / 30;
+  const auto results = feed(core, next, &h, stampAt(next));
+  ASSERT_EQ(results.size(), 1u);
+  ASSERT_FALSE(results[0].poses.empty());
+  EXPECT_EQ(results[0].track->decision, localization::TrackDecision::kConsistent);
+  EXPECT_LT(positionError(results[0].poses[0].estimate.T_G_V, next), 1e-4);
+}
+
 TEST_F(FusionCoreTest, AirVehicleIsEstimatedWithSixDegreesOfFreedom) {
   site_.vehicles[0].kind = scenario::VehicleKind::kAir;
   FusionCore core = makeCore();
