@@ -5,23 +5,13 @@
 
 #include "geometry/pose_estimation.hpp"
 #include "geometry/rotation.hpp"
+#include "planar_poses.hpp"
 
 namespace daisy::localization {
 namespace {
 
-Pose planarPoseAt(double x, double y, double yaw) {
-  Pose T = Pose::Identity();
-  T.linear() = geometry::yawRotation(yaw);
-  T.translation() = Eigen::Vector3d(x, y, 0);
-  return T;
-}
-
-Matrix6 planarCovarianceOf(double sigma_xy, double sigma_yaw) {
-  Matrix6 C = Matrix6::Zero();
-  C(0, 0) = C(1, 1) = sigma_xy * sigma_xy;
-  C(5, 5) = sigma_yaw * sigma_yaw;
-  return C;
-}
+using testing::planarCovarianceOf;
+using testing::planarPoseAt;
 
 TEST(GatedMean, WeighsEstimatesByTheirInformation) {
   // x = 0 with σ 1 cm and x = 0.05 with σ 2 cm: weights 4 : 1, mean 0.01, variance 1 / (1/σ1² + 1/σ2²).

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "geometry/rotation.hpp"
+#include "planar_poses.hpp"
 #include "localization/gated_mean.hpp"
 
 namespace daisy::localization {
@@ -15,19 +16,8 @@ namespace {
 
 constexpr std::int64_t kFrameNs = 33'333'333;  // 30 Hz
 
-Pose planarPose(double x, double y, double yaw) {
-  Pose T = Pose::Identity();
-  T.linear() = geometry::yawRotation(yaw);
-  T.translation() = Eigen::Vector3d(x, y, 0);
-  return T;
-}
-
-Matrix6 planarCovariance(double sigma_xy, double sigma_yaw) {
-  Matrix6 C = Matrix6::Zero();
-  C(0, 0) = C(1, 1) = sigma_xy * sigma_xy;
-  C(5, 5) = sigma_yaw * sigma_yaw;
-  return C;
-}
+using testing::planarCovarianceOf;
+using testing::planarPoseAt;
 
 struct Waypoint {
   double t, x, y, yaw;
@@ -52,18 +42,18 @@ Pose poseAt(const std::vector<Waypoint>& w, double t) {
   std::size_t i = 0;
   while (i + 2 < w.size() && w[i + 1].t <= t) ++i;
   const double a = std::clamp((t - w[i].t) / (w[i + 1].t - w[i].t), 0.0, 1.0);
-  return planarPose((1 - a) * w[i].x + a * w[i + 1].x, (1 - a) * w[i].y + a * w[i + 1].y,
+  return planarPoseAt((1 - a) * w[i].x + a * w[i + 1].x, (1 - a) * w[i].y + a * w[i + 1].y,
                     (1 - a) * w[i].yaw + a * w[i + 1].yaw);
 }
 
 /// A fix: the true pose with noise of σ 2 mm and 0.2°, as its covariance says.
 Pose noisy(const Pose& T, std::mt19937& rng) {
   std::normal_distribution<double> n(0, 1);
-  return planarPose(T.translation().x() + 0.002 * n(rng), T.translation().y() + 0.002 * n(rng),
+  return planarPoseAt(T.translation().x() + 0.002 * n(rng), T.translation().y() + 0.002 * n(rng),
                     geometry::yawOf(T.linear()) + 0.2 * M_PI / 180 * n(rng));
 }
 
-const Matrix6 kFixCovariance = planarCovariance(0.002, 0.2 * M_PI / 180);
+const Matrix6 kFixCovariance = planarCovarianceOf(0.002, 0.2 * M_PI / 180);
 
 TEST(PoseTrack, TakesEveryFixOfStopsReversalsAndUTurnsWithMissingFixes) {
   const auto day = aisleDay();
@@ -109,7 +99,7 @@ TEST(PoseTrack, RefusesAGrossWrongFixAndTakesTheNextRightOne) {
     std::int64_t stamp = 0;
     PoseTrack track = trackAfter(5.0, &stamp);  // moving at 0.5 m/s
     const Pose truth = poseAt(day, stamp * 1e-9);
-    const Pose bad = planarPose(truth.translation().x() + wrong.dx, truth.translation().y(),
+    const Pose bad = planarPoseAt(truth.translation().x() + wrong.dx, truth.translation().y(),
                                 geometry::yawOf(truth.linear()) + wrong.dyaw);
     const TrackCheck c = track.update(stamp, bad, kFixCovariance);
     EXPECT_EQ(c.decision, TrackDecision::kOutlier) << wrong.what << ": d² " << c.mahalanobis2;
@@ -127,7 +117,7 @@ TEST(PoseTrack, GatesAFixSomeCentimetresOrDegreesOffAt30Hz) {
       std::int64_t stamp = 0;
       PoseTrack track = trackAfter(5.0, &stamp);
       const Pose truth = poseAt(day, stamp * 1e-9);
-      const Pose off = planarPose(truth.translation().x() + (yaw ? 0 : offset), truth.translation().y(),
+      const Pose off = planarPoseAt(truth.translation().x() + (yaw ? 0 : offset), truth.translation().y(),
                                   geometry::yawOf(truth.linear()) + (yaw ? offset : 0));
       if (track.update(stamp, off, kFixCovariance).decision == TrackDecision::kOutlier) return offset;
     }
@@ -145,7 +135,7 @@ TEST(PoseTrack, RestartsWhereAgreeingFixesSayTheVehicleIsAfterItWasCarriedAway) 
   std::int64_t stamp = 0;
   PoseTrack track = trackAfter(3.0, &stamp);
   // Carried 3 m to the side while standing still: the fixes agree with one another, not with the track.
-  const Pose there = planarPose(1.0, 3.0, 0.5);
+  const Pose there = planarPoseAt(1.0, 3.0, 0.5);
   const int after = track.options().reinitialise_after;
   for (int k = 1; k <= after + 3; ++k, stamp += kFrameNs) {
     const TrackDecision d = track.update(stamp, there, kFixCovariance).decision;
@@ -168,7 +158,7 @@ TEST(PoseTrack, WrongFixesThatDisagreeAmongThemselvesNeverTakeOver) {
   std::uniform_real_distribution<double> distance(5, 8), angle(-M_PI, M_PI);
   for (int k = 0; k < 20; ++k, stamp += kFrameNs) {
     const double d = distance(rng), a = angle(rng);
-    const Pose wrong = planarPose(at.translation().x() + d * std::cos(a), at.translation().y() + d * std::sin(a), angle(rng));
+    const Pose wrong = planarPoseAt(at.translation().x() + d * std::cos(a), at.translation().y() + d * std::sin(a), angle(rng));
     EXPECT_EQ(track.update(stamp, wrong, kFixCovariance).decision, TrackDecision::kOutlier) << k;
   }
 }
@@ -176,9 +166,9 @@ TEST(PoseTrack, WrongFixesThatDisagreeAmongThemselvesNeverTakeOver) {
 TEST(PoseTrack, AGapOrAStampGoingBackStartsAgain) {
   std::int64_t stamp = 0;
   PoseTrack track = trackAfter(3.0, &stamp);
-  const Pose far = planarPose(10, 10, 1);
+  const Pose far = planarPoseAt(10, 10, 1);
   EXPECT_EQ(track.update(stamp + 3'000'000'000, far, kFixCovariance).decision, TrackDecision::kStarted);
-  EXPECT_EQ(track.update(1000, planarPose(0, 0, 0), kFixCovariance).decision, TrackDecision::kStarted);
+  EXPECT_EQ(track.update(1000, planarPoseAt(0, 0, 0), kFixCovariance).decision, TrackDecision::kStarted);
 }
 
 TEST(PoseTrack, AnAirVehicleIsGatedOnAllSixDegreesOfFreedom) {
