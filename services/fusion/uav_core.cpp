@@ -35,7 +35,7 @@ Eigen::Matrix<double, 6, 6> rotatedCovariance(const Eigen::Matrix<double, 6, 6>&
 
 /// First order: J C Jᵀ over the 32 corner coordinates (current drone, current reference, goal drone, goal
 /// reference), J by forward differences of the whole chain from the corners (homographies included). nullopt when a perturbed
-/// chain fails (degenerate corners).
+/// chain fails (degenerate corners). `h` is tracked: it has the drone's and the reference object's views.
 std::optional<Eigen::Matrix<double, 6, 6>> errorCovariance(const UavHomographySample& h,
                                                            const geometry::uav::RegulationError& e,
                                                            const Eigen::Matrix3d& A, const Eigen::Matrix3d& R_star_r,
