@@ -13,10 +13,19 @@
 /// published. Outliers that agree among themselves (each within the gate of a candidate track started at
 /// the first of them) for `reinitialise_after` fixes in a row mean the vehicle really is elsewhere (carried
 /// away, or the track began on a wrong fix): the track restarts from the candidate.
+///
+/// With no fix (no target in view, or an outlier) the pose coasts, for at most `max_coast_ns` after the
+/// last fix, with the filter's covariance P_δδ grown by Q (what the motion model allows: the vehicle may
+/// stop or turn). The filter's velocity follows every fix at this σ_a, so the coasted pose itself moves on
+/// the least-squares line through the fixes of the last `coast_window_ns` (position and rotation, each
+/// free axis against time; at 30 Hz and 2 mm of noise its velocity is good to about 4 mm/s instead of the
+/// filter's several cm/s). The first fix after a coast says how far the coasted pose was from it.
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <deque>
 #include <optional>
+#include <utility>
 
 #include "localization/pose_jacobians.hpp"
 
@@ -39,6 +48,11 @@ struct TrackOptions {
   int reinitialise_after = 5;
   /// A longer gap between fixes (or a fix older than the last) starts the track again.
   std::int64_t max_gap_ns = 2'000'000'000;
+  /// The longest a pose coasts without a fix (at most max_gap_ns: a coast never outlives its track).
+  /// At the σ_a above, the coasted position's σ after 1 s is about 1.2 m, after 2 s 3.3 m.
+  std::int64_t max_coast_ns = 1'000'000'000;
+  /// The fixes the coasted pose's line is fitted to (at least three; fewer: the filter's velocity).
+  std::int64_t coast_window_ns = 500'000'000;
 };
 
 /// What the track made of a fix.
@@ -58,6 +72,18 @@ struct TrackCheck {
   TrackDecision decision = TrackDecision::kStarted;
   /// d² of the fix against the track's prediction (0 for a started track).
   double mahalanobis2 = 0;
+  /// Time since the track's last fix and how far the fix is from the track's prediction (position m,
+  /// rotation rad), when there was a track (also one too old to continue).
+  std::int64_t since_fix_ns = 0;
+  double correction_m = 0;
+  double correction_rad = 0;
+};
+
+/// The pose coasted on the motion model at an instant without a fix.
+struct CoastedPose {
+  Pose T_G_V = Pose::Identity();
+  Matrix6 covariance = Matrix6::Zero();  ///< over (δt, δθ) in G
+  std::int64_t since_fix_ns = 0;
 };
 
 class PoseTrack {
@@ -70,6 +96,9 @@ class PoseTrack {
 
   /// The track's pose at its last fix, when it has one.
   std::optional<Pose> pose() const;
+  /// The coasted pose at `stamp_ns`: nullopt without a track, at or before its last fix, or more than
+  /// max_coast_ns after it.
+  std::optional<CoastedPose> coast(std::int64_t stamp_ns) const;
   const TrackOptions& options() const { return options_; }
 
   /// One filter (the track, or the candidate that may replace it).
@@ -78,9 +107,20 @@ class PoseTrack {
     Pose T = Pose::Identity();
     Eigen::Matrix<double, 6, 1> velocity = Eigen::Matrix<double, 6, 1>::Zero();  ///< (v, ω) in G
     Eigen::MatrixXd P;  ///< over (δ_F, δu_F)
+    /// The last fix's covariance: the axes the track does not estimate keep it.
+    Matrix6 fix_covariance = Matrix6::Zero();
   };
 
  private:
+  struct Prediction {
+    Pose T = Pose::Identity();
+    Eigen::MatrixXd P;
+  };
+  Prediction predict(const Filter& filter, std::int64_t stamp_ns) const;
+  /// The pose at `stamp_ns` on the line fitted to recent_, when it holds enough fixes.
+  std::optional<Pose> fittedPose(std::int64_t stamp_ns) const;
+  /// Keeps the taken fix for the coast's line; `restart` forgets the earlier ones.
+  void remember(std::int64_t stamp_ns, const Pose& T_G_V, bool restart);
   Filter start(std::int64_t stamp_ns, const Pose& T_G_V, const Matrix6& covariance) const;
   /// d² of the fix against `filter` predicted to `stamp_ns`; with `take`, the filter takes the fix.
   double check(Filter& filter, std::int64_t stamp_ns, const Pose& T_G_V, const Matrix6& covariance,
@@ -91,6 +131,9 @@ class PoseTrack {
   std::optional<Filter> track_;
   std::optional<Filter> candidate_;
   int candidate_fixes_ = 0;
+  /// The track's fixes of the last coast_window_ns (the candidate's while it replaces the track).
+  std::deque<std::pair<std::int64_t, Pose>> recent_;
+  std::deque<std::pair<std::int64_t, Pose>> candidate_recent_;
 };
 
 }  // namespace daisy::localization

@@ -48,6 +48,9 @@ struct VehicleEstimate {
   /// Largest chain depth of the targets it rests on.
   int depth = 0;
   double rms_px = 0;
+  /// 0: measured at its stamp. Else the track's coast (pose_track.hpp), this long after the last
+  /// measured pose; it rests on no target.
+  std::int64_t coasted_ns = 0;
 };
 
 }  // namespace daisy::localization

@@ -302,6 +302,8 @@ msg::VehiclePose toMessage(const localization::VehicleEstimate& estimate, std::u
   pose.covariance = rowMajorSymmetric(estimate.covariance);
   for (const auto& s : estimate.sources)
     pose.sources.push_back({s.target_id, s.camera_id, static_cast<std::uint8_t>(s.paper_case)});
+  pose.status = estimate.coasted_ns > 0 ? msg::PoseStatus::kCoasted : msg::PoseStatus::kMeasured;
+  pose.coasted_s = static_cast<double>(estimate.coasted_ns) * 1e-9;
   return pose;
 }
 

@@ -50,6 +50,7 @@ add_library(daisy_transport
   heap_tuning.cpp
   image_cdr.cpp
   pixel_buffer_pool.cpp
+  shared_memory_budget.cpp
   options.cpp
   participant.cpp
   qos.cpp

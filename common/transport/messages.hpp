@@ -118,6 +118,9 @@ struct PoseSource {
   auto tie() const { return std::tie(target_id, camera_id, paper_case); }
 };
 
+/// Measured from the targets seen at the stamp, or coasted on the motion model with no target in view.
+enum class PoseStatus : std::uint32_t { kMeasured, kCoasted };
+
 /// T_G_V with its 6x6 covariance (x, y, z, rx, ry, rz; m^2, rad^2) (topic daisy/vehicle/pose).
 struct VehiclePose {
   std::uint64_t vehicle_id = 0;  ///< key
@@ -125,8 +128,12 @@ struct VehiclePose {
   std::int64_t stamp_ns = 0;
   Pose T_G_V;
   std::array<double, 36> covariance{};
-  std::vector<PoseSource> sources;
-  auto tie() const { return std::tie(vehicle_id, source_id, stamp_ns, T_G_V, covariance, sources); }
+  std::vector<PoseSource> sources;  ///< empty when coasted
+  PoseStatus status = PoseStatus::kMeasured;
+  double coasted_s = 0.0;  ///< coasted: time since the last measured pose
+  auto tie() const {
+    return std::tie(vehicle_id, source_id, stamp_ns, T_G_V, covariance, sources, status, coasted_s);
+  }
 };
 
 enum class TargetStatus : std::uint32_t { kUnknown, kSurveyed, kChained, kCalibrated, kRetired };

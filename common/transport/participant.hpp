@@ -211,7 +211,8 @@ class Reader {
 class Participant {
  public:
   /// Joins `options.domain_id` with `options.backend`. Throws TransportError naming the bad
-  /// option or the vendor call that failed.
+  /// option or the vendor call that failed. Fast DDS leaves shared memory out, with one line on
+  /// stderr, when /dev/shm cannot hold it (transport/shared_memory_budget.hpp).
   explicit Participant(const ParticipantOptions& options);
 
   template <class T>
@@ -236,6 +237,7 @@ class Participant {
   }
 
   Backend backend() const { return options_.backend; }
+  /// The options in effect (shared_memory false when /dev/shm could not hold it).
   const ParticipantOptions& options() const { return options_; }
 
  private:

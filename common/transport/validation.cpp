@@ -127,6 +127,7 @@ Validation validateMessage(const msg::HomographyEstimate& m) {
 Validation validateMessage(const msg::VehiclePose& m) {
   if (auto v = checkStamp(m.stamp_ns); !v.ok) return v;
   if (auto v = validatePose(m.T_G_V); !v.ok) return v;
+  if (!std::isfinite(m.coasted_s)) return Validation::fail(DropReason::kNonFinite);
   return validateCovariance(m.covariance);
 }
 

@@ -30,6 +30,10 @@ const char* toString(InstantEvent event) {
       return "fallback.primary_from_rig";
     case InstantEvent::kPrimaryFromSeed:
       return "fallback.primary_from_seed";
+    case InstantEvent::kCoastedPose:
+      return "coasted.poses";
+    case InstantEvent::kRecovered:
+      return "coasted.recoveries";
   }
   return "unknown";
 }
@@ -62,7 +66,11 @@ FusionOptions fusionOptionsFor(const scenario::Scenario& site, const std::string
 
 FusionCore::FusionCore(FusionOptions options, const std::vector<localization::SiteTarget>& site,
                        mapping::TargetMap map)
-    : options_(std::move(options)), map_(options_.promotion), sync_(options_.sync), track_(trackOptionsOf(options_)) {
+    : options_(std::move(options)),
+      map_(options_.promotion),
+      sync_(options_.sync),
+      track_(trackOptionsOf(options_)),
+      other_track_(trackOptionsOf(options_)) {
   for (const auto& target : site) {
     if (target.surveyed_T_G_T) {
       map_.addSurveyed(target.info, *target.surveyed_T_G_T);
@@ -141,7 +149,33 @@ std::optional<VehicleEstimate> FusionCore::estimateWith(Estimator estimator,
   return rig;
 }
 
+void FusionCore::coast(InstantResult& result) const {
+  const auto coasted = track_.coast(result.stamp_ns);
+  if (!coasted) return;
+  VehicleEstimate estimate;
+  estimate.T_G_V = coasted->T_G_V;
+  estimate.covariance = coasted->covariance;
+  estimate.coasted_ns = coasted->since_fix_ns;
+  result.poses.push_back({options_.source_id, estimate});
+  result.counters.push_back(toString(InstantEvent::kCoastedPose));
+}
+
 InstantResult FusionCore::estimate(const PendingInstant& pending) {
+  InstantResult result = estimateMeasured(pending);
+  if (!result.poses.empty()) {
+    if (coasting_) {
+      result.recovery = result.track;
+      result.counters.push_back(toString(InstantEvent::kRecovered));
+    }
+    coasting_ = false;
+    return result;
+  }
+  coast(result);
+  coasting_ = coasting_ || !result.poses.empty();
+  return result;
+}
+
+InstantResult FusionCore::estimateMeasured(const PendingInstant& pending) {
   InstantResult result;
   result.stamp_ns = pending.stamp_ns;
   result.counters.push_back(toString(InstantEvent::kProcessedInstant));
@@ -209,8 +243,14 @@ InstantResult FusionCore::estimate(const PendingInstant& pending) {
   result.counters.push_back(std::string("track.") + localization::toString(result.track->decision));
   if (!localization::isTaken(result.track->decision)) return result;
   result.poses.push_back({options_.source_id, *primary});
-  if (result.rig && !rig_first) result.poses.push_back({options_.rig_source_id, *result.rig});
-  if (result.seed && rig_first) result.poses.push_back({options_.seed_source_id, *result.seed});
+  if (other) {
+    const Estimator other_estimator = rig_first ? Estimator::kSeed : Estimator::kRig;
+    const auto check = other_track_.update(pending.stamp_ns, other->T_G_V, other->covariance);
+    result.counters.push_back(std::string("track.") + localization::toString(other_estimator) + "." +
+                              localization::toString(check.decision));
+    if (localization::isTaken(check.decision))
+      result.poses.push_back({rig_first ? options_.seed_source_id : options_.rig_source_id, *other});
+  }
   result.counters.push_back(toString(InstantEvent::kProcessedPose));
   previous_pose_ = std::make_pair(pending.stamp_ns, primary->T_G_V);
 

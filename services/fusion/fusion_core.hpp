@@ -6,7 +6,13 @@
 /// (localization/target_chaining.hpp, case IV; mapping/target_map.hpp).
 ///
 /// Every primary pose is checked against the vehicle's track (localization/pose_track.hpp): an outlier
-/// ("track.outlier") goes out as no pose at all, primary or the estimators' own, and chains no target.
+/// ("track.outlier") goes out as no measured pose, primary or the estimators' own, and chains no target.
+/// The other estimator's own stream has a track of its own: its outliers ("track.<rig|seed>.outlier") are
+/// not published either.
+/// An instant with no pose (no target in view, none that localizes, no estimate, an outlier) publishes
+/// the track's coasted pose as the primary, marked coasted, for at most TrackOptions::max_coast_ns after
+/// the last measured one ("coasted.poses"); it chains nothing. The first measured pose after a coast
+/// reports how far the coast was off ("coasted.recoveries", InstantResult::recovery).
 ///
 /// Primary: the selected estimator's pose; when it has none at an instant (the seed method without
 /// homographies), the other estimator's, counted as "fallback.primary_from_<rig|seed>", so poses keep
@@ -76,6 +82,8 @@ enum class InstantEvent {
   kRigFailed,                  ///< "dropped.rig_failed"
   kPrimaryFromRig,             ///< "fallback.primary_from_rig"
   kPrimaryFromSeed,            ///< "fallback.primary_from_seed"
+  kCoastedPose,                ///< "coasted.poses": the primary pose of this instant is the track's coast
+  kRecovered,                  ///< "coasted.recoveries": a measured pose again after coasted ones
 };
 const char* toString(InstantEvent event);
 
@@ -96,6 +104,9 @@ struct InstantResult {
   std::optional<Estimator> primary_from;
   /// What the track made of the primary pose (an outlier is not in `poses`).
   std::optional<localization::TrackCheck> track;
+  /// The first measured pose after coasted ones: how long the coast was and how far off (the track's
+  /// since_fix_ns and correction).
+  std::optional<localization::TrackCheck> recovery;
   /// Targets whose map entry changed.
   std::vector<std::uint64_t> changed_targets;
   /// Heartbeat counters to add 1 to, each derived from an event enum (InstantEvent, SeedEvent,
@@ -130,6 +141,10 @@ class FusionCore {
 
  private:
   InstantResult estimate(const PendingInstant& pending);
+  /// The instant's measured poses and chaining (none when the track calls the primary an outlier).
+  InstantResult estimateMeasured(const PendingInstant& pending);
+  /// Publishes the track's coasted pose in `result` when there is one.
+  void coast(InstantResult& result) const;
   std::optional<VehicleEstimate> estimateWith(Estimator estimator,
                                               const std::vector<const localization::Sighting*>& use,
                                               const std::optional<Pose>& start, InstantResult* result) const;
@@ -140,6 +155,10 @@ class FusionCore {
   std::map<std::uint64_t, localization::RigCamera> cameras_;
   std::optional<std::pair<std::int64_t, Pose>> previous_pose_;
   localization::PoseTrack track_;
+  /// The track of the estimator that is not the primary, for its own stream.
+  localization::PoseTrack other_track_;
+  /// Coasted poses went out since the last measured one.
+  bool coasting_ = false;
 };
 
 }  // namespace daisy::services::fusion

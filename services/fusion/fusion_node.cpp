@@ -1,6 +1,7 @@
 #include "fusion/fusion_node.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <filesystem>
 #include <mutex>
@@ -71,8 +72,16 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
                            "dropped.unknown_camera", "dropped.future_stamp"}) {
     health.count(name, 0);
   }
-  for (const auto decision : localization::kTrackDecisions)
+  const std::string other_track = std::string("track.") +
+                                  localization::toString(core_options.primary == localization::Estimator::kRig
+                                                             ? localization::Estimator::kSeed
+                                                             : localization::Estimator::kRig) +
+                                  ".";
+  for (const auto decision : localization::kTrackDecisions) {
     health.count(std::string("track.") + localization::toString(decision), 0);
+    health.count(other_track + localization::toString(decision), 0);
+  }
+  for (const auto event : {InstantEvent::kCoastedPose, InstantEvent::kRecovered}) health.count(toString(event), 0);
   auto pose_writer = participant.createWriter<msg::VehiclePose>(transport::topics::kVehiclePose);
   auto map_writer = participant.createWriter<msg::TargetEstimate>(transport::topics::kMapTargets);
 
@@ -174,6 +183,10 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
         if (r.track && r.track->decision == localization::TrackDecision::kReinitialised)
           log.warn("stamp {}: the track restarts where {} agreeing poses put the vehicle", r.stamp_ns,
                    core_options.track.reinitialise_after);
+        if (r.recovery)
+          log.info("stamp {}: measured again after {:.2f} s without: the coasted pose was {:.1f} cm, {:.2f} deg off",
+                   r.stamp_ns, static_cast<double>(r.recovery->since_fix_ns) * 1e-9, r.recovery->correction_m * 100,
+                   r.recovery->correction_rad * 180 / M_PI);
         for (const auto& pose : r.poses) {
           if (!pose_writer.write(runtime::toMessage(pose.estimate, core_options.vehicle_id, pose.source_id, r.stamp_ns)))
             health.drop("write_failed");

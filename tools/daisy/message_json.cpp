@@ -88,7 +88,8 @@ json toJson(const msg::VehiclePose& m) {
   for (const msg::PoseSource& s : m.sources)
     sources.push_back({{"target_id", s.target_id}, {"camera_id", s.camera_id}, {"paper_case", s.paper_case}});
   return {{"vehicle_id", m.vehicle_id}, {"source_id", m.source_id}, {"stamp_ns", m.stamp_ns},
-          {"T_G_V", toJson(m.T_G_V)}, {"covariance", m.covariance}, {"sources", sources}};
+          {"T_G_V", toJson(m.T_G_V)}, {"covariance", m.covariance}, {"sources", sources},
+          {"status", m.status == msg::PoseStatus::kCoasted ? "coasted" : "measured"}, {"coasted_s", m.coasted_s}};
 }
 
 json toJson(const msg::TargetEstimate& m) {

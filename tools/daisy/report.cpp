@@ -188,12 +188,17 @@ std::vector<VehicleFigures> RunRecorder::vehicleFigures(const VehicleTruthFn& tr
     figures.vehicle = vehicle.id;
     figures.primary = info_.estimator;
     for (const std::string method : {"rig", "seed"}) {
-      std::vector<double> position_errors, yaw_errors, rotation_errors, latencies;
+      std::vector<double> position_errors, yaw_errors, rotation_errors, latencies, coasted_errors;
       for (const PoseRecord& record : poses_) {
         const auto source = sourceOf(record.pose.source_id);
         if (!source || vehicleName(record.pose.vehicle_id) != vehicle.id || source->method != method) continue;
         // The primary's figures come from the primary source; a copy under fusion/<v>/<primary> is ignored.
         if (method == info_.estimator && !source->primary) continue;
+        if (record.pose.status == msg::PoseStatus::kCoasted) {
+          if (const auto T_G_V_true = truth(vehicle.id, scenarioTime(record.pose.stamp_ns)))
+            coasted_errors.push_back((positionOf(record.pose.T_G_V) - T_G_V_true->translation()).norm());
+          continue;
+        }
         latencies.push_back(static_cast<double>(record.receive_ns - frameWallNs(record.pose.stamp_ns)) * 1e-6);
         const auto T_G_V_true = truth(vehicle.id, scenarioTime(record.pose.stamp_ns));
         if (!T_G_V_true) continue;
@@ -203,8 +208,10 @@ std::vector<VehicleFigures> RunRecorder::vehicleFigures(const VehicleTruthFn& tr
         yaw_errors.push_back(std::abs(wrapAngle(yawOf(q) - yawOf(q_true))) * kRadToDeg);
         rotation_errors.push_back(rotationAngleBetween(q, q_true) * kRadToDeg);
       }
-      if (latencies.empty()) continue;
+      if (latencies.empty() && coasted_errors.empty()) continue;
       EstimatorFigures& e = figures.estimators[method];
+      e.coasted = coasted_errors.size();
+      e.coasted_position_max_m = maxOf(coasted_errors);
       e.poses = latencies.size();
       e.position_rmse_m = rms(position_errors);
       e.position_max_m = maxOf(position_errors);
@@ -345,6 +352,7 @@ nlohmann::json RunRecorder::buildReport(const VehicleTruthFn& truth) const {
     std::set<int> cases;
     for (const msg::PoseSource& s : record.pose.sources) cases.insert(s.paper_case);
     entry["cases"] = cases;
+    if (record.pose.status == msg::PoseStatus::kCoasted) entry["coasted_s"] = record.pose.coasted_s;
     if (const auto T_true = truth(vehicle, t)) {
       entry["true_position"] = vec3(T_true->translation());
       entry["true_quaternion_wxyz"] = quatWxyz(Eigen::Quaterniond(T_true->linear()));
@@ -455,7 +463,9 @@ nlohmann::json RunRecorder::buildReport(const VehicleTruthFn& truth) const {
                             {"yaw_max_deg", optionalNumber(e.yaw_max_deg)},
                             {"rotation_rmse_deg", optionalNumber(e.rotation_rmse_deg)},
                             {"latency_p50_ms", optionalNumber(e.latency_p50_ms)},
-                            {"latency_p99_ms", optionalNumber(e.latency_p99_ms)}};
+                            {"latency_p99_ms", optionalNumber(e.latency_p99_ms)},
+                            {"coasted", e.coasted},
+                            {"coasted_position_max_m", optionalNumber(e.coasted_position_max_m)}};
     }
     const TargetFigures& t = v.targets;
     vehicles.push_back({{"vehicle", v.vehicle},
@@ -537,17 +547,18 @@ std::string summaryText(const json& report) {
   for (const json& v : summary.at("vehicles")) {
     out << "vehicle " << v.value("vehicle", "?") << ":\n";
     char line[256];
-    std::snprintf(line, sizeof(line), "  %-10s %6s %14s %10s %14s %10s %12s %12s\n", "estimator", "poses",
-                  "position RMSE", "max", "yaw RMSE", "max", "latency p50", "p99");
+    std::snprintf(line, sizeof(line), "  %-10s %6s %14s %10s %14s %10s %12s %12s %8s %10s\n", "estimator", "poses",
+                  "position RMSE", "max", "yaw RMSE", "max", "latency p50", "p99", "coasted", "max");
     out << line;
     if (v.at("estimators").empty()) out << "  (no poses)\n";
     for (const auto& [method, e] : v.at("estimators").items()) {
       const std::string name = method + (method == v.value("primary", "") ? " *" : "");
-      std::snprintf(line, sizeof(line), "  %-10s %6zu %14s %10s %14s %10s %12s %12s\n", name.c_str(),
+      std::snprintf(line, sizeof(line), "  %-10s %6zu %14s %10s %14s %10s %12s %12s %8zu %10s\n", name.c_str(),
                     e.value("poses", std::size_t{0}), fixed(e["position_rmse_m"], 100, 2, "cm").c_str(),
                     fixed(e["position_max_m"], 100, 2, "cm").c_str(), fixed(e["yaw_rmse_deg"], 1, 3, "deg").c_str(),
                     fixed(e["yaw_max_deg"], 1, 3, "deg").c_str(), fixed(e["latency_p50_ms"], 1, 1, "ms").c_str(),
-                    fixed(e["latency_p99_ms"], 1, 1, "ms").c_str());
+                    fixed(e["latency_p99_ms"], 1, 1, "ms").c_str(), e.value("coasted", std::size_t{0}),
+                    fixed(e["coasted_position_max_m"], 100, 2, "cm").c_str());
       out << line;
     }
     const json& t = v.at("targets");
@@ -595,17 +606,24 @@ std::string summaryText(const json& report) {
     dropped << "\n";
   }
   out << "dropped input (last heartbeat): " << (dropped.str().empty() ? "none\n" : "\n" + dropped.str());
-  // The fusion services' tracks: poses gated out (not published) and tracks restarted.
+  // The fusion services' tracks: poses gated out (not published), tracks restarted, poses coasted.
   std::ostringstream gated;
   for (const json& s : summary.at("services")) {
     const json& c = s.at("counters");
-    const auto outliers = c.value("track.outlier", std::uint64_t{0});
-    const auto restarts = c.value("track.reinitialised", std::uint64_t{0});
     if (!c.contains("track.outlier")) continue;
-    gated << "  " << s.value("name", "?") << ": " << outliers << " gated out, " << restarts << " restarts of "
-          << c.value("track.consistent", std::uint64_t{0}) + c.value("track.started", std::uint64_t{0}) + outliers +
-                 restarts
-          << " poses\n";
+    const auto count = [&](const std::string& name) { return c.value(name, std::uint64_t{0}); };
+    const auto track = [&](const std::string& prefix) {
+      const auto outliers = count(prefix + "outlier"), restarts = count(prefix + "reinitialised");
+      std::ostringstream line;
+      line << outliers << " gated out, " << restarts << " restarts of "
+           << count(prefix + "consistent") + count(prefix + "started") + outliers + restarts;
+      return line.str();
+    };
+    gated << "  " << s.value("name", "?") << ": primary " << track("track.");
+    for (const char* other : {"rig", "seed"})
+      if (c.contains(std::string("track.") + other + ".outlier")) gated << "; " << other << " " << track(std::string("track.") + other + ".");
+    gated << "; " << count("coasted.poses") << " poses coasted, " << count("coasted.recoveries")
+          << " returns to measured\n";
   }
   if (!gated.str().empty()) out << "poses checked against each vehicle's track (last heartbeat):\n" << gated.str();
   const json& died = summary.at("services_died");

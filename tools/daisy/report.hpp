@@ -46,10 +46,14 @@ struct ServiceRecord {
 };
 
 /// Figures of one estimator of one vehicle against truth.
+/// Figures of one estimator of one vehicle against truth. The measured poses' errors and latency; the
+/// coasted ones (no target in view, status coasted) are counted apart with their worst error.
 struct EstimatorFigures {
   std::size_t poses = 0;
   std::optional<double> position_rmse_m, position_max_m, yaw_rmse_deg, yaw_max_deg, rotation_rmse_deg;
   std::optional<double> latency_p50_ms, latency_p99_ms;
+  std::size_t coasted = 0;
+  std::optional<double> coasted_position_max_m;
 };
 
 /// Targets of one vehicle's map against truth.

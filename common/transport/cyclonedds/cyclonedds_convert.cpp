@@ -234,6 +234,8 @@ void toCyclone(const msg::VehiclePose& in, daisy_VehiclePose& out, CycloneScratc
     scratch.sources[i].paper_case = in.sources[i].paper_case;
   }
   viewSequence(scratch.sources, out.sources);
+  out.status = static_cast<daisy_PoseStatus>(in.status);
+  out.coasted_s = in.coasted_s;
 }
 
 void fromCyclone(const daisy_VehiclePose& in, msg::VehiclePose& out) {
@@ -249,6 +251,8 @@ void fromCyclone(const daisy_VehiclePose& in, msg::VehiclePose& out) {
     out.sources[i].camera_id = in.sources._buffer[i].camera_id;
     out.sources[i].paper_case = in.sources._buffer[i].paper_case;
   }
+  out.status = static_cast<msg::PoseStatus>(in.status);
+  out.coasted_s = in.coasted_s;
 }
 
 void toCyclone(const msg::TargetEstimate& in, daisy_TargetEstimate& out, CycloneScratch&) {

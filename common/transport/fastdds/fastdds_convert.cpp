@@ -221,6 +221,8 @@ void toFast(const msg::VehiclePose& in, ::daisy::VehiclePose& out) {
     sources[i].camera_id(in.sources[i].camera_id);
     sources[i].paper_case(in.sources[i].paper_case);
   }
+  out.status(static_cast<::daisy::PoseStatus>(in.status));
+  out.coasted_s(in.coasted_s);
 }
 
 void fromFast(::daisy::VehiclePose& in, msg::VehiclePose& out) {
@@ -235,6 +237,8 @@ void fromFast(::daisy::VehiclePose& in, msg::VehiclePose& out) {
     out.sources[i].camera_id = in.sources()[i].camera_id();
     out.sources[i].paper_case = in.sources()[i].paper_case();
   }
+  out.status = static_cast<msg::PoseStatus>(in.status());
+  out.coasted_s = in.coasted_s();
 }
 
 void toFast(const msg::TargetEstimate& in, ::daisy::TargetEstimate& out) {

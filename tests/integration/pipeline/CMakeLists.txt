@@ -3,7 +3,7 @@
 #   pipeline_probe            passive reader: poses, heartbeats, features, homographies, map -> JSON lines
 #   pipeline_fault_publisher  malformed images, unknown targets/cameras, NaNs, stale stamps
 #   pipeline_evaluate         a report against the scenario's truth
-# DDS domains 180-230: aisle 180-182, restart 185-189 (190-194 on Cyclone DDS, 225-229 mixed), bad input
+# DDS domains 180-230: aisle 180-182, aisle in a 64 MB /dev/shm 183, aisle with a gap 184, restart 185-189 (190-194 on Cyclone DDS, 225-229 mixed), bad input
 # 195-197, the benchmark (tests/bench/pipeline) 200-219, hand runs 220-224.
 # Every test is RUN_SERIAL: a whole pipeline fills the 2 cores, so latency, drops and the restart
 # time would measure the other tests.
@@ -50,6 +50,19 @@ foreach(backend ${backends})
     ${dir}/aisle_accuracy.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --dds ${backend} --domain ${domain})
   math(EXPR domain "${domain} + 1")
 endforeach()
+# An aisle with a stretch where no target is in view: the pose coasts there (domain 184).
+set(gap ${PROJECT_SOURCE_DIR}/deploy/scenarios/greenhouse-gap.json)
+if(DAISY_WITH_FASTDDS)
+  pipeline_test(pipeline_aisle_gap_fastdds 400 "integration;heavy"
+    ${dir}/aisle_accuracy.py --build ${CMAKE_BINARY_DIR} --scenario ${gap} --dds fastdds --domain 184 --expect-coasted)
+endif()
+# The same on Fast DDS with a container's default /dev/shm (64 MB): shared memory left out, no SIGBUS.
+if(DAISY_WITH_FASTDDS)
+  pipeline_test(pipeline_aisle_small_dev_shm_fastdds 400 "integration;heavy"
+    ${dir}/aisle_accuracy.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --dds fastdds --domain 183
+    --dev-shm-mb 64)
+  set_tests_properties(pipeline_aisle_small_dev_shm_fastdds PROPERTIES SKIP_RETURN_CODE 77)
+endif()
 
 # 2. kill -9 and restart of each service: poses again within 2 s of the restart, on each backend and mixed.
 set(domain 185)

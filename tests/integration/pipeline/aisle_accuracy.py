@@ -7,8 +7,14 @@ scenario's truth (pipeline_evaluate, common/scenario/truth):
     within 3 cm of its truth. "Seen" counts the frames whose daisy/features named the target, recorded
     by pipeline_probe on the same domain during the run;
   - the report's summary states the numbers of both estimators (the seed method and the rig estimator).
+With --expect-coasted the scenario has a stretch without targets in view: the primary estimator must
+publish coasted poses there (status coasted), none more than --coasted-error-m from the truth.
+With --dev-shm-mb M the demo runs in a mount namespace of its own with an M MiB tmpfs on /dev/shm (a
+container's default is 64 MB): every Fast DDS process must then say once that it leaves shared memory
+out, and none may die of it (SIGBUS).
 
-  aisle_accuracy.py --build BUILD --scenario FILE --dds fastdds|cyclonedds|mixed --domain N
+  aisle_accuracy.py --build BUILD --scenario FILE --dds fastdds|cyclonedds|mixed --domain N [--dev-shm-mb M]
+                    [--expect-coasted]
 """
 import argparse
 import collections
@@ -43,7 +49,13 @@ def main():
     ap.add_argument("--target-error-m", type=float, default=0.03)
     ap.add_argument("--min-sightings", type=int, default=5)
     ap.add_argument("--duration", type=float, default=None, help="passed to daisy demo --duration")
+    ap.add_argument("--expect-coasted", action="store_true")
+    ap.add_argument("--coasted-error-m", type=float, default=0.10)
+    ap.add_argument("--dev-shm-mb", type=int, default=None, help="run the demo with a /dev/shm of this size")
     args = ap.parse_args()
+    if args.dev_shm_mb and os.geteuid() != 0:
+        print("SKIP: --dev-shm-mb needs root (a mount namespace)")
+        return 77
 
     work = pl.temp_dir()
     failures = []
@@ -54,6 +66,13 @@ def main():
            "--dds", args.dds, "--domain", str(args.domain), "--report", report_path]
     if args.duration:
         cmd += ["--duration", str(args.duration)]
+    run_dir = os.path.join(work, "run")
+    cmd += ["--run-dir", run_dir]
+    if args.dev_shm_mb:
+        # unshare makes the namespace's mounts private: the tmpfs is seen by the demo's processes only
+        # and goes away with them.
+        cmd = ["unshare", "--mount", "--propagation", "private", "sh", "-c",
+               'mount -t tmpfs -o size=%dm daisy-small-shm /dev/shm && exec "$@"' % args.dev_shm_mb, "sh"] + cmd
     scenario = pl.load_scenario(args.scenario)
     length_s = max(v["trajectory"][-1]["t"] for v in scenario["vehicles"])
     print("running:", " ".join(cmd), flush=True)
@@ -81,6 +100,19 @@ def main():
         return 1
     with open(report_path) as f:
         report = json.load(f)
+    if args.dev_shm_mb:
+        said = []
+        logs = os.path.join(run_dir, "logs")
+        for name in sorted(os.listdir(logs)) if os.path.isdir(logs) else []:
+            with open(os.path.join(logs, name), errors="replace") as f:
+                if "without shared memory" in f.read():
+                    said.append(name)
+        with open(os.path.join(work, "demo.err"), errors="replace") as f:
+            if "without shared memory" in f.read():
+                said.append("daisy")
+        print("left shared memory out:", ", ".join(said))
+        pl.check(len(said) >= 5, "the services and daisy say they leave shared memory out (%d logs)" % len(said),
+                 failures)
     pl.check(report.get("dds") == args.dds, "report states dds %s (%s)" % (args.dds, report.get("dds")), failures)
     ev_run = subprocess.run([os.path.join(args.build, "tests", "pipeline_evaluate"), "--scenario", args.scenario,
                              "--report", report_path], capture_output=True, text=True)
@@ -132,6 +164,14 @@ def main():
         pl.check(both, "%s: summary states both estimators' position and yaw RMSE: %s" % (
             vehicle["id"], ", ".join("%s %.2f cm %.3f deg" % (m, 100 * p, y) if p is not None and y is not None
                                      else "%s -" % m for m, (p, y) in sorted(methods.items())) or "none"), failures)
+    if args.expect_coasted:
+        for v in report.get("summary", {}).get("vehicles", []):
+            primary = v.get("estimators", {}).get(v.get("primary"), {})
+            n, worst = primary.get("coasted", 0), primary.get("coasted_position_max_m")
+            pl.check(n > 0 and worst is not None and worst <= args.coasted_error_m,
+                     "%s: %d coasted poses, worst %s from the truth (<= %.0f cm)" % (
+                         v.get("vehicle"), n, "%.2f cm" % (100 * worst) if worst is not None else "-",
+                         100 * args.coasted_error_m), failures)
     if failures:
         print(demo.stderr_tail(40))
         print("%d check(s) failed" % len(failures))

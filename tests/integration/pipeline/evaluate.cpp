@@ -1,6 +1,6 @@
 // pipeline_evaluate: compares a `daisy demo` report (or the same shape built from probe output) with
 // the scenario's truth (common/scenario/truth.hpp) and prints one JSON object:
-//   {"vehicles": {NAME: {"poses", "position_rmse_m", "position_max_m", "yaw_rmse_deg", "yaw_max_deg"}},
+//   {"vehicles": {NAME: {"poses", "coasted", "position_rmse_m", "position_max_m", "yaw_rmse_deg", "yaw_max_deg"}},
 //    "targets": {NAME: {"surveyed", "reported", "status", "observations", "position_error_m",
 //                       "rotation_error_deg"}},
 //    "unmatched_poses": N, "unmatched_targets": [ids...]}
@@ -121,6 +121,7 @@ int main(int argc, char** argv) {
 
   struct Acc {
     int n = 0;
+    int coasted = 0;  ///< poses with status coasted, not in the errors
     double sum_p2 = 0, max_p = 0, sum_y2 = 0, max_y = 0;
   };
   std::map<std::string, Acc> acc;
@@ -136,6 +137,10 @@ int main(int argc, char** argv) {
     }
     const double t = pose.at("t").get<double>();
     if (t < skip_before_s) continue;
+    if (pose.contains("coasted_s")) {  // no target in view: counted apart
+      ++acc[vehicle->id].coasted;
+      continue;
+    }
     const Eigen::Isometry3d T_est = poseOf(pose.at("position"), pose.at("quaternion_wxyz"));
     const Eigen::Isometry3d T_true = sc::vehiclePoseAt(*vehicle, t);
     const double dp = (T_est.translation() - T_true.translation()).norm();
@@ -151,9 +156,10 @@ int main(int argc, char** argv) {
   out["vehicles"] = json::object();
   for (const auto& [name, a] : acc) {
     out["vehicles"][name] = {{"poses", a.n},
-                             {"position_rmse_m", std::sqrt(a.sum_p2 / a.n)},
+                             {"coasted", a.coasted},
+                             {"position_rmse_m", std::sqrt(a.sum_p2 / std::max(a.n, 1))},
                              {"position_max_m", a.max_p},
-                             {"yaw_rmse_deg", std::sqrt(a.sum_y2 / a.n)},
+                             {"yaw_rmse_deg", std::sqrt(a.sum_y2 / std::max(a.n, 1))},
                              {"yaw_max_deg", a.max_y}};
   }
   out["unmatched_poses"] = unmatched_poses;

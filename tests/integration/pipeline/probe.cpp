@@ -115,7 +115,8 @@ int main(int argc, char** argv) {
           for (const auto& src : p.sources) sources.push_back({src.target_id, src.camera_id, src.paper_case});
           emit({{"e", "pose"}, {"recv_ns", recv}, {"stamp_ns", p.stamp_ns}, {"vehicle_id", p.vehicle_id},
                 {"source_id", p.source_id}, {"position", p.T_G_V.position_m},
-                {"quaternion_wxyz", p.T_G_V.quaternion_wxyz}, {"sources", sources}});
+                {"quaternion_wxyz", p.T_G_V.quaternion_wxyz}, {"sources", sources},
+                {"coasted", p.status == msg::PoseStatus::kCoasted}});
         },
         qos));
   }

@@ -171,6 +171,47 @@ TEST(PoseTrack, AGapOrAStampGoingBackStartsAgain) {
   EXPECT_EQ(track.update(1000, planarPoseAt(0, 0, 0), kFixCovariance).decision, TrackDecision::kStarted);
 }
 
+TEST(PoseTrack, CoastsWithoutFixesWithGrowingCovarianceAndSaysHowFarOffItWas) {
+  const auto day = aisleDay();
+  std::int64_t stamp = 0;
+  PoseTrack track = trackAfter(3.0, &stamp);  // 0.5 m/s down the aisle until t = 9 s
+  const std::int64_t last_fix = stamp - kFrameNs;
+  EXPECT_FALSE(track.coast(last_fix).has_value()) << "no coast at the last fix";
+  double previous_sigma = 0;
+  for (const double after_s : {0.1, 0.5, 1.0}) {
+    const std::int64_t at = last_fix + static_cast<std::int64_t>(after_s * 1e9);
+    const auto coasted = track.coast(at);
+    ASSERT_TRUE(coasted.has_value()) << after_s;
+    EXPECT_EQ(coasted->since_fix_ns, at - last_fix);
+    const Pose truth = poseAt(day, at * 1e-9);
+    const double error = (coasted->T_G_V.translation() - truth.translation()).norm();
+    const double sigma = std::sqrt(coasted->covariance(0, 0) + coasted->covariance(1, 1));
+    EXPECT_LT(error, 0.02) << "constant velocity coasts well, " << after_s << " s";
+    EXPECT_LT(error, 3 * sigma) << after_s;
+    EXPECT_GT(sigma, previous_sigma) << "the covariance grows, " << after_s << " s";
+    previous_sigma = sigma;
+    // The axes the track does not estimate keep the last fix's covariance.
+    EXPECT_DOUBLE_EQ(coasted->covariance(2, 2), kFixCovariance(2, 2));
+  }
+  EXPECT_FALSE(track.coast(last_fix + track.options().max_coast_ns + 1).has_value()) << "coasts at most max_coast";
+
+  // The targets return 1.5 s after the last fix, the vehicle 3 cm from where it would be.
+  const std::int64_t back = last_fix + 1'500'000'000;
+  Pose fix = poseAt(day, back * 1e-9);
+  fix.translation().x() += 0.03;
+  const TrackCheck check = track.update(back, fix, kFixCovariance);
+  EXPECT_EQ(check.decision, TrackDecision::kConsistent);
+  EXPECT_EQ(check.since_fix_ns, back - last_fix);
+  EXPECT_NEAR(check.correction_m, 0.03, 0.01);
+  // The line's yaw rate from 15 fixes of 0.2° over 0.5 s is good to about 0.4°/s: 3σ over 1.5 s.
+  EXPECT_LT(check.correction_rad, 0.03);
+}
+
+TEST(PoseTrack, NothingCoastsWithoutATrack) {
+  PoseTrack track;
+  EXPECT_FALSE(track.coast(kFrameNs).has_value());
+}
+
 TEST(PoseTrack, AnAirVehicleIsGatedOnAllSixDegreesOfFreedom) {
   TrackOptions options;
   options.planar = false;

@@ -7,6 +7,8 @@ daisy_test(transport_validation_test SOURCES validation_test.cpp
   LIBS daisy_transport daisy_transport_test_samples LABELS unit TIMEOUT 60)
 daisy_test(transport_options_test SOURCES options_test.cpp LIBS daisy_transport LABELS unit TIMEOUT 60)
 daisy_test(transport_pixel_buffer_pool_test SOURCES pixel_buffer_pool_test.cpp LIBS daisy_transport LABELS unit TIMEOUT 60)
+daisy_test(transport_shared_memory_budget_test SOURCES shared_memory_budget_test.cpp LIBS daisy_transport LABELS unit
+  TIMEOUT 60)
 daisy_test(transport_conversion_test SOURCES conversion_test.cpp
   LIBS daisy_transport daisy_transport_test_samples LABELS unit TIMEOUT 60)
 if(DAISY_WITH_FASTDDS)

@@ -147,6 +147,8 @@ inline msg::VehiclePose makeSample<msg::VehiclePose>(std::uint64_t key, std::uin
   m.T_G_V = makePose(key, revision);
   m.covariance = makeCovariance(key, revision);
   m.sources = {{11, 21, 1}, {12, 22, 4}};
+  m.status = static_cast<msg::PoseStatus>(key % 2);
+  m.coasted_s = 0.25 * static_cast<double>(revision);
   return m;
 }
 

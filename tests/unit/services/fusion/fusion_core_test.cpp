@@ -103,8 +103,15 @@ TEST_F(FusionCoreTest, ChainsTargetsAlongTheAisleWithinTwoMillimetresFromExactCo
     for (double t = 0; t <= 17.0; t += 0.1) {
       for (const auto& r : feed(core, t, &h, stampAt(t))) {
         if (r.poses.empty()) continue;
+        const VehicleEstimate& e = r.poses[0].estimate;
+        const double error = positionError(e.T_G_V, t);
+        if (e.coasted_ns > 0) {
+          // The seed method loses the vehicle just after it starts; its coast is as sure as its covariance.
+          EXPECT_LT(error, 3 * std::sqrt(e.covariance(0, 0) + e.covariance(1, 1))) << t;
+          continue;
+        }
         ++poses;
-        worst = std::max(worst, positionError(r.poses[0].estimate.T_G_V, t));
+        worst = std::max(worst, error);
       }
     }
     // The seed method loses the vehicle when a00 leaves the view unless a chained target is calibrated.
@@ -129,7 +136,7 @@ TEST_F(FusionCoreTest, ChainsTargetsAlongTheAisleWithinTwoMillimetresFromExactCo
   }
 }
 
-TEST_F(FusionCoreTest, AMisreadTargetIsGatedOutPublishesNothingAndChainsNothing) {
+TEST_F(FusionCoreTest, AMisreadTargetIsGatedOutPublishesOnlyTheCoastAndChainsNothing) {
   FusionCore core = makeCore();
   auto h = makeHomographyCore();
   for (double t = 0; t <= 3.0; t += 1.0 / 30) feed(core, t, &h, stampAt(t));
@@ -154,7 +161,12 @@ TEST_F(FusionCoreTest, AMisreadTargetIsGatedOutPublishesNothingAndChainsNothing)
   EXPECT_GT(positionError(misled[0].rig->T_G_V, t), 0.3);
   ASSERT_TRUE(misled[0].track);
   EXPECT_EQ(misled[0].track->decision, localization::TrackDecision::kOutlier);
-  EXPECT_TRUE(misled[0].poses.empty());
+  // Only the track's coasted pose goes out in its place.
+  ASSERT_EQ(misled[0].poses.size(), 1u);
+  EXPECT_EQ(misled[0].poses[0].source_id, core.options().source_id);
+  EXPECT_GT(misled[0].poses[0].estimate.coasted_ns, 0);
+  EXPECT_TRUE(misled[0].poses[0].estimate.sources.empty());
+  EXPECT_LT(positionError(misled[0].poses[0].estimate.T_G_V, t), 0.01);
   EXPECT_TRUE(misled[0].changed_targets.empty());
   EXPECT_NE(std::find(misled[0].counters.begin(), misled[0].counters.end(), "track.outlier"), misled[0].counters.end());
   for (const auto& [id, entry] : core.map().entries()) EXPECT_EQ(entry.revision, before.at(id).revision) << id;
@@ -165,6 +177,58 @@ TEST_F(FusionCoreTest, AMisreadTargetIsGatedOutPublishesNothingAndChainsNothing)
   ASSERT_FALSE(results[0].poses.empty());
   EXPECT_EQ(results[0].track->decision, localization::TrackDecision::kConsistent);
   EXPECT_LT(positionError(results[0].poses[0].estimate.T_G_V, next), 1e-4);
+}
+
+TEST_F(FusionCoreTest, WithNoTargetInViewThePoseCoastsForASecondAndTheCorrectionIsReported) {
+  FusionCore core = makeCore();
+  auto h = makeHomographyCore();
+  for (double t = 0; t <= 3.0; t += 1.0 / 30) feed(core, t, &h, stampAt(t));
+  // Both cameras see nothing for 1.5 s (frames with no target).
+  const auto blind = [&](double t) {
+    std::vector<InstantResult> out;
+    for (const auto& camera : vehicle_->cameras) {
+      auto f = exactFeatures(site_, *vehicle_, camera, t, stampAt(t));
+      f.targets.clear();
+      EXPECT_EQ(core.onFeatures(f, stampAt(t)), InputDecision::kAccepted);
+    }
+    for (auto& r : core.poll(stampAt(t))) out.push_back(std::move(r));
+    return out;
+  };
+  int coasted = 0, silent = 0;
+  double previous_variance = 0;
+  for (int k = 1; k <= 45; ++k) {
+    const double t = 3.0 + k / 30.0;
+    const auto results = blind(t);
+    ASSERT_EQ(results.size(), 1u) << t;
+    const InstantResult& r = results[0];
+    EXPECT_FALSE(r.rig || r.seed) << t;
+    if (r.poses.empty()) {
+      ++silent;
+      continue;
+    }
+    ASSERT_EQ(r.poses.size(), 1u) << "only the primary coasts";
+    const VehicleEstimate& e = r.poses[0].estimate;
+    EXPECT_GT(e.coasted_ns, 0);
+    EXPECT_LT(positionError(e.T_G_V, t), 0.01) << "the robot drives straight at constant speed, " << t;
+    EXPECT_GT(e.covariance(0, 0), previous_variance) << t;
+    previous_variance = e.covariance(0, 0);
+    EXPECT_NE(std::find(r.counters.begin(), r.counters.end(), "coasted.poses"), r.counters.end());
+    EXPECT_TRUE(r.changed_targets.empty());
+    ++coasted;
+  }
+  // max_coast 1 s at 30 Hz: 30 coasted poses, then none until the targets return.
+  EXPECT_EQ(coasted, 30);
+  EXPECT_EQ(silent, 15);
+  const double back = 3.0 + 46 / 30.0;
+  const auto results = feed(core, back, &h, stampAt(back));
+  ASSERT_EQ(results.size(), 1u);
+  ASSERT_FALSE(results[0].poses.empty());
+  EXPECT_EQ(results[0].poses[0].estimate.coasted_ns, 0);
+  ASSERT_TRUE(results[0].recovery);
+  EXPECT_NEAR(static_cast<double>(results[0].recovery->since_fix_ns) * 1e-9, 46 / 30.0, 1e-6);
+  EXPECT_LT(results[0].recovery->correction_m, 0.01);
+  EXPECT_NE(std::find(results[0].counters.begin(), results[0].counters.end(), "coasted.recoveries"),
+            results[0].counters.end());
 }
 
 TEST_F(FusionCoreTest, AirVehicleIsEstimatedWithSixDegreesOfFreedom) {
