@@ -1,5 +1,6 @@
 #include "fusion/fusion_core.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "localization/rig_estimator.hpp"
@@ -30,6 +31,10 @@ const char* toString(InstantEvent event) {
       return "fallback.primary_from_rig";
     case InstantEvent::kPrimaryFromSeed:
       return "fallback.primary_from_seed";
+    case InstantEvent::kUncertainRig:
+      return "skipped.uncertain_rig";
+    case InstantEvent::kUncertainSeed:
+      return "skipped.uncertain_seed";
     case InstantEvent::kCoastedPose:
       return "coasted.poses";
     case InstantEvent::kRecovered:
@@ -221,6 +226,15 @@ InstantResult FusionCore::estimateMeasured(const PendingInstant& pending) {
     start = result.seed->T_G_V;
   }
   result.rig = estimateWith(Estimator::kRig, localizing, start, &result);
+  const auto drop_uncertain = [&](std::optional<VehicleEstimate>& estimate, InstantEvent event) {
+    if (!estimate) return;
+    const double sigma = std::sqrt(estimate->covariance.topLeftCorner<3, 3>().trace());
+    if (sigma <= options_.max_position_sigma_m) return;
+    estimate.reset();
+    result.counters.push_back(toString(event));
+  };
+  drop_uncertain(result.seed, InstantEvent::kUncertainSeed);
+  drop_uncertain(result.rig, InstantEvent::kUncertainRig);
 
   const bool rig_first = options_.primary == Estimator::kRig;
   const std::optional<VehicleEstimate>& selected = rig_first ? result.rig : result.seed;

@@ -61,6 +61,11 @@ struct FusionOptions {
   double max_rms_px = 2.0;
   /// Target observations with a larger reprojection RMS are not fused.
   double max_target_rms_px = 2.0;
+  /// An estimate whose own covariance puts its position σ (√ trace of the position block) above this is
+  /// not published ("skipped.uncertain_<rig|seed>"): the seed method's poses are good to 6 mm (median σ
+  /// over the aisle), 16 mm (99th percentile), but from one target at the edge of the view they claim
+  /// σ ≈ 1 m and were up to 53 cm off.
+  double max_position_sigma_m = 0.10;
   mapping::PromotionRule promotion;
   /// The track the primary pose is checked against (its `planar` follows air_vehicle).
   localization::TrackOptions track;
@@ -82,6 +87,8 @@ enum class InstantEvent {
   kRigFailed,                  ///< "dropped.rig_failed"
   kPrimaryFromRig,             ///< "fallback.primary_from_rig"
   kPrimaryFromSeed,            ///< "fallback.primary_from_seed"
+  kUncertainRig,               ///< "skipped.uncertain_rig": its σ above max_position_sigma_m
+  kUncertainSeed,              ///< "skipped.uncertain_seed"
   kCoastedPose,                ///< "coasted.poses": the primary pose of this instant is the track's coast
   kRecovered,                  ///< "coasted.recoveries": a measured pose again after coasted ones
 };

@@ -17,12 +17,14 @@ struct FusionNodeOptions {
   double wait_ms = 20.0;           ///< longest wait for an instant's pieces after the first arrived
   double map_publish_hz = 5.0;     ///< most daisy/map/targets samples per target and second (status changes go at once)
   double map_save_hz = 4.0;        ///< most map file writes per second
+  double max_position_sigma_m = 0.10;  ///< FusionOptions::max_position_sigma_m
 };
 
 /// Runs the service until a stop is requested. Throws std::runtime_error naming the problem for a bad
 /// option or map file. Counters: accepted.<topic> (and the transport's received.<topic>), ignored.<reason>, dropped.<reason> (stale, future_stamp,
 /// unknown_camera, unknown_target, duplicate, non_finite, invalid_camera_info, rig_failed, ...),
-/// processed.instants, processed.poses, processed.target_observations, latency_us.stamp_to_pose_total,
+/// processed.instants, processed.poses, skipped.uncertain_<rig|seed>, coasted.poses, coasted.recoveries,
+/// track.<decision>, processed.target_observations, latency_us.stamp_to_pose_total,
 /// time_us.fusion_total, map.saves, map.save_failed.
 int runFusion(runtime::Service& service, const FusionNodeOptions& options);
 

@@ -27,6 +27,10 @@ int main(int argc, char** argv) {
   cli.add_option("--wait-ms", options.wait_ms, "longest wait for an instant's pieces (ms)")
       ->check(daisy::runtime::finiteRange(0.0, 1000.0))
       ->capture_default_str();
+  cli.add_option("--max-position-sigma", options.max_position_sigma_m,
+                 "a pose whose own position sigma exceeds it is not published (m)")
+      ->check(daisy::runtime::finitePositive())
+      ->capture_default_str();
   cli.add_option("--map-publish-hz", options.map_publish_hz, "most map samples per target and second")
       ->check(daisy::runtime::finitePositive())
       ->capture_default_str();

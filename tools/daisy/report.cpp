@@ -623,7 +623,8 @@ std::string summaryText(const json& report) {
     for (const char* other : {"rig", "seed"})
       if (c.contains(std::string("track.") + other + ".outlier")) gated << "; " << other << " " << track(std::string("track.") + other + ".");
     gated << "; " << count("coasted.poses") << " poses coasted, " << count("coasted.recoveries")
-          << " returns to measured\n";
+          << " returns to measured; not sure enough to publish: rig " << count("skipped.uncertain_rig") << ", seed "
+          << count("skipped.uncertain_seed") << "\n";
   }
   if (!gated.str().empty()) out << "poses checked against each vehicle's track (last heartbeat):\n" << gated.str();
   const json& died = summary.at("services_died");

@@ -231,6 +231,21 @@ TEST_F(FusionCoreTest, WithNoTargetInViewThePoseCoastsForASecondAndTheCorrection
             results[0].counters.end());
 }
 
+TEST_F(FusionCoreTest, AnEstimateLessSureThanTheBoundIsNotPublished) {
+  FusionOptions options = fusionOptionsFor(site_, vehicle_->id, Estimator::kRig);
+  options.max_position_sigma_m = 1e-9;  // every estimate is less sure than that
+  FusionCore core(options, localization::siteTargets(site_));
+  for (const auto& c : vehicle_->cameras) core.onCameraInfo(cameraInfo(*vehicle_, c));
+  auto h = makeHomographyCore();
+  const auto results = feed(core, 0.5, &h, stampAt(0.5));
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_FALSE(results[0].rig || results[0].seed);
+  EXPECT_TRUE(results[0].poses.empty());
+  for (const char* counter : {"skipped.uncertain_rig", "skipped.uncertain_seed", "skipped.no_estimate"})
+    EXPECT_NE(std::find(results[0].counters.begin(), results[0].counters.end(), counter), results[0].counters.end())
+        << counter;
+}
+
 TEST_F(FusionCoreTest, AirVehicleIsEstimatedWithSixDegreesOfFreedom) {
   site_.vehicles[0].kind = scenario::VehicleKind::kAir;
   FusionCore core = makeCore();

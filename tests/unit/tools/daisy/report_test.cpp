@@ -227,6 +227,42 @@ TEST_F(RunRecorderTest, ReportHasTheIssuesShape) {
   EXPECT_NE(text.find("feature/r1-fwd: behind 3"), std::string::npos) << text;
 }
 
+TEST_F(RunRecorderTest, CoastedPosesAreCountedApartWithTheirWorstError) {
+  fill();
+  for (int k = 1; k <= 10; ++k) {
+    auto coasted = poseAt(s, 5.0 + k * 0.05, 0.01 * k, 0.0, "fusion/r1");
+    coasted.sources.clear();
+    coasted.status = msg::PoseStatus::kCoasted;
+    coasted.coasted_s = k * 0.05;
+    recorder.addPose(coasted, recorder.frameWallNs(coasted.stamp_ns));
+  }
+  msg::Heartbeat beat;
+  beat.service_id = runtime::stableId("fusion/r1");
+  beat.instance_id = 1;
+  beat.service_name = "fusion/r1";
+  beat.stamp_ns = kEpoch;
+  beat.counters = {{"track.started", 1},       {"track.consistent", 98},   {"track.outlier", 1},
+                   {"track.reinitialised", 0}, {"track.seed.outlier", 2},  {"track.seed.consistent", 97},
+                   {"coasted.poses", 10},      {"coasted.recoveries", 1},  {"skipped.uncertain_seed", 3}};
+  recorder.addHeartbeat(beat);
+
+  const auto rig = recorder.vehicleFigures(scenarioTruth(s))[0].estimators.at("rig");
+  EXPECT_EQ(rig.poses, 100u) << "measured poses only";
+  EXPECT_NEAR(*rig.position_rmse_m, 0.01, 1e-9);
+  EXPECT_EQ(rig.coasted, 10u);
+  EXPECT_NEAR(*rig.coasted_position_max_m, 0.10, 1e-9);
+  const nlohmann::json report = recorder.buildReport(scenarioTruth(s));
+  ASSERT_EQ(report.at("poses").size(), 110u);
+  EXPECT_FALSE(report.at("poses")[0].contains("coasted_s"));
+  EXPECT_NEAR(report.at("poses")[109].at("coasted_s").get<double>(), 0.5, 1e-12);
+  const std::string text = summaryText(report);
+  EXPECT_NE(text.find("      10   10.00 cm"), std::string::npos) << text;
+  EXPECT_NE(text.find("fusion/r1: primary 1 gated out, 0 restarts of 100; seed 2 gated out, 0 restarts of 99; "
+                      "10 poses coasted, 1 returns to measured; not sure enough to publish: rig 0, seed 3"),
+            std::string::npos)
+      << text;
+}
+
 TEST_F(RunRecorderTest, LatencyUsesTheSimulatedClockRate) {
   info.rate = 4.0;
   recorder.setInfo(info);
