@@ -132,7 +132,9 @@ class FastReader final : public ReaderBackend, public dds::DataReaderListener {
       try {
         if (reader->take_next_sample(&sample_, &info) != ReturnCode_t::RETCODE_OK) break;
       } catch (...) {
-        continue;  // a sample that fails to deserialise is lost, not fatal
+        // Deserialisation cannot throw (GuardedTopicType); anything else ends this round rather than
+        // taking the same change again and again.
+        break;
       }
       T message;
       SampleInfo out;
@@ -241,7 +243,7 @@ class FastParticipant final : public ParticipantBackend,
     if constexpr (std::is_same_v<T, msg::Image>) {
       return new fastdds::ImageTopicType(std::move(pixel_pool));
     } else {
-      return new typename fastdds::FastTypes<T>::PubSubType();
+      return new fastdds::GuardedTopicType<typename fastdds::FastTypes<T>::PubSubType>();
     }
   }
 

@@ -90,12 +90,16 @@ void toFast(msg::Image&& in, ::daisy::Image& out) {
 }
 
 bool ImageTopicType::deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) {
-  msg::Image image;
-  if (!imageFromCdr(payload->data, payload->length, image, pool_.get())) {
-    return ::daisy::ImagePubSubType::deserialize(payload, data);
+  try {  // never throws, as GuardedTopicType
+    msg::Image image;
+    if (!imageFromCdr(payload->data, payload->length, image, pool_.get())) {
+      return ::daisy::ImagePubSubType::deserialize(payload, data);
+    }
+    toFast(std::move(image), *static_cast<::daisy::Image*>(data));
+    return true;
+  } catch (...) {
+    return false;
   }
-  toFast(std::move(image), *static_cast<::daisy::Image*>(data));
-  return true;
 }
 
 void fromFast(::daisy::Image& in, msg::Image& out) {

@@ -24,6 +24,22 @@ class ImageTopicType final : public ::daisy::ImagePubSubType {
   std::shared_ptr<PixelBufferPool> pool_;
 };
 
+/// A generated TopicDataType whose deserialize() never throws: the generated code catches only
+/// Fast-CDR's NotEnoughMemoryException, and anything else (a bad parameter, std::bad_alloc) would leave
+/// the reader's take() with an exception and the change still in its history. A sample that does not
+/// deserialize is reported as such (false) and Fast DDS drops it.
+template <class Generated>
+class GuardedTopicType final : public Generated {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return Generated::deserialize(payload, data);
+    } catch (...) {
+      return false;
+    }
+  }
+};
+
 /// The generated type and its TopicDataType for each plain message struct.
 template <class T>
 struct FastTypes;

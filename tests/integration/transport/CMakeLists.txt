@@ -2,7 +2,7 @@
 # network namespaces the test creates (label netns). Domain ids: interop 10-17, large samples
 # 30-41, netns 60-69, discovery 70-79, shared Cyclone domain 80-81, local image readers 82-83;
 # the benchmark uses 50-59.
-# (validation uses 100-119.) Interop needs both vendors.
+# (validation uses 100-119, 124-125.) Interop needs both vendors.
 if(NOT DAISY_WITH_FASTDDS OR NOT DAISY_WITH_CYCLONEDDS)
   return()
 endif()

@@ -69,7 +69,7 @@ int runRawCycloneDdsWriter(const RawWriterArgs& args) {
     case BadCase::kImageSize:
       return publish(args, badImage(), makeSample<msg::Image>(2, 1));
   }
-  return 13;
+  return 13;  // kHugeSequence: the Fast DDS writer's only
 }
 
 }  // namespace daisy::transport::testing

@@ -7,6 +7,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <chrono>
+#include <cstring>
 #include <thread>
 
 #include "raw_samples.hpp"
@@ -19,8 +20,28 @@ namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::rtps::IPLocator;
 using eprosima::fastrtps::rtps::Locator_t;
 
+/// VehiclePose's type, except that the sample with vehicle_id 1 goes out with its `sources` length set
+/// to 0xFFFFFFFF: a few hundred bytes that announce 4 G elements.
+class HugeSequenceVehiclePoseType final : public ::daisy::VehiclePosePubSubType {
+ public:
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    if (!::daisy::VehiclePosePubSubType::serialize(data, payload)) return false;
+    if (static_cast<::daisy::VehiclePose*>(data)->vehicle_id() != 1) return true;
+    // Encapsulation (4), vehicle_id, source_id, stamp_ns (8 each), T_G_V (7 doubles), covariance (36).
+    constexpr std::uint32_t kSourcesLength = 4 + 3 * 8 + 7 * 8 + 36 * 8;
+    if (payload->length < kSourcesLength + 4) return false;
+    std::uint32_t length = 0;
+    std::memcpy(&length, payload->data + kSourcesLength, 4);
+    if (length != static_cast<::daisy::VehiclePose*>(data)->sources().size()) return false;  // layout changed
+    length = 0xFFFFFFFFu;
+    std::memcpy(payload->data + kSourcesLength, &length, 4);
+    return true;
+  }
+};
+
 template <class Plain>
-int publish(const RawWriterArgs& args, const Plain& bad, const Plain& good) {
+int publish(const RawWriterArgs& args, const Plain& bad, const Plain& good,
+            eprosima::fastdds::dds::TopicDataType* type_support = new typename fastdds::FastTypes<Plain>::PubSubType()) {
   using Fast = typename fastdds::FastTypes<Plain>::Type;
   dds::DomainParticipantQos pqos;
   pqos.transport().use_builtin_transports = false;
@@ -36,7 +57,7 @@ int publish(const RawWriterArgs& args, const Plain& bad, const Plain& good) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipant* participant = factory->create_participant(args.domain, pqos);
   if (participant == nullptr) return 10;
-  dds::TypeSupport type(new typename fastdds::FastTypes<Plain>::PubSubType());
+  dds::TypeSupport type(type_support);
   type.register_type(participant);
   dds::Topic* topic = participant->create_topic(args.topic, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
   dds::Publisher* publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
@@ -79,6 +100,9 @@ int runRawFastDdsWriter(const RawWriterArgs& args) {
       return publish(args, badTargetEstimate(), makeSample<msg::TargetEstimate>(2, 1));
     case BadCase::kImageSize:
       return publish(args, badImage(), makeSample<msg::Image>(2, 1));
+    case BadCase::kHugeSequence:
+      return publish(args, makeSample<msg::VehiclePose>(1, 1), makeSample<msg::VehiclePose>(2, 1),
+                     new HugeSequenceVehiclePoseType());
   }
   return 13;
 }

@@ -9,7 +9,9 @@
 namespace daisy::transport::testing {
 
 /// A bad-sample case: which rule, which type.
-enum class BadCase { kNanPose, kAsymmetricCovariance, kIndefiniteCovariance, kImageSize, kZeroStamp };
+/// kHugeSequence: a VehiclePose whose `sources` length field says 0xFFFFFFFF (Fast DDS writer only: it
+/// patches the serialized bytes; no vendor reader hands such a sample to daisy).
+enum class BadCase { kNanPose, kAsymmetricCovariance, kIndefiniteCovariance, kImageSize, kZeroStamp, kHugeSequence };
 
 struct RawWriterArgs {
   std::uint32_t domain = 0;

@@ -1,5 +1,5 @@
 // transport_raw_writer --dds fastdds|cyclonedds --domain N --topic T --case CASE [--timeout-s S]
-// CASE: nan_pose, asymmetric_covariance, indefinite_covariance, image_size, zero_stamp.
+// CASE: nan_pose, asymmetric_covariance, indefinite_covariance, image_size, zero_stamp, huge_sequence.
 
 #include <signal.h>
 #include <unistd.h>
@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   else if (bad_case == "indefinite_covariance") args.bad_case = BadCase::kIndefiniteCovariance;
   else if (bad_case == "image_size") args.bad_case = BadCase::kImageSize;
   else if (bad_case == "zero_stamp") args.bad_case = BadCase::kZeroStamp;
+  else if (bad_case == "huge_sequence") args.bad_case = BadCase::kHugeSequence;
   else {
     std::fprintf(stderr, "transport_raw_writer: unknown --case '%s'\n", bad_case.c_str());
     return 64;

@@ -77,6 +77,33 @@ TEST_P(ReceiveValidation, DropsAndCountsIndefiniteCovariance) { runCase<msg::Veh
 TEST_P(ReceiveValidation, DropsAndCountsImageByteCountMismatch) { runCase<msg::Image>(GetParam(), 3); }
 TEST_P(ReceiveValidation, DropsAndCountsZeroStamp) { runCase<msg::VehiclePose>(GetParam(), 4); }
 
+// A sample whose sequence length announces 4 G elements in a few hundred bytes: the vendor's reader
+// must drop it (Fast DDS's generated type threw std::bad_alloc out of take, and the listener took the
+// same change again, forever) and the good sample after it must arrive.
+TEST_P(ReceiveValidation, ASequenceLengthBeyondItsBytesLosesOnlyThatSample) {
+  const Pair pair = GetParam();
+  if (pair.raw != Backend::kFastDds) GTEST_SKIP() << "the malformed sample comes from the Fast DDS raw writer";
+  const std::uint32_t domain = pair.daisy == Backend::kCycloneDds ? 124 : 125;
+  const std::string topic = "daisy/test/validation/huge_sequence";
+  Participant participant(ParticipantOptions::loopback(pair.daisy, domain));
+  auto reader = participant.createReader<msg::VehiclePose>(topic, {}, testQos());
+  TempDir dir;
+  ChildProcess writer({DAISY_TRANSPORT_RAW_WRITER, "--dds", "fastdds", "--domain", std::to_string(domain), "--topic",
+                       topic, "--case", "huge_sequence", "--timeout-s", "20"},
+                      dir.path(), "raw_writer");
+  ASSERT_TRUE(writer.started());
+  std::vector<Sample<msg::VehiclePose>> samples;
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (samples.empty() && std::chrono::steady_clock::now() < deadline) {
+    reader.waitForSample(100ms);
+    samples = reader.take();
+  }
+  ASSERT_EQ(samples.size(), 1u) << writer.errors();
+  EXPECT_EQ(samples[0].data, testing::makeSample<msg::VehiclePose>(2, 1));
+  writer.terminate();
+  EXPECT_EQ(writer.wait(15s), 0) << writer.errors();
+}
+
 INSTANTIATE_TEST_SUITE_P(Vendors, ReceiveValidation,
                          ::testing::Values(Pair{Backend::kFastDds, Backend::kCycloneDds, 100},
                                            Pair{Backend::kCycloneDds, Backend::kFastDds, 105},
