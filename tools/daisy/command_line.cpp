@@ -79,12 +79,27 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
   echo_cmd->add_option("--count", inspect.count, "Stop after this many samples (default: until Ctrl-C)");
   echo_cmd->add_option("--timeout", inspect.timeout_s, "Stop after this many seconds (default: no limit)")->check(runtime::finiteNonNegative());
 
+  CLI::App* health_cmd = app.add_subcommand(
+      "health", "Exit 0 when SERVICE's heartbeats say it works: running, taking input or publishing, not dropping most");
+  health_cmd->add_option("service", inspect.service, "The service instance, as its heartbeats name it (e.g. fusion/wmr1)")
+      ->required();
+  addInspect(health_cmd);
+  auto* health_timeout = health_cmd->add_option("--timeout", inspect.timeout_s, "Give up after this many seconds (default 10)")
+                             ->check(runtime::finitePositive());
+  health_cmd->add_option("--window", inspect.window_s, "Compare heartbeats at least this many seconds apart")
+      ->check(runtime::finitePositive())
+      ->capture_default_str();
+
   ParseOutcome outcome;
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
     app.parse(reversed);
   } catch (const CLI::CallForHelp&) {
-    const CLI::App* which = demo_cmd->parsed() ? demo_cmd : topics_cmd->parsed() ? topics_cmd : echo_cmd->parsed() ? echo_cmd : &app;
+    const CLI::App* which = demo_cmd->parsed()     ? demo_cmd
+                            : topics_cmd->parsed() ? topics_cmd
+                            : echo_cmd->parsed()   ? echo_cmd
+                            : health_cmd->parsed() ? health_cmd
+                                                   : &app;
     outcome.stdout_text = which->help();
     return outcome;
   } catch (const CLI::ParseError& e) {
@@ -103,6 +118,9 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
     }
   } else if (topics_cmd->parsed()) {
     line.command = Command::kTopics;
+  } else if (health_cmd->parsed()) {
+    line.command = Command::kHealth;
+    if (health_timeout->count() == 0) inspect.timeout_s = 10.0;
   } else {
     line.command = Command::kEcho;
     if (messageTypeOfTopic(inspect.topic).empty()) {

@@ -1,6 +1,6 @@
 #pragma once
 /// The `daisy` command line: `daisy demo greenhouse|mothership [...]`, `daisy topics [...]`,
-/// `daisy echo TOPIC [...]`. Parsing and validation only (no DDS, no processes), so that every
+/// `daisy echo TOPIC [...]`, `daisy health SERVICE [...]`. Parsing and validation only (no DDS, no processes), so that every
 /// message for a bad argument is tested.
 
 #include <cstdint>
@@ -35,10 +35,12 @@ struct InspectOptions {
   double seconds = 3.0;        ///< topics: how long to count
   std::string topic;           ///< echo: the topic
   std::uint64_t count = 0;     ///< echo: stop after this many samples; 0: until Ctrl-C
-  double timeout_s = 0;        ///< echo: stop after this many seconds; 0: no limit
+  double timeout_s = 0;        ///< echo: stop after this many seconds; 0: no limit. health: give up (10 s)
+  std::string service;         ///< health: the service instance's name in its heartbeats ("fusion/wmr1")
+  double window_s = 2.0;       ///< health: heartbeats at least this far apart are compared
 };
 
-enum class Command { kDemo, kTopics, kEcho };
+enum class Command { kDemo, kTopics, kEcho, kHealth };
 
 struct CommandLine {
   Command command = Command::kDemo;

@@ -7,10 +7,12 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "health_check.hpp"
 #include "message_json.hpp"
 #include "transport/participant.hpp"
 
@@ -127,6 +129,39 @@ int runTopics(const InspectOptions& options, runtime::StopSignal& stop) {
   }
   std::fflush(stdout);
   return 0;
+}
+
+int runHealth(const InspectOptions& options, runtime::StopSignal& stop) {
+  transport::Participant participant(participantOptions(options, "daisy-health"));
+  std::mutex mutex;
+  std::map<std::uint64_t, msg::Heartbeat> first;  // by instance: a restart starts the comparison again
+  std::optional<HealthVerdict> verdict;
+  bool heard = false;
+  const auto window_ns = static_cast<std::int64_t>(options.window_s * 1e9);
+  auto reader = participant.createReader<msg::Heartbeat>(
+      transport::topics::kHeartbeat, [&](transport::Sample<msg::Heartbeat>&& s) {
+        if (!s.info.valid_data || s.data.service_name != options.service) return;
+        std::lock_guard<std::mutex> lock(mutex);
+        heard = true;
+        if (verdict) return;
+        const auto [it, fresh] = first.emplace(s.data.instance_id, s.data);
+        if (fresh || s.data.stamp_ns - it->second.stamp_ns < window_ns) return;
+        verdict = judgeHealth(it->second, s.data);
+        stop.request();
+      });
+  const auto deadline = Clock::now() + std::chrono::duration<double>(options.timeout_s);
+  while (!stop.requested() && Clock::now() < deadline) stop.waitFor(std::chrono::milliseconds(50));
+  std::lock_guard<std::mutex> lock(mutex);
+  if (!verdict) {
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%.1f s", options.timeout_s);
+    std::fprintf(stderr, "%s: %s\n", options.service.c_str(),
+                 heard ? (std::string("no second heartbeat within ") + seconds).c_str()
+                       : (std::string("no heartbeat within ") + seconds).c_str());
+    return 1;
+  }
+  std::fprintf(verdict->healthy ? stdout : stderr, "%s\n", verdict->reason.c_str());
+  return verdict->healthy ? 0 : 1;
 }
 
 int runEcho(const InspectOptions& options, runtime::StopSignal& stop) {

@@ -1,5 +1,5 @@
 #pragma once
-/// `daisy topics` and `daisy echo`: looking at a live system over DDS.
+/// `daisy topics`, `daisy echo` and `daisy health`: looking at a live system over DDS.
 
 #include "command_line.hpp"
 #include "runtime/stop_signal.hpp"
@@ -12,5 +12,9 @@ int runTopics(const InspectOptions& options, runtime::StopSignal& stop);
 
 /// One JSON object per sample of options.topic on stdout. Returns the exit code.
 int runEcho(const InspectOptions& options, runtime::StopSignal& stop);
+
+/// Waits for two heartbeats of options.service at least options.window_s apart (at most
+/// options.timeout_s) and prints judgeHealth's verdict (health_check.hpp). 0 healthy, 1 not.
+int runHealth(const InspectOptions& options, runtime::StopSignal& stop);
 
 }  // namespace daisy::tools

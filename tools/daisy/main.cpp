@@ -1,4 +1,5 @@
-// daisy: `daisy demo greenhouse|mothership`, `daisy topics`, `daisy echo TOPIC` (tools/daisy/*.hpp).
+// daisy: `daisy demo greenhouse|mothership`, `daisy topics`, `daisy echo TOPIC`, `daisy health SERVICE`
+// (tools/daisy/*.hpp).
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
       case daisy::tools::Command::kDemo: return daisy::tools::runDemo(parsed.command_line->demo, stop);
       case daisy::tools::Command::kTopics: return daisy::tools::runTopics(parsed.command_line->inspect, stop);
       case daisy::tools::Command::kEcho: return daisy::tools::runEcho(parsed.command_line->inspect, stop);
+      case daisy::tools::Command::kHealth: return daisy::tools::runHealth(parsed.command_line->inspect, stop);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "daisy: %s\n", e.what());

@@ -90,6 +90,22 @@ TEST(CommandLine, TopicsAndEcho) {
   EXPECT_EQ(out.command_line->inspect.count, 3u);
 }
 
+TEST(CommandLine, HealthNamesAServiceAndWaitsTenSecondsAtMost) {
+  ParseOutcome out = parse({"health", "fusion/wmr1", "--domain", "7", "--loopback"});
+  ASSERT_TRUE(out.command_line) << out.stderr_text;
+  EXPECT_EQ(out.command_line->command, Command::kHealth);
+  EXPECT_EQ(out.command_line->inspect.service, "fusion/wmr1");
+  EXPECT_EQ(out.command_line->inspect.domain, 7u);
+  EXPECT_DOUBLE_EQ(out.command_line->inspect.timeout_s, 10.0);
+  EXPECT_DOUBLE_EQ(out.command_line->inspect.window_s, 2.0);
+  out = parse({"health", "sim", "--timeout", "3", "--window", "0.5"});
+  ASSERT_TRUE(out.command_line) << out.stderr_text;
+  EXPECT_DOUBLE_EQ(out.command_line->inspect.timeout_s, 3.0);
+  EXPECT_DOUBLE_EQ(out.command_line->inspect.window_s, 0.5);
+  EXPECT_EQ(parse({"health"}).exit_code, 2);
+  EXPECT_EQ(parse({"health", "sim", "--window", "nan"}).exit_code, 2);
+}
+
 TEST(CommandLine, EchoRejectsUnknownTopic) {
   const ParseOutcome out = parse({"echo", "daisy/poses"});
   EXPECT_EQ(out.exit_code, 2);
