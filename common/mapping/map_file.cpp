@@ -1,16 +1,28 @@
 #include "mapping/map_file.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include <cstdio>
+
 #include "runtime/atomic_file.hpp"
+#include "runtime/ids.hpp"
 
 namespace daisy::mapping {
 namespace {
 
 using nlohmann::json;
-constexpr const char* kFormat = "daisy-target-map/1";
+constexpr const char* kFormat = "daisy-target-map/2";
+constexpr const char* kFormatWithoutChecksum = "daisy-target-map/1";
+
+/// FNV-1a 64 of the targets' compact JSON, as 16 hex digits: finds a torn or damaged file (not tampering).
+std::string checksumOf(const json& targets) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(runtime::stableId(targets.dump())));
+  return hex;
+}
 
 json matrixToJson(const Matrix6& M) {
   json a = json::array();
@@ -64,7 +76,8 @@ std::string mapToJson(const TargetMap& map) {
                        {"depth", e.depth},
                        {"stamp_ns", e.stamp_ns}});
   }
-  return json{{"format", kFormat}, {"targets", targets}}.dump(1);
+  const std::string checksum = checksumOf(targets);
+  return json{{"format", kFormat}, {"checksum", checksum}, {"targets", targets}}.dump(1);
 }
 
 MapLoadResult mapFromJson(const std::string& text, const std::string& source_name, const PromotionRule& rule) {
@@ -72,8 +85,10 @@ MapLoadResult mapFromJson(const std::string& text, const std::string& source_nam
   try {
     const json doc = json::parse(text);
     if (!doc.is_object()) throw std::runtime_error("must be a JSON object");
-    if (required<std::string>(doc, "format", "") != kFormat) {
-      throw std::runtime_error(std::string("format: must be \"") + kFormat + "\"");
+    const std::string format = required<std::string>(doc, "format", "");
+    if (format != kFormat && format != kFormatWithoutChecksum) {
+      throw std::runtime_error(std::string("format: must be \"") + kFormat + "\" (or \"" + kFormatWithoutChecksum +
+                               "\"), not \"" + format + "\"");
     }
     if (!doc.contains("targets") || !doc["targets"].is_array()) throw std::runtime_error("targets: must be an array");
     const json& targets = doc["targets"];
@@ -111,6 +126,13 @@ MapLoadResult mapFromJson(const std::string& text, const std::string& source_nam
       if (e.observation_count < 0) throw std::runtime_error(path + ".observations: must be >= 0");
       result.map.restoreEntry(e);
     }
+    // After the fields, so that a bad field is named; a file whose every field reads is still refused.
+    if (format == kFormat) {
+      const std::string checksum = required<std::string>(doc, "checksum", "");
+      if (checksum != checksumOf(targets))
+        throw std::runtime_error("checksum: " + checksum + " does not match the targets (" + checksumOf(targets) +
+                                 "): the file is damaged");
+    }
   } catch (const json::exception& ex) {
     result.error = source_name + ": " + ex.what();
     return result;
@@ -130,8 +152,29 @@ MapLoadResult loadMapFile(const std::string& path, const PromotionRule& rule) {
   return mapFromJson(buffer.str(), path, rule);
 }
 
+std::string previousSnapshotOf(const std::string& path) { return path + ".previous"; }
+
 std::string saveMapFile(const TargetMap& map, const std::string& path) {
-  return runtime::writeFileAtomically(path, mapToJson(map));
+  return runtime::writeFileAtomically(path, mapToJson(map), previousSnapshotOf(path));
+}
+
+MapStart loadMapForStart(const std::string& path, const PromotionRule& rule, std::int64_t now_s) {
+  MapStart start{TargetMap(rule), {}, {}};
+  for (const std::string& candidate : {path, previousSnapshotOf(path)}) {
+    std::error_code ec;
+    if (!std::filesystem::exists(candidate, ec)) continue;
+    MapLoadResult loaded = loadMapFile(candidate, rule);
+    if (loaded.ok) {
+      start.map = std::move(loaded.map);
+      start.loaded_from = candidate;
+      return start;
+    }
+    // Set aside, never loaded again nor overwritten by the next save: someone may want to look at it.
+    const std::string aside = candidate + ".damaged-" + std::to_string(now_s);
+    std::filesystem::rename(candidate, aside, ec);
+    start.notes.push_back(loaded.error + (ec ? "; could not be set aside: " + ec.message() : "; set aside as " + aside));
+  }
+  return start;
 }
 
 }  // namespace daisy::mapping

@@ -28,13 +28,17 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
 
   mapping::TargetMap loaded(core_options.promotion);
   if (!options.map_file.empty()) {
-    if (std::filesystem::exists(options.map_file)) {
-      auto result = mapping::loadMapFile(options.map_file, core_options.promotion);
-      if (!result.ok) throw std::runtime_error("--map-file: " + result.error);
-      loaded = std::move(result.map);
-      log.info("map {}: {} targets loaded", options.map_file, loaded.entries().size());
+    mapping::MapStart start =
+        mapping::loadMapForStart(options.map_file, core_options.promotion, runtime::nowNs() / 1'000'000'000);
+    for (const std::string& note : start.notes) {
+      log.error("map file not loaded: {}", note);
+      health.count("map.load_failed");
+    }
+    loaded = std::move(start.map);
+    if (!start.loaded_from.empty()) {
+      log.info("map {}: {} targets loaded", start.loaded_from, loaded.entries().size());
     } else {
-      log.info("map {}: not there yet, starting from the site", options.map_file);
+      log.info("map {}: no valid snapshot, starting from the site", options.map_file);
     }
   }
   FusionCore core(core_options, localization::siteTargets(site), loaded);

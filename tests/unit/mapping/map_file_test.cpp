@@ -104,6 +104,85 @@ TEST_F(MapFile, BadFieldIsNamed) {
   EXPECT_FALSE(mapFromJson("not json", "m.json").ok);
 }
 
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+void writeFile(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+TEST_F(MapFile, ADamagedOrTruncatedFileIsRefused) {
+  const std::string text = mapToJson(exampleMap());
+  // One digit of a position changed: every field still reads, the checksum does not match.
+  std::string damaged = text;
+  const auto pos = damaged.find("\"position\"");
+  ASSERT_NE(pos, std::string::npos);
+  const auto digit = damaged.find_first_of("123456789", pos);
+  damaged[digit] = damaged[digit] == '9' ? '8' : static_cast<char>(damaged[digit] + 1);
+  MapLoadResult r = mapFromJson(damaged, "m.json");
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("m.json: checksum: "), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("the file is damaged"), std::string::npos) << r.error;
+  for (const std::size_t keep : {text.size() / 2, text.size() - 3, std::size_t{0}})
+    EXPECT_FALSE(mapFromJson(text.substr(0, keep), "m.json").ok) << keep;
+  EXPECT_TRUE(mapFromJson(text, "m.json").ok);
+}
+
+TEST_F(MapFile, AFileWithoutChecksumOfTheFirstFormatStillLoads) {
+  std::string text = mapToJson(exampleMap());
+  text.replace(text.find("daisy-target-map/2"), 18, "daisy-target-map/1");
+  const auto checksum = text.find("\"checksum\"");
+  text.erase(checksum, text.find(',', checksum) + 1 - checksum);
+  const MapLoadResult r = mapFromJson(text, "m.json");
+  EXPECT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.map.entries().size(), 3u);
+  EXPECT_FALSE(mapFromJson("{\"format\": \"daisy-target-map/3\", \"targets\": []}", "m.json").ok);
+}
+
+TEST_F(MapFile, TheSnapshotBeforeTheLastIsKept) {
+  const std::string path = (dir_ / "map.json").string();
+  TargetMap first = exampleMap();
+  ASSERT_EQ(saveMapFile(first, path), "");
+  EXPECT_FALSE(fs::exists(previousSnapshotOf(path)));
+  TargetMap second = exampleMap();
+  second.addTarget({(1ULL << 32) | 7, "t7", "apriltag36h11", 7, 0.3, 0.3});
+  ASSERT_EQ(saveMapFile(second, path), "");
+  EXPECT_EQ(readFile(path), mapToJson(second));
+  EXPECT_EQ(readFile(previousSnapshotOf(path)), mapToJson(first));
+}
+
+TEST_F(MapFile, AtStartADamagedSnapshotIsSetAsideAndThePreviousOneTaken) {
+  const std::string path = (dir_ / "map.json").string();
+  TargetMap first = exampleMap();
+  ASSERT_EQ(saveMapFile(first, path), "");
+  TargetMap second = exampleMap();
+  second.addTarget({(1ULL << 32) | 7, "t7", "apriltag36h11", 7, 0.3, 0.3});
+  ASSERT_EQ(saveMapFile(second, path), "");
+  const std::string newest = readFile(path);
+  writeFile(path, newest.substr(0, newest.size() / 2));  // torn by something other than daisy
+
+  MapStart start = loadMapForStart(path, {}, 1234);
+  EXPECT_EQ(start.loaded_from, previousSnapshotOf(path));
+  EXPECT_EQ(start.map.entries().size(), 3u);
+  ASSERT_EQ(start.notes.size(), 1u);
+  EXPECT_NE(start.notes[0].find(path + ": "), std::string::npos) << start.notes[0];
+  EXPECT_NE(start.notes[0].find("set aside as " + path + ".damaged-1234"), std::string::npos) << start.notes[0];
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_EQ(readFile(path + ".damaged-1234"), newest.substr(0, newest.size() / 2));
+
+  // Both damaged: the service starts from nothing, each named.
+  writeFile(previousSnapshotOf(path), "{");
+  start = loadMapForStart(path, {}, 1235);
+  EXPECT_EQ(start.loaded_from, "");
+  EXPECT_TRUE(start.map.entries().empty());
+  EXPECT_EQ(start.notes.size(), 1u);
+  // No file at all is no note.
+  fs::remove_all(dir_);
+  fs::create_directories(dir_);
+  start = loadMapForStart(path, {}, 1236);
+  EXPECT_EQ(start.loaded_from, "");
+  EXPECT_TRUE(start.notes.empty());
+}
+
 TEST_F(MapFile, UnwritableFolderReportsTheError) {
   const std::string error = saveMapFile(exampleMap(), (dir_ / "no" / "such" / "map.json").string());
   EXPECT_NE(error.find("cannot create"), std::string::npos) << error;

@@ -46,12 +46,30 @@ TEST(FusionNode, BadOptionsEndItWithOneLine) {
     EXPECT_EQ(lineCount(child.errors()), 1u) << child.errors();
     EXPECT_EQ(child.errors().rfind("daisy-fusion: ", 0), 0u) << child.errors();
   }
-  std::ofstream(dir.path() / "broken.json") << "{\"format\": \"daisy-target-map/1\", \"targets\": [{}]}";
-  ChildProcess broken(fusionArgs((dir.path() / "broken.json").string()), dir.path(), "broken");
-  const auto code = broken.wait(10s);
-  ASSERT_TRUE(code.has_value());
-  EXPECT_NE(*code, 0);
-  EXPECT_NE(broken.errors().find("broken.json: targets[0].id: missing"), std::string::npos) << broken.errors();
+}
+
+TEST(FusionNode, ADamagedMapFileIsSetAsideAndTheServiceStarts) {
+  TempDir dir;
+  const auto broken_path = dir.path() / "broken.json";
+  std::ofstream(broken_path) << "{\"format\": \"daisy-target-map/1\", \"targets\": [{}]}";
+  ChildProcess broken(fusionArgs(broken_path.string()), dir.path(), "broken");
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (broken.errors().find("map file not loaded: ") == std::string::npos && broken.running() &&
+         std::chrono::steady_clock::now() < deadline)
+    broken.wait(100ms);
+  std::this_thread::sleep_for(1s);
+  EXPECT_FALSE(broken.wait(0ms).has_value()) << "it runs: " << broken.errors();
+  EXPECT_NE(broken.errors().find("broken.json: targets[0].id: missing; set aside as "), std::string::npos)
+      << broken.errors();
+  int aside = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    aside += entry.path().filename().string().rfind("broken.json.damaged-", 0) == 0;
+  EXPECT_EQ(aside, 1);
+  // The service saves its map from the site in its place.
+  const auto saved = mapping::loadMapFile(broken_path.string());
+  EXPECT_TRUE(saved.ok) << saved.error;
+  broken.terminate();
+  EXPECT_EQ(broken.wait(5s), 0) << broken.errors();
 }
 
 struct Received {
