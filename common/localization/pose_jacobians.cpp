@@ -20,6 +20,22 @@ Matrix6 composeJacobian(const Pose& T_G_A, const Pose& T_G_X) {
   return J;
 }
 
+Matrix6 cameraFromTargetJacobian(const Pose& T_G_C, const Pose& T_C_T) {
+  const Eigen::Matrix3d& R = T_G_C.linear();
+  Matrix6 J = Matrix6::Zero();
+  J.topLeftCorner<3, 3>() = -R;
+  J.topRightCorner<3, 3>() = -R * geometry::skew(T_C_T.translation());
+  J.bottomRightCorner<3, 3>() = -R;
+  return J;
+}
+
+Matrix6 cameraToWorldJacobian(const Pose& T_G_C) {
+  Matrix6 J = Matrix6::Zero();
+  J.topLeftCorner<3, 3>() = T_G_C.linear();
+  J.bottomRightCorner<3, 3>() = T_G_C.linear();
+  return J;
+}
+
 Eigen::Matrix2d targetPixelCovariance(const Matrix6& covariance_T, const Pose& T_G_T,
                                       const Eigen::Vector3d& s, const Pose& T_C_G, const Eigen::Matrix3d& K) {
   if (covariance_T.isZero(0)) return Eigen::Matrix2d::Zero();

@@ -6,6 +6,7 @@
 
 #include "geometry/plane_pose.hpp"
 #include "geometry/uav_regulation.hpp"
+#include "localization/pose_jacobians.hpp"
 #include "geometry/target_corners.hpp"
 #include "runtime/ids.hpp"
 
@@ -25,12 +26,9 @@ Eigen::Matrix<double, 6, 1> errorVector(const geometry::uav::RegulationError& e)
   return v;
 }
 
-/// Rotations and positions of a plane pose's covariance turned into G by R (the lever arm left out).
-Eigen::Matrix<double, 6, 6> rotatedCovariance(const Eigen::Matrix<double, 6, 6>& cov, const Eigen::Matrix3d& R) {
-  Eigen::Matrix<double, 6, 6> out = Eigen::Matrix<double, 6, 6>::Zero();
-  out.topLeftCorner<3, 3>() = R * cov.topLeftCorner<3, 3>() * R.transpose();
-  out.bottomRightCorner<3, 3>() = R * cov.bottomRightCorner<3, 3>() * R.transpose();
-  return out;
+/// J Σ Jᵀ.
+localization::Matrix6 through(const localization::Matrix6& J, const localization::Matrix6& covariance) {
+  return localization::symmetric(J * covariance * J.transpose());
 }
 
 /// First order: J C Jᵀ over the 32 corner coordinates (current drone, current reference, goal drone, goal
@@ -85,18 +83,23 @@ UavOutcome UavCore::onHomography(const UavHomographySample& h) {
   // The camera in G from the reference object; every drone's pose hangs on it.
   std::optional<geometry::PlanePoseResult> camera_from_ref;
   Pose T_G_C = Pose::Identity();
+  localization::Matrix6 covariance_G_C = localization::Matrix6::Zero();
   if (reference_seen) {
     camera_from_ref = geometry::estimatePlanePose(plane, localization::pixelsOf(*h.reference), A,
                                                   localization::meanCornerSigma(*h.reference));
     if (camera_from_ref->ok()) {
       T_G_C = site_.T_G_Fstar * camera_from_ref->T_C_T.inverse();
+      // The camera's pose from its view of the reference object, the lever arm included.
+      covariance_G_C =
+          through(localization::cameraFromTargetJacobian(T_G_C, camera_from_ref->T_C_T), camera_from_ref->covariance);
       if (h.stamp_ns > mothership_stamp_ns_) {
         mothership_stamp_ns_ = h.stamp_ns;
         UavPose mothership;
         mothership.vehicle_id = site_.mothership_id;
         mothership.stamp_ns = h.stamp_ns;
         mothership.estimate.T_G_V = T_G_C * site_.T_V_C.inverse();
-        mothership.estimate.covariance = rotatedCovariance(camera_from_ref->covariance, T_G_C.linear());
+        mothership.estimate.covariance =
+            through(localization::composeJacobian(T_G_C, mothership.estimate.T_G_V), covariance_G_C);
         mothership.estimate.sources.push_back({site_.reference_id, site_.camera_id, 0});
         out.poses.push_back(std::move(mothership));
       }
@@ -153,9 +156,14 @@ UavOutcome UavCore::onHomography(const UavHomographySample& h) {
       UavPose pose;
       pose.vehicle_id = drone->uav_id;
       pose.stamp_ns = h.stamp_ns;
-      pose.estimate.T_G_V = T_G_C * drone_pose.T_C_T * drone->T_V_F.inverse();
-      // Both plane poses' covariances, turned into G.
-      pose.estimate.covariance = rotatedCovariance(drone_pose.covariance + camera_from_ref->covariance, T_G_C.linear());
+      const Pose T_G_F = T_G_C * drone_pose.T_C_T;
+      pose.estimate.T_G_V = T_G_F * drone->T_V_F.inverse();
+      // The camera's uncertainty (its lever arm to the drone included) and the drone's view, independent.
+      const localization::Matrix6 covariance_G_F =
+          through(localization::composeJacobian(T_G_C, T_G_F), covariance_G_C) +
+          through(localization::cameraToWorldJacobian(T_G_C), drone_pose.covariance);
+      pose.estimate.covariance =
+          through(localization::composeJacobian(T_G_F, pose.estimate.T_G_V), covariance_G_F);
       pose.estimate.sources.push_back({drone->target_id, site_.camera_id, 0});
       out.poses.push_back(std::move(pose));
     }

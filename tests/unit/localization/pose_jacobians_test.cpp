@@ -58,6 +58,43 @@ TEST(PoseJacobians, ComposeJacobianCarriesALeftPerturbationThroughAComposition) 
   }
 }
 
+TEST(PoseJacobians, CameraFromTargetJacobianCarriesTheViewsPerturbationIntoTheCamerasPose) {
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Pose T_G_T = randomPose(rng, 3.0), T_C_T = randomPose(rng, 9.0);  // a reference object 9 m away
+    const Pose T_G_C = T_G_T * T_C_T.inverse();
+    const Matrix6 J = cameraFromTargetJacobian(T_G_C, T_C_T);
+    const double h = 1e-6;
+    for (int i = 0; i < 6; ++i) {
+      mapping::Vector6 delta = mapping::Vector6::Zero();
+      delta(i) = h;
+      const auto seen = [&](const mapping::Vector6& d) {
+        return mapping::poseDifference(T_G_T * mapping::applyPerturbation(d, T_C_T).inverse(), T_G_C);
+      };
+      EXPECT_NEAR((J.col(i) - (seen(delta) - seen(-delta)) / (2 * h)).norm(), 0.0, 1e-6)
+          << "trial " << trial << " column " << i;
+    }
+  }
+}
+
+TEST(PoseJacobians, CameraToWorldJacobianTurnsAPerturbationInTheCameraIntoG) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Pose T_G_C = randomPose(rng, 3.0), T_C_X = randomPose(rng, 5.0);
+    const Matrix6 J = cameraToWorldJacobian(T_G_C);
+    const double h = 1e-6;
+    for (int i = 0; i < 6; ++i) {
+      mapping::Vector6 delta = mapping::Vector6::Zero();
+      delta(i) = h;
+      const auto seen = [&](const mapping::Vector6& d) {
+        return mapping::poseDifference(T_G_C * mapping::applyPerturbation(d, T_C_X), T_G_C * T_C_X);
+      };
+      EXPECT_NEAR((J.col(i) - (seen(delta) - seen(-delta)) / (2 * h)).norm(), 0.0, 1e-6)
+          << "trial " << trial << " column " << i;
+    }
+  }
+}
+
 TEST(PoseJacobians, TargetPixelCovarianceIsTheTargetPoseCovarianceThroughTheProjection) {
   // J Σ Jᵀ with J the numeric derivative of the corner's pixel with respect to a left perturbation of T_G_T.
   const Eigen::Matrix3d K = intrinsics();

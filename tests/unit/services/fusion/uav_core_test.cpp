@@ -103,6 +103,58 @@ TEST(UavCore, ExactCornersGiveThePapersErrorsOfTheTrueGeometry) {
   }
 }
 
+/// Pixel noise of σ on every corner of every view (each view's covariance says σ).
+localization::FrameObservations withNoise(localization::FrameObservations f, double sigma_px, std::mt19937& rng) {
+  std::normal_distribution<double> n(0, sigma_px);
+  for (auto& view : f.targets)
+    for (std::size_t k = 0; k < 4; ++k) {
+      view.corners_px[k] += Eigen::Vector2d(n(rng), n(rng));
+      view.covariances_px2[k] = Eigen::Matrix2d::Identity() * sigma_px * sigma_px;
+    }
+  return f;
+}
+
+TEST(UavCore, PoseCovariancesAreHonestTheCamerasLeverArmIncluded) {
+  // The mothership's camera 9 m or so from the reference object: its attitude error moves the camera and
+  // every drone by about the distance times the angle. Mean NEES of each pose over noisy copies of one
+  // frame: χ²₆ has mean 6 (400 trials: 6 ± 0.34 at 95%). Measured: mothership 17.6, drones 11.0-12.1; with
+  // the lever arm left out (the covariance before) 99,755 and 2,021-6,825. What remains is the plane pose
+  // of one target far away and face-on, whose first-order covariance is optimistic on its own: a 0.8 m
+  // target at 9 m, 0.3 px, has a mean NEES of 13 face-on, 9.4 turned 0.3 rad, 6.0 at 2-5 m.
+  const MothershipSite s;
+  const UavGoal goal = s.goal();
+  const UavHomographyCore homographies(*uavSiteFrom(s.site, "mothership", &goal).site, goal);
+  UavCore core(*uavSiteFrom(s.site, "mothership", nullptr).site);
+  std::mt19937 rng(11);
+  std::vector<Pose> T_G_V;
+  const double t = 20.0;
+  const localization::FrameObservations exact = s.randomFrame(t, 1'000'000'000, rng, T_G_V);
+  std::map<std::uint64_t, Pose> truth;
+  truth[runtime::stableId(s.mothership().id)] = scenario::vehiclePoseAt(s.mothership(), t);
+  for (std::size_t i = 0; i < 3; ++i) truth[runtime::stableId(s.drone(i).id)] = T_G_V[i];
+  std::map<std::uint64_t, std::pair<double, int>> nees;  // sum, count
+  constexpr int kTrials = 400;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    localization::FrameObservations f = withNoise(exact, 0.3, rng);
+    f.stamp_ns = exact.stamp_ns + trial;
+    for (const UavPose& p : process(homographies, core, f).poses) {
+      const mapping::Vector6 e = mapping::poseDifference(p.estimate.T_G_V, truth.at(p.vehicle_id));
+      auto& [sum, count] = nees[p.vehicle_id];
+      sum += e.dot(p.estimate.covariance.ldlt().solve(e));
+      ++count;
+    }
+  }
+  ASSERT_EQ(nees.size(), 4u);
+  for (const auto& [id, sum_count] : nees) {
+    const double mean = sum_count.first / sum_count.second;
+    std::printf("vehicle %llu: mean NEES %.2f over %d poses\n", static_cast<unsigned long long>(id), mean,
+                sum_count.second);
+    EXPECT_GT(sum_count.second, kTrials * 9 / 10);
+    EXPECT_GT(mean, 4.0) << id;
+    EXPECT_LT(mean, 25.0) << id;
+  }
+}
+
 TEST(UavCore, ADroneOutOfViewIsLostAndTheOthersAreTracked) {
   const MothershipSite s;
   const UavGoal goal = s.goal();
