@@ -36,15 +36,20 @@ Matrix6 cameraToWorldJacobian(const Pose& T_G_C) {
   return J;
 }
 
-Eigen::Matrix2d targetPixelCovariance(const Matrix6& covariance_T, const Pose& T_G_T,
-                                      const Eigen::Vector3d& s, const Pose& T_C_G, const Eigen::Matrix3d& K) {
-  if (covariance_T.isZero(0)) return Eigen::Matrix2d::Zero();
+Eigen::Matrix<double, 2, 6> targetPixelJacobian(const Pose& T_G_T, const Eigen::Vector3d& s, const Pose& T_C_G,
+                                                const Eigen::Matrix3d& K) {
   const Eigen::Vector3d p_C = T_C_G * (T_G_T * s);
-  if (!(p_C.z() > 0)) return Eigen::Matrix2d::Zero();
+  if (!(p_C.z() > 0)) return Eigen::Matrix<double, 2, 6>::Zero();
   Eigen::Matrix<double, 3, 6> dp_G;
   dp_G.leftCols<3>() = Eigen::Matrix3d::Identity();
   dp_G.rightCols<3>() = -geometry::skew(T_G_T.linear() * s);
-  const Eigen::Matrix<double, 2, 6> J = projectionJacobian(K, p_C) * T_C_G.linear() * dp_G;
+  return projectionJacobian(K, p_C) * T_C_G.linear() * dp_G;
+}
+
+Eigen::Matrix2d targetPixelCovariance(const Matrix6& covariance_T, const Pose& T_G_T,
+                                      const Eigen::Vector3d& s, const Pose& T_C_G, const Eigen::Matrix3d& K) {
+  if (covariance_T.isZero(0)) return Eigen::Matrix2d::Zero();
+  const Eigen::Matrix<double, 2, 6> J = targetPixelJacobian(T_G_T, s, T_C_G, K);
   return J * covariance_T * J.transpose();
 }
 

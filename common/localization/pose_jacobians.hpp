@@ -31,6 +31,11 @@ Matrix6 cameraFromTargetJacobian(const Pose& T_G_C, const Pose& T_C_T);
 /// perturbation in C of T_C_X (T_G_C fixed): R_G_C on the translations and on the rotations.
 Matrix6 cameraToWorldJacobian(const Pose& T_G_C);
 
+/// ∂pixel/∂δT_G_T of corner s (target frame) of a target at T_G_T seen by a camera at T_C_G with
+/// intrinsics K: ∂pixel/∂p_C · R_C_G · [I, -[R_G_T s]x] (zero behind the camera).
+Eigen::Matrix<double, 2, 6> targetPixelJacobian(const Pose& T_G_T, const Eigen::Vector3d& s, const Pose& T_C_G,
+                                                const Eigen::Matrix3d& K);
+
 /// The pixel covariance (px²) that the uncertainty `covariance_T` of a target's pose T_G_T adds to the
 /// image of its corner s (target frame) in a camera at T_C_G with intrinsics K: J Σ Jᵀ with
 /// J = ∂pixel/∂p_C · R_C_G · [I, -[R_G_T s]x]. Zero when the corner is behind the camera.

@@ -5,6 +5,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <random>
 
 #include "geometry/rotation.hpp"
 #include "geometry/target_corners.hpp"
@@ -172,6 +175,47 @@ TEST(Estimators, SeedRigAndChainingRecoverTheTruth) {
     EXPECT_LT(distance(map.find(11)->T_G_T, rig.T_G_F), 1e-7) << toString(estimator);
     EXPECT_EQ(map.find(11)->depth, 1);
   }
+}
+
+TEST(Estimators, TheRigCovarianceCountsATargetsPoseErrorOnceForAllItsCorners) {
+  // The localizing target's map pose is off by a draw of its own covariance (σ 1 cm, 0.3°), its corners
+  // seen with 0.2 px of noise: the rig pose's NEES over x, y, yaw has mean 3 when its covariance is right
+  // (500 trials: 3 ± 0.21 at 95%). Measured 2.86; with the shared error weighted as four independent
+  // ones (the covariance before) 7.59.
+  const Rig rig;
+  Matrix6 sigma_T = Matrix6::Zero();
+  sigma_T.diagonal() << 1e-4, 1e-4, 1e-4, std::pow(0.3 * M_PI / 180, 2), std::pow(0.3 * M_PI / 180, 2),
+      std::pow(0.3 * M_PI / 180, 2);
+  const Eigen::LLT<Matrix6> root(sigma_T);
+  std::mt19937 rng(21);
+  std::normal_distribution<double> n(0, 1);
+  double sum = 0;
+  int count = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    TargetView v = rig.view(10, rig.reverse, rig.T_G_Fstar);
+    for (auto& p : v.corners_px) p += 0.2 * Eigen::Vector2d(n(rng), n(rng));
+    mapping::Vector6 z;
+    for (int i = 0; i < 6; ++i) z(i) = n(rng);
+    Sighting s;
+    s.camera = &rig.reverse;
+    s.view = v;
+    s.corners_T = rig.corners;
+    s.localizer = mapping::Localizer{mapping::applyPerturbation(root.matrixL() * z, rig.T_G_Fstar), sigma_T, 0, 0};
+    const auto estimate = rigEstimate({&s}, rig.T_G_V, {true, 2.0});
+    ASSERT_TRUE(estimate);
+    const mapping::Vector6 e = mapping::poseDifference(estimate->T_G_V, rig.T_G_V);
+    const Eigen::Vector3d e3(e(0), e(1), e(5));
+    Eigen::Matrix3d C;
+    const int axes[3] = {0, 1, 5};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) C(i, j) = estimate->covariance(axes[i], axes[j]);
+    sum += e3.dot(C.ldlt().solve(e3));
+    ++count;
+  }
+  const double mean = sum / count;
+  std::printf("rig pose NEES over %d trials: mean %.2f\n", count, mean);
+  EXPECT_GT(mean, 3 - 0.5);
+  EXPECT_LT(mean, 3 + 0.5);
 }
 
 TEST(Estimators, SeedUsesTheDefaultDistanceForAHomographyWithoutOne) {
