@@ -12,17 +12,16 @@
 namespace daisy::localization {
 namespace {
 
-/// Case IV's covariance: that of F's plane pose from its corners and their noise, rotated from the
-/// camera (at T_G_C) to G; nullopt when the corners give no plane pose.
-std::optional<Matrix6> planePoseCovarianceInG(const Sighting& view_F, const Pose& T_G_C) {
-  const auto plane =
-      geometry::estimatePlanePose(geometry::planeCorners(view_F.corners_T), pixelsOf(view_F.view),
-                                  view_F.camera->K, meanCornerSigma(view_F.view));
-  if (!plane.ok()) return std::nullopt;
-  Matrix6 rotate = Matrix6::Zero();
-  rotate.topLeftCorner<3, 3>() = T_G_C.linear();
-  rotate.bottomRightCorner<3, 3>() = T_G_C.linear();
-  return rotate * plane.covariance * rotate.transpose();
+/// F's plane pose from its corners and their noise (refined, with its covariance in the camera).
+geometry::PlanePoseResult planePoseOf(const Sighting& view_F) {
+  return geometry::estimatePlanePose(geometry::planeCorners(view_F.corners_T), pixelsOf(view_F.view),
+                                     view_F.camera->K, meanCornerSigma(view_F.view));
+}
+
+/// A plane pose's covariance (left perturbation in the camera at T_G_C) in G.
+Matrix6 planeCovarianceInG(const geometry::PlanePoseResult& plane, const Pose& T_G_C) {
+  const Matrix6 J = cameraToWorldJacobian(T_G_C);
+  return symmetric(J * plane.covariance * J.transpose());
 }
 
 }  // namespace
@@ -88,14 +87,16 @@ TargetPose planeHomographyTargetPose(const Sighting& view_F, const Pose& T_G_V) 
   TargetPose out;
   const RigCamera& camera = *view_F.camera;
   const Pose T_G_C = T_G_V * camera.T_V_C;
-  const Pose T_C_T = geometry::poseFromPlaneHomography(camera.K_inv * *view_F.homography->G_plane);
-  const auto covariance = planePoseCovarianceInG(view_F, T_G_C);
-  if (!covariance || !T_C_T.matrix().allFinite()) {
+  // geometry::estimatePlanePose: the closed form of the corners' plane homography (G_plane's, Zhang 2000)
+  // refined on their reprojection error, the pose whose covariance the observation carries. The closed
+  // form alone is less accurate than that covariance says.
+  const geometry::PlanePoseResult plane = planePoseOf(view_F);
+  if (!plane.ok() || !plane.T_C_T.matrix().allFinite()) {
     out.failure = ChainEvent::kPlanePoseFailed;
     return out;
   }
-  out.T_G_T = T_G_C * T_C_T;
-  out.pixel_covariance = *covariance;
+  out.T_G_T = T_G_C * plane.T_C_T;
+  out.pixel_covariance = planeCovarianceInG(plane, T_G_C);
   return out;
 }
 
@@ -121,13 +122,14 @@ TargetPose caseIVTargetPose(const Sighting& view_F, const Pose& T_G_V, const Pos
     out.failure = ChainEvent::kCaseIVFailed;
     return out;
   }
-  const auto covariance = planePoseCovarianceInG(view_F, T_G_Fcam);
-  if (!covariance) {
+  // The pixel part of its covariance: that of F's plane pose from the same corners.
+  const geometry::PlanePoseResult plane = planePoseOf(view_F);
+  if (!plane.ok()) {
     out.failure = ChainEvent::kPlanePoseFailed;
     return out;
   }
   out.T_G_T = chained.T_G_F;
-  out.pixel_covariance = *covariance;
+  out.pixel_covariance = planeCovarianceInG(plane, T_G_Fcam);
   return out;
 }
 

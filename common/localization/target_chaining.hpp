@@ -11,8 +11,8 @@
 /// - seed: case IV, T_G_F = T_G_V T_V_C T_C_F with T_C_F, the motion (eq. (40)) that carries F into the
 ///   camera, by one of two methods (CaseIVMethod):
 ///   - kPlaneHomography (the services'): from G_plane, F's own plane homography in the camera (the
-///     homography service computes it), T_C_F = poseFromPlaneHomography(K⁻¹ G_plane)
-///     (planeHomographyTargetPose);
+///     homography service computes it), T_C_F = poseFromPlaneHomography(K⁻¹ G_plane) refined on the
+///     corners (geometry::estimatePlanePose; planeHomographyTargetPose);
 ///   - kVirtualPoints (the paper's, eqs. (39)-(46)): the virtual coordinates in I_F of the points of π* (a
 ///     localizing target F*, through the vehicle pose), the homography G* from their pixels to F's, its free
 ///     decomposition (geometry::greenhouse::chainTargetFromVirtualPoints; caseIVTargetPose).
@@ -64,8 +64,9 @@ TargetPose rigTargetPose(const std::vector<const Sighting*>& views,
                          const std::array<Eigen::Vector3d, 4>& corners_T, const Pose& T_G_V,
                          const std::optional<Pose>& initial, double max_rms_px);
 
-/// Case IV from F's plane homography: T_G_F = T_G_V T_V_C poseFromPlaneHomography(K⁻¹ G_plane), with the
-/// covariance of F's plane pose from its corners. `view_F.homography` must carry G_plane.
+/// Case IV from F's plane homography: T_G_F = T_G_V T_V_C T_C_F with T_C_F the closed form of
+/// K⁻¹ G_plane refined on F's corners, and that refined pose's covariance. `view_F.homography` must carry
+/// G_plane.
 TargetPose planeHomographyTargetPose(const Sighting& view_F, const Pose& T_G_V);
 
 /// Case IV: target F seen in `view_F` (the forward camera) from a vehicle at T_G_V, chained from F* at
