@@ -43,6 +43,12 @@ const char* toString(InstantEvent event) {
   return "unknown";
 }
 
+std::string trackCounter(localization::TrackDecision decision, std::optional<Estimator> own_stream) {
+  std::string name = "track.";
+  if (own_stream) name += std::string(localization::toString(*own_stream)) + ".";
+  return name + localization::toString(decision);
+}
+
 namespace {
 
 localization::TrackOptions trackOptionsOf(const FusionOptions& options) {
@@ -245,7 +251,7 @@ InstantResult FusionCore::estimateMeasured(const PendingInstant& pending) {
     result.primary_from = options_.primary;
   } else if (other) {
     primary = &*other;
-    result.primary_from = rig_first ? Estimator::kSeed : Estimator::kRig;
+    result.primary_from = otherEstimator(options_.primary);
     result.counters.push_back(
         toString(rig_first ? InstantEvent::kPrimaryFromSeed : InstantEvent::kPrimaryFromRig));
   }
@@ -254,14 +260,12 @@ InstantResult FusionCore::estimateMeasured(const PendingInstant& pending) {
     return result;
   }
   result.track = track_.update(pending.stamp_ns, primary->T_G_V, primary->covariance);
-  result.counters.push_back(std::string("track.") + localization::toString(result.track->decision));
+  result.counters.push_back(trackCounter(result.track->decision));
   if (!localization::isTaken(result.track->decision)) return result;
   result.poses.push_back({options_.source_id, *primary});
   if (other) {
-    const Estimator other_estimator = rig_first ? Estimator::kSeed : Estimator::kRig;
     const auto check = other_track_.update(pending.stamp_ns, other->T_G_V, other->covariance);
-    result.counters.push_back(std::string("track.") + localization::toString(other_estimator) + "." +
-                              localization::toString(check.decision));
+    result.counters.push_back(trackCounter(check.decision, otherEstimator(options_.primary)));
     if (localization::isTaken(check.decision))
       result.poses.push_back({rig_first ? options_.seed_source_id : options_.rig_source_id, *other});
   }

@@ -94,6 +94,15 @@ enum class InstantEvent {
 };
 const char* toString(InstantEvent event);
 
+/// The estimator that is not `primary`: its poses go out on their own stream.
+inline Estimator otherEstimator(Estimator primary) {
+  return primary == Estimator::kRig ? Estimator::kSeed : Estimator::kRig;
+}
+
+/// The heartbeat counter of a track's decision: "track.<decision>" for the primary's track,
+/// "track.<rig|seed>.<decision>" for the track of that estimator's own stream.
+std::string trackCounter(localization::TrackDecision decision, std::optional<Estimator> own_stream = std::nullopt);
+
 /// A pose to publish.
 struct PublishedPose {
   std::uint64_t source_id = 0;

@@ -77,14 +77,9 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
                            "dropped.unknown_camera", "dropped.future_stamp"}) {
     health.count(name, 0);
   }
-  const std::string other_track = std::string("track.") +
-                                  localization::toString(core_options.primary == localization::Estimator::kRig
-                                                             ? localization::Estimator::kSeed
-                                                             : localization::Estimator::kRig) +
-                                  ".";
   for (const auto decision : localization::kTrackDecisions) {
-    health.count(std::string("track.") + localization::toString(decision), 0);
-    health.count(other_track + localization::toString(decision), 0);
+    health.count(trackCounter(decision), 0);
+    health.count(trackCounter(decision, otherEstimator(core_options.primary)), 0);
   }
   for (const auto event : {InstantEvent::kCoastedPose, InstantEvent::kRecovered}) health.count(toString(event), 0);
   auto pose_writer = participant.createWriter<msg::VehiclePose>(transport::topics::kVehiclePose);
