@@ -4,9 +4,9 @@ BUILD_DIR      ?= build
 ASAN_BUILD_DIR ?= build-asan
 JOBS           ?= $(shell nproc)
 GENERATOR      := $(shell command -v ninja >/dev/null 2>&1 && echo Ninja || echo "Unix Makefiles")
-CTEST_ARGS     ?=
+CTEST_ARGS     ?= -LE 'long|acceptance'
 
-.PHONY: all deps configure build test test-asan bench demo paper-experiment format clean
+.PHONY: all deps configure build test test-long test-acceptance test-asan bench demo paper-experiment format clean
 
 all: build
 
@@ -23,6 +23,14 @@ build: deps configure
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --repeat until-pass:2 $(CTEST_ARGS)
+
+# The long runs (label `long`, over an hour): 200 generated layouts.
+test-long: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -L long
+
+# The acceptance tests of open issues that do not hold yet (label `acceptance`).
+test-acceptance: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -L acceptance
 
 # Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (no benchmarks, no DDS processes).
 test-asan: deps

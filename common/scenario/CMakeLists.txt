@@ -12,6 +12,7 @@ add_library(daisy_scenario
   scenario.cpp
   loader.cpp
   truth.cpp
+  generator.cpp
 )
 target_include_directories(daisy_scenario PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(daisy_scenario PUBLIC daisy_geometry Eigen3::Eigen PRIVATE daisy_scenario_proto nlohmann_json::nlohmann_json)

@@ -6,6 +6,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(daisy_tool_core STATIC
   command_line.cpp
   domain_lock.cpp
+  generate.cpp
   health_check.cpp
   launch_plan.cpp
   message_json.cpp

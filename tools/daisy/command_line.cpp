@@ -90,6 +90,19 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
       ->check(runtime::finitePositive())
       ->capture_default_str();
 
+  CLI::App* scenario_cmd = app.add_subcommand("scenario", "Scenario files");
+  scenario_cmd->require_subcommand(1);
+  CLI::App* generate_cmd = scenario_cmd->add_subcommand(
+      "generate", "Write a random valid scenario (tags, cameras, motion and image noise drawn from the seed)");
+  generate_cmd->add_option("--seed", line.generate.seed, "The same seed gives the same file")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
+  generate_cmd->add_option("--kind", line.generate.kind, "aisle, fleet or mothership")
+      ->check(CLI::IsMember({"aisle", "fleet", "mothership"}))
+      ->capture_default_str();
+  generate_cmd->add_option("-o,--output", line.generate.output_path, "The scenario file to write (- for standard output)")
+      ->required();
+
   ParseOutcome outcome;
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
@@ -99,6 +112,8 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
                             : topics_cmd->parsed() ? topics_cmd
                             : echo_cmd->parsed()   ? echo_cmd
                             : health_cmd->parsed() ? health_cmd
+                            : generate_cmd->parsed() ? generate_cmd
+                            : scenario_cmd->parsed() ? scenario_cmd
                                                    : &app;
     outcome.stdout_text = which->help();
     return outcome;
@@ -116,6 +131,10 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
       demo.scenario_path = default_scenario_dir + "/" +
                            (demo.kind == "greenhouse" ? "greenhouse-aisle.json" : "mothership.json");
     }
+  } else if (generate_cmd->parsed()) {
+    line.command = Command::kGenerate;
+    outcome.command_line = line;
+    return outcome;
   } else if (topics_cmd->parsed()) {
     line.command = Command::kTopics;
   } else if (health_cmd->parsed()) {

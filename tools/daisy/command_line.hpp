@@ -1,6 +1,7 @@
 #pragma once
 /// The `daisy` command line: `daisy demo greenhouse|mothership [...]`, `daisy topics [...]`,
-/// `daisy echo TOPIC [...]`, `daisy health SERVICE [...]`. Parsing and validation only (no DDS, no processes), so that every
+/// `daisy echo TOPIC [...]`, `daisy health SERVICE [...]`,
+/// `daisy scenario generate --seed N [--kind K] -o FILE`. Parsing and validation only (no DDS, no processes), so that every
 /// message for a bad argument is tested.
 
 #include <cstdint>
@@ -40,12 +41,20 @@ struct InspectOptions {
   double window_s = 2.0;       ///< health: heartbeats at least this far apart are compared
 };
 
-enum class Command { kDemo, kTopics, kEcho, kHealth };
+/// Options of `daisy scenario generate`.
+struct GenerateOptions {
+  std::string kind = "aisle";  ///< aisle | fleet | mothership
+  std::uint64_t seed = 0;
+  std::string output_path;     ///< the scenario file; "-" for standard output
+};
+
+enum class Command { kDemo, kTopics, kEcho, kHealth, kGenerate };
 
 struct CommandLine {
   Command command = Command::kDemo;
   DemoOptions demo;
   InspectOptions inspect;
+  GenerateOptions generate;
 };
 
 /// The outcome of parsing: a command to run, or an exit code with text to print (help on stdout,

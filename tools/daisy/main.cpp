@@ -1,4 +1,5 @@
-// daisy: `daisy demo greenhouse|mothership`, `daisy topics`, `daisy echo TOPIC`, `daisy health SERVICE`
+// daisy: `daisy demo greenhouse|mothership`, `daisy topics`, `daisy echo TOPIC`, `daisy health SERVICE`,
+// `daisy scenario generate`
 // (tools/daisy/*.hpp).
 #include <cstdio>
 #include <exception>
@@ -10,6 +11,7 @@
 
 #include "command_line.hpp"
 #include "demo.hpp"
+#include "generate.hpp"
 #include "inspect.hpp"
 #include "runtime/stop_signal.hpp"
 
@@ -37,6 +39,8 @@ int main(int argc, char** argv) {
       case daisy::tools::Command::kTopics: return daisy::tools::runTopics(parsed.command_line->inspect, stop);
       case daisy::tools::Command::kEcho: return daisy::tools::runEcho(parsed.command_line->inspect, stop);
       case daisy::tools::Command::kHealth: return daisy::tools::runHealth(parsed.command_line->inspect, stop);
+      case daisy::tools::Command::kGenerate:
+        return daisy::tools::runGenerate(parsed.command_line->generate, std::cout, std::cerr);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "daisy: %s\n", e.what());

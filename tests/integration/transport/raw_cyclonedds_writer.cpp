@@ -68,8 +68,10 @@ int runRawCycloneDdsWriter(const RawWriterArgs& args) {
       return publish(args, badTargetEstimate(), makeSample<msg::TargetEstimate>(2, 1));
     case BadCase::kImageSize:
       return publish(args, badImage(), makeSample<msg::Image>(2, 1));
+    case BadCase::kHugeSequence:  // the Fast DDS writer's only
+      return 13;
   }
-  return 13;  // kHugeSequence: the Fast DDS writer's only
+  return 13;
 }
 
 }  // namespace daisy::transport::testing

@@ -21,3 +21,13 @@ target_compile_definitions(services_uav_process_test PRIVATE DAISY_SOURCE_DIR="$
   DAISY_HOMOGRAPHY="$<TARGET_FILE:daisy-homography>" DAISY_FUSION="$<TARGET_FILE:daisy-fusion>"
   DAISY_SERVO="$<TARGET_FILE:daisy-servo>")
 add_dependencies(services_uav_process_test daisy-homography daisy-fusion daisy-servo)
+# Generated layouts (scenario/generator.hpp) in-process, with the bounds of "no wrong pose goes out": 10
+# aisle seeds (label `acceptance`: it does not hold yet on every seed, `make test-acceptance`), and 200
+# seeds (label `long`, `make test-long`).
+daisy_test(services_generated_scenarios_test SOURCES generated_scenarios_test.cpp
+  LIBS daisy_fusion_core daisy_homography_core daisy_detection_message daisy_localization_messages LABELS acceptance
+  TIMEOUT 1800)
+target_compile_definitions(services_generated_scenarios_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME services_generated_scenarios_long COMMAND services_generated_scenarios_test --gtest_color=no)
+set_tests_properties(services_generated_scenarios_long PROPERTIES TIMEOUT 36000 LABELS long
+  ENVIRONMENT DAISY_GENERATED_SEEDS=1-200)

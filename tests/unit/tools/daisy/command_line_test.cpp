@@ -106,6 +106,23 @@ TEST(CommandLine, HealthNamesAServiceAndWaitsTenSecondsAtMost) {
   EXPECT_EQ(parse({"health", "sim", "--window", "nan"}).exit_code, 2);
 }
 
+TEST(CommandLine, ScenarioGenerateNeedsASeedAndAFile) {
+  ParseOutcome out = parse({"scenario", "generate", "--seed", "42", "--kind", "fleet", "-o", "fleet.json"});
+  ASSERT_TRUE(out.command_line) << out.stderr_text;
+  EXPECT_EQ(out.command_line->command, Command::kGenerate);
+  EXPECT_EQ(out.command_line->generate.seed, 42u);
+  EXPECT_EQ(out.command_line->generate.kind, "fleet");
+  EXPECT_EQ(out.command_line->generate.output_path, "fleet.json");
+  out = parse({"scenario", "generate", "--seed", "1", "-o", "-"});
+  ASSERT_TRUE(out.command_line) << out.stderr_text;
+  EXPECT_EQ(out.command_line->generate.kind, "aisle");
+  EXPECT_EQ(parse({"scenario", "generate", "-o", "a.json"}).exit_code, 2);
+  EXPECT_EQ(parse({"scenario", "generate", "--seed", "1"}).exit_code, 2);
+  EXPECT_EQ(parse({"scenario", "generate", "--seed", "-3", "-o", "a.json"}).exit_code, 2);
+  EXPECT_EQ(parse({"scenario", "generate", "--seed", "1", "--kind", "orchard", "-o", "a.json"}).exit_code, 2);
+  EXPECT_EQ(parse({"scenario"}).exit_code, 2);
+}
+
 TEST(CommandLine, EchoRejectsUnknownTopic) {
   const ParseOutcome out = parse({"echo", "daisy/poses"});
   EXPECT_EQ(out.exit_code, 2);

@@ -1,0 +1,200 @@
+#pragma once
+/// Every ground vehicle of a scenario played in-process at its cameras' rate: render (vision::Renderer,
+/// the scenario's noise) -> detect (vision::AprilTagDetector) -> homography core -> fusion core, one pair
+/// of cores per vehicle, the target estimates each fusion core publishes handed to every other core as
+/// daisy/map/targets would. Records the error of every pose the fusion cores publish against the truth.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "fusion/fusion_core.hpp"
+#include "fusion_test_support.hpp"
+#include "geometry/rotation.hpp"
+#include "homography/homography_core.hpp"
+#include "mapping/target_map.hpp"
+#include "runtime/detection_message.hpp"
+#include "vision/apriltag_detector.hpp"
+#include "vision/renderer.hpp"
+
+namespace daisy::services::fusion::testing {
+
+constexpr std::int64_t kReplayEpoch = 1'700'000'000'000'000'000;
+
+/// Errors of one stream of poses.
+struct PoseErrors {
+  double sum_position2 = 0, sum_rotation2 = 0, max_position_m = 0, max_rotation_rad = 0, worst_t_s = 0;
+  double sum_nees = 0;
+  int count = 0, nees_count = 0;
+  void add(double t_s, const VehicleEstimate& estimate, const Pose& truth) {
+    const double e_p = (estimate.T_G_V.translation() - truth.translation()).norm();
+    const double e_r = geometry::rotationAngle(estimate.T_G_V.linear() * truth.linear().transpose());
+    sum_position2 += e_p * e_p;
+    sum_rotation2 += e_r * e_r;
+    if (e_p > max_position_m) worst_t_s = t_s;
+    max_position_m = std::max(max_position_m, e_p);
+    max_rotation_rad = std::max(max_rotation_rad, e_r);
+    ++count;
+    // NEES over the ground vehicle's degrees of freedom (x, y, yaw).
+    const mapping::Vector6 e = mapping::poseDifference(estimate.T_G_V, truth);
+    const Eigen::Vector3d e3(e(0), e(1), e(5));
+    const int axes[3] = {0, 1, 5};
+    Eigen::Matrix3d C;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) C(i, j) = estimate.covariance(axes[i], axes[j]);
+    if (C.determinant() > 0) {
+      sum_nees += e3.dot(C.ldlt().solve(e3));
+      ++nees_count;
+    }
+  }
+  double positionRmse() const { return count ? std::sqrt(sum_position2 / count) : 0; }
+  double rotationRmseDeg() const { return count ? std::sqrt(sum_rotation2 / count) * 180 / M_PI : 0; }
+  double meanNees() const { return nees_count ? sum_nees / nees_count : 0; }
+};
+
+struct TargetFigure {
+  std::string id;
+  std::string vehicle;  ///< whose map
+  bool surveyed = false;
+  int sightings = 0;    ///< frames of any vehicle in which it was detected
+  mapping::TargetStatus status = mapping::TargetStatus::kUnknown;
+  double error_m = 0;
+};
+
+struct VehicleFigures {
+  std::string id;
+  int instants = 0;
+  PoseErrors measured;  ///< primary, measured
+  PoseErrors coasted;   ///< primary, coasted
+  PoseErrors rig, seed; ///< the estimators' own streams
+  std::map<std::string, int> counters;
+};
+
+struct ReplayFigures {
+  std::vector<VehicleFigures> vehicles;
+  std::vector<TargetFigure> targets;
+  int frames = 0;
+  /// The worst error of any pose any core published (primary or own streams, measured or coasted).
+  double worst_position_m = 0, worst_rotation_rad = 0;
+  std::string worst_where;
+};
+
+/// Plays the ground vehicles of `site` with `primary` as each fusion core's primary estimator, every
+/// `stride`-th frame.
+inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator primary, int stride = 1) {
+  struct Vehicle {
+    const scenario::Vehicle* scenario;
+    FusionCore fusion;
+    homography::HomographyCore homography;
+  };
+  std::vector<Vehicle> vehicles;
+  for (const auto& v : site.vehicles) {
+    if (v.kind != scenario::VehicleKind::kGround) continue;
+    vehicles.push_back(Vehicle{&v, FusionCore(fusionOptionsFor(site, v.id, primary), localization::siteTargets(site)),
+                               homography::HomographyCore(homography::coreOptionsFor(site, v.id, 2.0),
+                                                          localization::siteTargets(site))});
+    for (const auto& c : v.cameras) {
+      if (vehicles.back().fusion.onCameraInfo(cameraInfo(v, c)) != localization::CameraDecision::kAccepted)
+        throw std::runtime_error("camera " + c.id + " refused");
+      vehicles.back().homography.setCamera(cameraInfo(v, c));
+    }
+  }
+  // Every vehicle's frame times, merged.
+  std::vector<std::pair<double, std::size_t>> events;
+  for (std::size_t i = 0; i < vehicles.size(); ++i) {
+    const auto& v = *vehicles[i].scenario;
+    const double rate = v.cameras.at(0).rate_hz;
+    for (int k = 0; k / rate <= v.trajectory.back().t_s; k += stride) events.emplace_back(k / rate, i);
+  }
+  std::stable_sort(events.begin(), events.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+
+  vision::Renderer renderer(site.targets, vision::renderOptionsFrom(site.noise));
+  vision::AprilTagDetector detector;
+  ReplayFigures figures;
+  figures.vehicles.resize(vehicles.size());
+  std::map<std::uint64_t, int> sightings;
+  auto record = [&](PoseErrors& errors, const std::string& where, double t, const VehicleEstimate& e, const Pose& truth) {
+    errors.add(t, e, truth);
+    const double e_p = (e.T_G_V.translation() - truth.translation()).norm();
+    const double e_r = geometry::rotationAngle(e.T_G_V.linear() * truth.linear().transpose());
+    if (e_p > figures.worst_position_m) {
+      figures.worst_position_m = e_p;
+      char text[96];
+      std::snprintf(text, sizeof text, "%s at %.2f s", where.c_str(), t);
+      figures.worst_where = text;
+    }
+    figures.worst_rotation_rad = std::max(figures.worst_rotation_rad, e_r);
+  };
+  for (const auto& [t, index] : events) {
+    Vehicle& vehicle = vehicles[index];
+    VehicleFigures& vf = figures.vehicles[index];
+    vf.id = vehicle.scenario->id;
+    const std::int64_t stamp = kReplayEpoch + static_cast<std::int64_t>(std::llround(t * 1e9));
+    std::vector<localization::FrameObservations> frames;
+    for (const auto& camera : vehicle.scenario->cameras) {
+      const auto frame = renderer.render(*vehicle.scenario, camera, t);
+      const auto detections = detector.detect(frame.image, camera.intrinsics);
+      if (!detections.ok()) throw std::runtime_error(detections.reason);
+      ++figures.frames;
+      msg::FrameFeatures f;
+      f.camera_id = runtime::stableId(camera.id);
+      f.vehicle_id = runtime::stableId(vehicle.scenario->id);
+      f.stamp_ns = stamp;
+      f.sequence_number = static_cast<std::uint64_t>(std::llround(t * camera.rate_hz));
+      for (const auto& d : detections.detections) {
+        const auto o = runtime::observationOf(d);  // as the feature service publishes it
+        if (!o) continue;
+        f.targets.push_back(*o);
+        ++sightings[o->target_id];
+      }
+      frames.push_back(runtime::toFrameObservations(f));
+    }
+    std::vector<localization::StampedHomography> homographies;
+    for (const auto& f : frames)
+      for (auto& e : vehicle.homography.processFrame(f).estimates) homographies.push_back(std::move(e));
+    for (const auto& f : frames) vehicle.fusion.onFeatures(f, stamp);
+    for (const auto& e : homographies) vehicle.fusion.onHomography(e, stamp);
+    for (const auto& r : vehicle.fusion.poll(stamp)) {
+      ++vf.instants;
+      for (const auto& c : r.counters) ++vf.counters[c];
+      const FusionOptions& o = vehicle.fusion.options();
+      for (const auto& p : r.poses) {
+        const double t_pose = static_cast<double>(r.stamp_ns - kReplayEpoch) * 1e-9;
+        const Pose at = scenario::vehiclePoseAt(*vehicle.scenario, t_pose);
+        const std::string where = vf.id + (p.source_id == o.source_id ? "" : p.source_id == o.rig_source_id ? " rig" : " seed");
+        PoseErrors& errors = p.source_id == o.rig_source_id   ? vf.rig
+                             : p.source_id == o.seed_source_id ? vf.seed
+                             : p.estimate.coasted_ns > 0        ? vf.coasted
+                                                                : vf.measured;
+        record(errors, where + (p.estimate.coasted_ns > 0 ? " coasted" : ""), t_pose, p.estimate, at);
+      }
+      for (auto id : r.changed_targets) {
+        const auto e = publishedEstimate(vehicle.fusion, id, stamp);
+        if (!e) continue;
+        const auto external = runtime::toExternalEstimate(*e);
+        for (auto& other : vehicles) {
+          other.homography.setTarget(id, external);
+          if (&other != &vehicle) other.fusion.onMapTarget(id, external);
+        }
+      }
+    }
+  }
+  for (const auto& vehicle : vehicles) {
+    for (const auto& target : site.targets) {
+      const auto id = targetIdOf(target);
+      const auto* e = vehicle.fusion.map().find(id);
+      TargetFigure tf{target.id, vehicle.scenario->id, target.surveyed, sightings[id], mapping::TargetStatus::kUnknown, 0};
+      if (e) {
+        tf.status = e->status;
+        tf.error_m = (e->T_G_T.translation() - target.T_G_T.translation()).norm();
+      }
+      figures.targets.push_back(tf);
+    }
+  }
+  return figures;
+}
+
+}  // namespace daisy::services::fusion::testing
