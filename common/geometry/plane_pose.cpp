@@ -1,5 +1,6 @@
 #include "geometry/plane_pose.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "geometry/rotation.hpp"
@@ -20,6 +21,15 @@ Pose poseFromPlaneHomography(const Eigen::Matrix3d& H_C_T) {
   T_C_T.linear() << r1, r2, r1.cross(r2);
   T_C_T.translation() = H.col(2);
   return T_C_T;
+}
+
+Pose mirroredPlanePose(const Pose& T_C_T) {
+  const Eigen::Vector3d v = T_C_T.translation().normalized();
+  const Eigen::Vector3d n = T_C_T.linear().col(2);
+  const Eigen::Vector3d mirrored = 2 * n.dot(v) * v - n;
+  Pose out = T_C_T;
+  out.linear() = Eigen::Quaterniond::FromTwoVectors(n, mirrored).toRotationMatrix() * T_C_T.linear();
+  return out;
 }
 
 PlanePoseResult estimatePlanePose(const Points2& corners_T, const Points2& pixels_px, const Eigen::Matrix3d& K,

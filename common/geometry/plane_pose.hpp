@@ -32,4 +32,10 @@ Pose poseFromPlaneHomography(const Eigen::Matrix3d& H_C_T);
 PlanePoseResult estimatePlanePose(const Points2& corners_T, const Points2& pixels_px, const Eigen::Matrix3d& K,
                                   double sigma_px = 1.0);
 
+/// The start of a planar target's other pose solution: T_C_T with the target's normal mirrored about the
+/// line of sight to its centre (the two-fold ambiguity of a small or distant planar target: tilted
+/// toward the camera or away from it by the same angle fits its corners nearly alike). The translation
+/// is kept; refining from here finds the runner-up.
+Pose mirroredPlanePose(const Pose& T_C_T);
+
 }  // namespace daisy::geometry

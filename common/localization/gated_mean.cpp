@@ -8,6 +8,22 @@
 
 namespace daisy::localization {
 
+double disagreement(const PoseWithCovariance& a, const PoseWithCovariance& b, bool planar) {
+  const std::vector<int> free = planar ? std::vector<int>{0, 1, 5} : std::vector<int>{0, 1, 2, 3, 4, 5};
+  const int m = static_cast<int>(free.size());
+  const mapping::Vector6 d6 = mapping::poseDifference(a.T, b.T);
+  Eigen::VectorXd r(m);
+  Eigen::MatrixXd S(m, m);
+  for (int i = 0; i < m; ++i) {
+    r(i) = d6(free[static_cast<size_t>(i)]);
+    for (int j = 0; j < m; ++j)
+      S(i, j) = a.covariance(free[static_cast<size_t>(i)], free[static_cast<size_t>(j)]) +
+                b.covariance(free[static_cast<size_t>(i)], free[static_cast<size_t>(j)]);
+  }
+  S += kInformationRegularization * Eigen::MatrixXd::Identity(m, m);
+  return r.dot(S.ldlt().solve(r));
+}
+
 GatedMean gatedMean(const std::vector<PoseWithCovariance>& estimates, bool planar) {
   GatedMean out;
   if (estimates.empty()) return out;

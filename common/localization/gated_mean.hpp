@@ -40,4 +40,9 @@ struct GatedMean {
 /// A planar mean is projected on the plane of motion (z = 0, level). Empty `kept` for no input.
 GatedMean gatedMean(const std::vector<PoseWithCovariance>& estimates, bool planar);
 
+/// d² = rᵀ (Σ_a + Σ_b)⁻¹ r with r = (a ⊖ b)_F: how far two independent estimates of one pose are apart
+/// in their own uncertainty, over x, y, yaw (`planar`) or all six degrees of freedom. Above
+/// kChi2Gate3Dof (kChi2Gate6Dof) they disagree at 99.9%.
+double disagreement(const PoseWithCovariance& a, const PoseWithCovariance& b, bool planar);
+
 }  // namespace daisy::localization

@@ -1,13 +1,16 @@
 #include "localization/target_chaining.hpp"
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
 #include "geometry/greenhouse_cases.hpp"
 #include "geometry/plane_pose.hpp"
 #include "geometry/pose_estimation.hpp"
+#include "geometry/rotation.hpp"
 #include "geometry/target_corners.hpp"
+#include "localization/gated_mean.hpp"
 
 namespace daisy::localization {
 namespace {
@@ -22,6 +25,33 @@ geometry::PlanePoseResult planePoseOf(const Sighting& view_F) {
 Matrix6 planeCovarianceInG(const geometry::PlanePoseResult& plane, const Pose& T_G_C) {
   const Matrix6 J = cameraToWorldJacobian(T_G_C);
   return symmetric(J * plane.covariance * J.transpose());
+}
+
+/// Σ rᵀ Σ_px⁻¹ r over the corners of a target problem at T_G_T (infinite when a corner is behind a camera).
+double reprojectionChi2(const std::vector<geometry::PoseObservation>& observations, const Pose& T_G_T) {
+  double chi2 = 0;
+  for (const auto& o : observations) {
+    const Eigen::Vector3d p_C = o.T_camera.inverse() * (T_G_T * o.point);
+    if (!(p_C.z() > 0)) return std::numeric_limits<double>::infinity();
+    const Eigen::Vector2d r = (o.K * p_C).hnormalized() - o.pixel_px;
+    chi2 += r.dot(o.covariance_px.ldlt().solve(r));
+  }
+  return chi2;
+}
+
+/// The better of `best` and the other planar-pose solution (started mirrored about the line of sight of
+/// the first observation's camera); nullopt when the two fit the corners alike (ChainEvent::kAmbiguous).
+std::optional<geometry::PoseEstimate> unambiguous(const std::vector<geometry::PoseObservation>& observations,
+                                                 const geometry::PoseEstimate& best) {
+  const Pose& T_G_C = observations.front().T_camera;
+  const Pose start = T_G_C * geometry::mirroredPlanePose(T_G_C.inverse() * best.T_G_B);
+  const auto other = geometry::estimateTargetPose(observations, start, geometry::PoseModel::kFull6Dof);
+  if (!other.ok() || geometry::rotationAngle(other.T_G_B.linear() * best.T_G_B.linear().transpose()) < 1e-3)
+    return best;  // no second solution
+  const double chi2_best = reprojectionChi2(observations, best.T_G_B);
+  const double chi2_other = reprojectionChi2(observations, other.T_G_B);
+  if (std::abs(chi2_other - chi2_best) < kChi2Gate6Dof) return std::nullopt;
+  return chi2_other < chi2_best ? other : best;
 }
 
 }  // namespace
@@ -42,6 +72,8 @@ const char* toString(ChainEvent event) {
       return "virtual_points_behind";
     case ChainEvent::kCaseIVFailed:
       return "case_iv_failed";
+    case ChainEvent::kAmbiguous:
+      return "ambiguous";
   }
   return "unknown";
 }
@@ -73,13 +105,23 @@ TargetPose rigTargetPose(const std::vector<const Sighting*>& views,
     out.failure = ChainEvent::kPlanePoseFailed;
     return out;
   }
-  const auto estimate = geometry::estimateTargetPose(observations, *initial, geometry::PoseModel::kFull6Dof);
-  if (!estimate.ok() || estimate.rms_px > max_rms_px) {
+  const auto fitted = geometry::estimateTargetPose(observations, *initial, geometry::PoseModel::kFull6Dof);
+  if (!fitted.ok()) {
     out.failure = ChainEvent::kTargetPoseFailed;
     return out;
   }
-  out.T_G_T = estimate.T_G_B;
-  out.pixel_covariance = estimate.covariance;
+  // Started at the map's estimate, the fit stays in its basin: the other solution is tried every time.
+  const auto estimate = unambiguous(observations, fitted);
+  if (!estimate) {
+    out.failure = ChainEvent::kAmbiguous;
+    return out;
+  }
+  if (estimate->rms_px > max_rms_px) {
+    out.failure = ChainEvent::kTargetPoseFailed;
+    return out;
+  }
+  out.T_G_T = estimate->T_G_B;
+  out.pixel_covariance = estimate->covariance;
   return out;
 }
 

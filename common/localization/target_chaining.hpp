@@ -48,6 +48,9 @@ enum class ChainEvent {
   kNoPlaneHomography,    ///< case IV: its homography has no G_plane
   kVirtualPointsBehind,  ///< case IV: π*'s virtual points are not in front of the forward camera
   kCaseIVFailed,         ///< case IV: G* or its decomposition failed
+  /// The target's other planar-pose solution (mirrored about the line of sight, refined) fits its
+  /// corners within χ²₆ 99.9% of the chosen one: the instant cannot tell which it is, so it is not fused.
+  kAmbiguous,
 };
 const char* toString(ChainEvent event);
 

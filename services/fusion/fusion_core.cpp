@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "localization/gated_mean.hpp"
 #include "localization/rig_estimator.hpp"
 #include "localization/seed_estimator.hpp"
 #include "runtime/ids.hpp"
@@ -35,6 +36,10 @@ const char* toString(InstantEvent event) {
       return "skipped.uncertain_rig";
     case InstantEvent::kUncertainSeed:
       return "skipped.uncertain_seed";
+    case InstantEvent::kDisagreeingRig:
+      return "skipped.disagreeing_rig";
+    case InstantEvent::kDisagreeingSeed:
+      return "skipped.disagreeing_seed";
     case InstantEvent::kCoastedPose:
       return "coasted.poses";
     case InstantEvent::kRecovered:
@@ -243,6 +248,16 @@ InstantResult FusionCore::estimateMeasured(const PendingInstant& pending) {
   drop_uncertain(result.rig, InstantEvent::kUncertainRig);
 
   const bool rig_first = options_.primary == Estimator::kRig;
+  // Two estimates of one instant that disagree in their own uncertainty cannot both be right: the
+  // selected estimator's is kept (its track still checks it), the other's does not go out.
+  if (result.rig && result.seed) {
+    const double d2 = localization::disagreement({result.rig->T_G_V, result.rig->covariance},
+                                                 {result.seed->T_G_V, result.seed->covariance}, !options_.air_vehicle);
+    if (d2 > (options_.air_vehicle ? localization::kChi2Gate6Dof : localization::kChi2Gate3Dof)) {
+      (rig_first ? result.seed : result.rig).reset();
+      result.counters.push_back(toString(rig_first ? InstantEvent::kDisagreeingSeed : InstantEvent::kDisagreeingRig));
+    }
+  }
   const std::optional<VehicleEstimate>& selected = rig_first ? result.rig : result.seed;
   const std::optional<VehicleEstimate>& other = rig_first ? result.seed : result.rig;
   const VehicleEstimate* primary = nullptr;

@@ -64,8 +64,10 @@ struct FusionOptions {
   /// An estimate whose own covariance puts its position σ (√ trace of the position block) above this is
   /// not published ("skipped.uncertain_<rig|seed>"): the seed method's poses are good to 6 mm (median σ
   /// over the aisle), 16 mm (99th percentile), but from one target at the edge of the view they claim
-  /// σ ≈ 1 m and were up to 53 cm off.
-  double max_position_sigma_m = 0.10;
+  /// σ ≈ 1 m and were up to 53 cm off. No pose is to go out more than 10 cm off: at 3 cm that is more
+  /// than 3σ (generated aisles, generated_scenarios_test: the seed method's poses at σ 4-10 cm were
+  /// 8-16 cm off).
+  double max_position_sigma_m = 0.03;
   mapping::PromotionRule promotion;
   /// The track the primary pose is checked against (its `planar` follows air_vehicle).
   localization::TrackOptions track;
@@ -89,6 +91,10 @@ enum class InstantEvent {
   kPrimaryFromSeed,            ///< "fallback.primary_from_seed"
   kUncertainRig,               ///< "skipped.uncertain_rig": its σ above max_position_sigma_m
   kUncertainSeed,              ///< "skipped.uncertain_seed"
+  /// "skipped.disagreeing_<rig|seed>": the estimator that is not the primary disagrees with it beyond
+  /// χ² 99.9% of their summed covariances (localization::disagreement); its pose does not go out.
+  kDisagreeingRig,
+  kDisagreeingSeed,
   kCoastedPose,                ///< "coasted.poses": the primary pose of this instant is the track's coast
   kRecovered,                  ///< "coasted.recoveries": a measured pose again after coasted ones
 };

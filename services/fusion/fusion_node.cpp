@@ -81,7 +81,9 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
     health.count(trackCounter(decision), 0);
     health.count(trackCounter(decision, otherEstimator(core_options.primary)), 0);
   }
-  for (const auto event : {InstantEvent::kCoastedPose, InstantEvent::kRecovered}) health.count(toString(event), 0);
+  for (const auto event : {InstantEvent::kCoastedPose, InstantEvent::kRecovered, InstantEvent::kDisagreeingRig,
+                           InstantEvent::kDisagreeingSeed}) health.count(toString(event), 0);
+  health.count(std::string("chain.") + localization::toString(localization::ChainEvent::kAmbiguous), 0);
   auto pose_writer = participant.createWriter<msg::VehiclePose>(transport::topics::kVehiclePose);
   auto map_writer = participant.createWriter<msg::TargetEstimate>(transport::topics::kMapTargets);
 

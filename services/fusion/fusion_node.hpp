@@ -17,7 +17,7 @@ struct FusionNodeOptions {
   double wait_ms = 20.0;           ///< longest wait for an instant's pieces after the first arrived
   double map_publish_hz = 5.0;     ///< most daisy/map/targets samples per target and second (status changes go at once)
   double map_save_hz = 4.0;        ///< most map file writes per second
-  double max_position_sigma_m = 0.10;  ///< FusionOptions::max_position_sigma_m
+  double max_position_sigma_m = 0.03;  ///< FusionOptions::max_position_sigma_m
 };
 
 /// Runs the service until a stop is requested. Throws std::runtime_error naming the problem for a bad

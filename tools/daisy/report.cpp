@@ -624,7 +624,9 @@ std::string summaryText(const json& report) {
       if (c.contains(std::string("track.") + other + ".outlier")) gated << "; " << other << " " << track(std::string("track.") + other + ".");
     gated << "; " << count("coasted.poses") << " poses coasted, " << count("coasted.recoveries")
           << " returns to measured; not sure enough to publish: rig " << count("skipped.uncertain_rig") << ", seed "
-          << count("skipped.uncertain_seed") << "\n";
+          << count("skipped.uncertain_seed") << "; disagreeing with the primary: rig " << count("skipped.disagreeing_rig")
+          << ", seed " << count("skipped.disagreeing_seed") << "; ambiguous target observations not chained "
+          << count("chain.ambiguous") << "\n";
   }
   if (!gated.str().empty()) out << "poses checked against each vehicle's track (last heartbeat):\n" << gated.str();
   const json& died = summary.at("services_died");

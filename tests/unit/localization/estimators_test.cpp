@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <random>
 
+#include "geometry/plane_pose.hpp"
 #include "geometry/rotation.hpp"
 #include "geometry/target_corners.hpp"
 #include "localization/rig_estimator.hpp"
@@ -244,6 +245,49 @@ TEST(Estimators, CaseIVRefusesVirtualPointsBehindTheForwardCamera) {
                                            canonicalReferenceView(rig.corners, rig.forward.K, kDistance));
   EXPECT_FALSE(pose.T_G_T);
   EXPECT_EQ(pose.failure, ChainEvent::kVirtualPointsBehind);
+}
+
+TEST(Estimators, AChainedTargetStartedInTheWrongPlanarPoseBasinFindsTheRightOne) {
+  // The map's estimate is the other planar-pose solution (the target mirrored about the line of sight):
+  // the fit started there converges to it, the mirrored start of the runner-up to the truth, which fits
+  // the corners far better.
+  const Rig rig;
+  Sighting f;
+  f.camera = &rig.forward;
+  f.view = rig.view(11, rig.forward, rig.T_G_F);
+  f.corners_T = rig.corners;
+  ASSERT_TRUE(inside(f.view));
+  const Pose T_G_C = rig.T_G_V * rig.forward.T_V_C;
+  const Pose mirrored = T_G_C * geometry::mirroredPlanePose(T_G_C.inverse() * rig.T_G_F);
+  ASSERT_GT(geometry::rotationAngle(mirrored.linear() * rig.T_G_F.linear().transpose()), 0.1);
+  const TargetPose pose = rigTargetPose({&f}, rig.corners, rig.T_G_V, mirrored, 2.0);
+  ASSERT_TRUE(pose.T_G_T) << toString(*pose.failure);
+  EXPECT_LT(distance(*pose.T_G_T, rig.T_G_F), 1e-6);
+}
+
+TEST(Estimators, ASmallFarTargetWhoseTwoPlanarPosesFitAlikeIsAmbiguousAndNotChained) {
+  // A 4 cm tag 2.5 m away with 0.5 px corner noise: tilted toward the camera or away from it, its
+  // corners move by less than the noise, so no instant can say which.
+  const Rig rig;
+  Sighting f;
+  f.camera = &rig.forward;
+  f.corners_T = geometry::targetCorners(0.04, 0.04);
+  const Pose T_G_C = rig.T_G_V * rig.forward.T_V_C;
+  const Pose T_C_G = T_G_C.inverse();
+  for (int k = 0; k < 4; ++k) {
+    f.view.corners_px[k] = (rig.forward.K * (T_C_G * (rig.T_G_F * f.corners_T[static_cast<std::size_t>(k)]))).hnormalized();
+    f.view.covariances_px2[k] = 0.25 * Eigen::Matrix2d::Identity();
+  }
+  f.view.target_id = 11;
+  const TargetPose pose = rigTargetPose({&f}, f.corners_T, rig.T_G_V, rig.T_G_F, 2.0);
+  ASSERT_FALSE(pose.T_G_T);
+  EXPECT_EQ(pose.failure, ChainEvent::kAmbiguous);
+  EXPECT_STREQ(toString(ChainEvent::kAmbiguous), "ambiguous");
+  // The same tag at 0.3 m is not: its runner-up fits far worse.
+  f.corners_T = rig.corners;
+  f.view = rig.view(11, rig.forward, rig.T_G_F);
+  for (auto& c : f.view.covariances_px2) c = 0.25 * Eigen::Matrix2d::Identity();
+  EXPECT_TRUE(rigTargetPose({&f}, rig.corners, rig.T_G_V, rig.T_G_F, 2.0).T_G_T);
 }
 
 }  // namespace

@@ -88,5 +88,15 @@ TEST(GatedMean, SixDofMeanUsesEveryDegreeOfFreedom) {
 
 TEST(GatedMean, NoEstimateGivesNoMean) { EXPECT_FALSE(gatedMean({}, true).valid()); }
 
+TEST(GatedMean, DisagreementIsTheDistanceInTheSummedCovariance) {
+  const PoseWithCovariance a{testing::planarPoseAt(0, 0, 0), testing::planarCovarianceOf(0.03, 0.01)};
+  const PoseWithCovariance b{testing::planarPoseAt(0.12, 0, 0), testing::planarCovarianceOf(0.04, 0.01)};
+  // 12 cm apart in σ² 9e-4 + 16e-4: d² = 0.0144 / 0.0025 = 5.76.
+  EXPECT_NEAR(disagreement(a, b, true), 5.76, 1e-6);
+  EXPECT_NEAR(disagreement(b, a, true), 5.76, 1e-6);
+  const PoseWithCovariance far{testing::planarPoseAt(0.25, 0, 0), testing::planarCovarianceOf(0.04, 0.01)};
+  EXPECT_GT(disagreement(a, far, true), kChi2Gate3Dof);
+}
+
 }  // namespace
 }  // namespace daisy::localization

@@ -4,6 +4,7 @@
 /// RMSE <= 2 cm, every target that is not surveyed and was seen at least 5 times chained within 3 cm.
 /// Coasted poses are reported with their worst error. DAISY_GENERATED_SEEDS=FIRST-LAST picks the seeds
 /// (default 1-10; the `long` test runs 1-200); the distribution over the seeds is printed at the end.
+/// DAISY_SCENARIO_FILE=FILE plays that file instead.
 
 #include <gtest/gtest.h>
 
@@ -15,6 +16,7 @@
 
 #include "ground_replay.hpp"
 #include "scenario/generator.hpp"
+#include "scenario/loader.hpp"
 
 namespace daisy::services::fusion {
 namespace {
@@ -44,8 +46,10 @@ void printDistribution(const char* what, std::vector<SeedOutcome> outcomes, doub
 TEST(GeneratedScenarios, AislesMeetTheBoundsOnEverySeed) {
   const auto [first, last] = seedRange();
   std::vector<SeedOutcome> outcomes;
-  for (int seed = first; seed <= last; ++seed) {
-    const scenario::Scenario site = scenario::generateScenario(scenario::GeneratedKind::kAisle, static_cast<std::uint64_t>(seed));
+  const char* file = std::getenv("DAISY_SCENARIO_FILE");  // one scenario file instead of the seeds
+  for (int seed = first; seed <= (file ? first : last); ++seed) {
+    const scenario::Scenario site = file ? *scenario::loadScenario(file).scenario
+                                         : scenario::generateScenario(scenario::GeneratedKind::kAisle, static_cast<std::uint64_t>(seed));
     const auto figures = testing::replayGround(site, Estimator::kRig);
     SeedOutcome o;
     o.seed = seed;
