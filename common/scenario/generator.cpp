@@ -273,7 +273,9 @@ Json fleetScenario(Draw& d, std::uint64_t seed) {
 Json mothershipScenario(Draw& d, std::uint64_t seed) {
   Json targets = Json::array(), vehicles = Json::array();
   const double height = d.uniform(5, 8);
-  targets.push_back(Json{{"id", "ref"}, {"family", "apriltag36h11"}, {"code", 0}, {"size_m", rounded(d.uniform(0.5, 1.0), 0.01)},
+  // The UAV paper's reference object and drone targets have one shape (s_1i = s_2i).
+  const double size = rounded(d.uniform(0.5, 0.9), 0.01);
+  targets.push_back(Json{{"id", "ref"}, {"family", "apriltag36h11"}, {"code", 0}, {"size_m", size},
                          {"pose", pose({0, 0, 0}, Eigen::Matrix3d::Identity())}, {"surveyed", true}});
   int width = 0, image_height = 0;
   double f = 0;
@@ -306,7 +308,7 @@ Json mothershipScenario(Draw& d, std::uint64_t seed) {
                                                 {"quaternion_wxyz", quaternion(geometry::yawRotation(d.uniform(-30, 30) * kDeg))}}})},
                {"desired_pose", pose(desired_G, geometry::yawRotation(d.uniform(-20, 20) * kDeg))}};
     vehicles.push_back(drone);
-    targets.push_back(Json{{"id", id + "-tag"}, {"family", "apriltag36h11"}, {"code", i}, {"size_m", rounded(d.uniform(0.2, 0.35), 0.005)},
+    targets.push_back(Json{{"id", id + "-tag"}, {"family", "apriltag36h11"}, {"code", i}, {"size_m", size},
                            {"pose", pose({0, 0, 0.05}, Eigen::Matrix3d::Identity())}, {"mounted_on", id}});
   }
   const Eigen::Matrix3d R_ref = geometry::yawRotation(d.uniform(-15, 15) * kDeg) * rotX(M_PI);
@@ -321,11 +323,43 @@ bool sees(const geometry::CameraModel& K, const Pose& T_G_C, const Target& targe
   return seen.in_front && seen.facing && seen.inside_image && seen.min_side_px >= min_px;
 }
 
+/// The image boxes of `targets` seen from T_G_C are apart by at least `margin_px` (no tag hides another).
+bool apart(const geometry::CameraModel& K, const Pose& T_G_C, const std::vector<Target>& targets, double margin_px) {
+  std::vector<Eigen::AlignedBox2d> boxes;
+  for (const auto& t : targets) {
+    Eigen::AlignedBox2d box;
+    for (const auto& c : projectTarget(K, T_G_C, t).corners_px) box.extend(c);
+    for (const auto& other : boxes) {
+      Eigen::AlignedBox2d grown = other;
+      grown.extend(other.min() - Eigen::Vector2d::Constant(margin_px));
+      grown.extend(other.max() + Eigen::Vector2d::Constant(margin_px));
+      if (grown.intersects(box)) return false;
+    }
+    boxes.push_back(box);
+  }
+  return true;
+}
+
+/// The targets of `s` with every mounted one where its vehicle is at `t_s` (or at its desired pose).
+std::vector<Target> placedTargets(const Scenario& s, double t_s, bool desired) {
+  std::vector<Target> out = s.targets;
+  for (auto& t : out) {
+    if (!t.mounted()) continue;
+    for (const auto& v : s.vehicles)
+      if (v.id == t.mounted_on) t.T_G_T = (desired ? *v.desired_pose : vehiclePoseAt(v, t_s)) * t.T_V_T;
+  }
+  return out;
+}
+
 /// The checks that make a drawn layout one daisy can be asked to localize in.
 bool feasible(const Scenario& s, GeneratedKind kind) {
   if (kind == GeneratedKind::kMothership) {
     const Vehicle& mother = s.vehicles.front();
     const Camera& camera = mother.cameras.front();
+    // No tag hides another: in the goal image (drones at their desired poses) and at the start.
+    if (!s.reference_camera_pose || !apart(camera.intrinsics, *s.reference_camera_pose, placedTargets(s, 0, true), 20))
+      return false;
+    if (!apart(camera.intrinsics, cameraPoseAt(mother, camera, 0), placedTargets(s, 0, false), 20)) return false;
     for (double t = 0; t <= mother.trajectory.back().t_s; t += 1.0) {
       const Pose T_G_C = cameraPoseAt(mother, camera, t);
       if (!sees(camera.intrinsics, T_G_C, s.targets.front(), kMinTagPx)) return false;

@@ -38,8 +38,9 @@ std::optional<GeneratedKind> generatedKindFromName(const std::string& name);
 /// - motion: 0.2-1.0 m/s per leg with a few cm of lateral and 1.5 deg of heading wobble; at the end of
 ///   the aisle a U-turn (in place or on a radius up to 0.3 m, 0.3-1.0 rad/s) or reversing;
 /// - images: intensity noise 1-8 grey levels, blur 0-1.2 px;
-/// - mothership: height 5-8 m, tag 0.5-1.0 m, drones 1-2.5 m high 1-2.5 m off the reference, desired
-///   poses within 1.5 m of it, tilt noise up to 1 deg.
+/// - mothership: height 5-8 m, every tag 0.5-0.9 m (the reference's and the drones' alike, as the UAV
+///   paper has them), drones 1-2.5 m high 1-2.5 m off the reference, desired poses within 1.5 m of it,
+///   tilt noise up to 1 deg.
 /// Each layout is checked against its truth (the surveyed tag in the first view, tags large enough in
 /// the image) and redrawn, from the same seed, until it holds.
 /// Returns the scenario file's text (JSON, idl/scenario.proto), named "<kind>-<seed>".

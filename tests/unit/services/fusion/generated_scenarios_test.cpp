@@ -1,8 +1,9 @@
 /// Layouts nobody tuned daisy for: scenarios drawn by `daisy scenario generate` (scenario/generator.hpp),
 /// played in-process through the services' cores (ground_replay.hpp), and the goals asserted for every
-/// seed: no pose published as measured more than 10 cm or 2 deg from the truth, the primary's position
-/// RMSE <= 2 cm, every target that is not surveyed and was seen at least 5 times chained within 3 cm.
-/// Coasted poses are reported with their worst error. DAISY_GENERATED_SEEDS=FIRST-LAST picks the seeds
+/// seed: no measured pose published (primary or the other estimator's) more than 10 cm or 2 deg from the
+/// truth, no coasted one (no tag in view: its covariance grows, σ 1.2 m after 1 s) further off than three
+/// times its own position σ, each vehicle's position RMSE <= 2 cm, every target that is not surveyed and
+/// was seen at least 5 times chained within 3 cm. DAISY_GENERATED_SEEDS=FIRST-LAST picks the seeds
 /// (default 1-10; the `long` test runs 1-200); the distribution over the seeds is printed at the end.
 /// DAISY_SCENARIO_FILE=FILE plays that file instead.
 
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "ground_replay.hpp"
+#include "mothership_replay.hpp"
 #include "scenario/generator.hpp"
 #include "scenario/loader.hpp"
 
@@ -33,6 +35,7 @@ struct SeedOutcome {
   int seed = 0;
   double worst_position_m = 0, worst_rotation_deg = 0, rmse_m = 0, worst_target_m = 0, worst_coasted_m = 0;
   double nees = 0;
+  double coasted_sigmas = 0;  ///< the worst coasted position error in units of its own σ
 };
 
 void printDistribution(const char* what, std::vector<SeedOutcome> outcomes, double SeedOutcome::*field, double scale,
@@ -43,57 +46,121 @@ void printDistribution(const char* what, std::vector<SeedOutcome> outcomes, doub
               unit, outcomes.back().*field * scale, unit, outcomes.back().seed);
 }
 
-TEST(GeneratedScenarios, AislesMeetTheBoundsOnEverySeed) {
+/// Plays every seed of `kind` (or DAISY_SCENARIO_FILE) and checks the bounds for every ground vehicle.
+void playGroundSeeds(scenario::GeneratedKind kind) {
   const auto [first, last] = seedRange();
   std::vector<SeedOutcome> outcomes;
   const char* file = std::getenv("DAISY_SCENARIO_FILE");  // one scenario file instead of the seeds
   for (int seed = first; seed <= (file ? first : last); ++seed) {
-    const scenario::Scenario site = file ? *scenario::loadScenario(file).scenario
-                                         : scenario::generateScenario(scenario::GeneratedKind::kAisle, static_cast<std::uint64_t>(seed));
+    const scenario::Scenario site =
+        file ? *scenario::loadScenario(file).scenario : scenario::generateScenario(kind, static_cast<std::uint64_t>(seed));
     const auto figures = testing::replayGround(site, Estimator::kRig);
     SeedOutcome o;
     o.seed = seed;
     o.worst_position_m = figures.worst_position_m;
     o.worst_rotation_deg = figures.worst_rotation_rad * kRadToDeg;
-    const auto& v = figures.vehicles.at(0);
-    o.rmse_m = v.measured.positionRmse();
-    o.worst_coasted_m = v.coasted.max_position_m;
-    o.nees = v.measured.meanNees();
-    int chained = 0, unchained = 0;
+    // Every target some vehicle saw 5 times or more is chained in some vehicle's map (the fleet's map: the
+    // others localize on it through daisy/map/targets), and every chained estimate is within 3 cm.
+    std::map<std::string, std::pair<int, bool>> fleet;  // sightings by all, chained by any
     for (const auto& t : figures.targets) {
-      if (t.surveyed || t.sightings < 5) continue;
+      if (t.surveyed) continue;
       const bool ok = t.status == mapping::TargetStatus::kChained || t.status == mapping::TargetStatus::kCalibrated;
-      chained += ok;
-      unchained += !ok;
+      fleet[t.id].first += t.sightings;
+      fleet[t.id].second = fleet[t.id].second || ok;
       if (ok) o.worst_target_m = std::max(o.worst_target_m, t.error_m);
-      EXPECT_TRUE(ok) << site.name << ": " << t.id << " seen " << t.sightings << " times is " << mapping::toString(t.status);
     }
-    std::printf("%s: %d frames, %d measured poses (of %d instants), RMSE %.2f mm, worst %.2f mm %.3f deg (%s), "
-                "rig stream worst %.2f mm, seed stream worst %.2f mm, coasted %d worst %.1f mm, targets %d chained "
-                "(%d not) worst %.2f mm, NEES %.2f; gated %d\n",
-                site.name.c_str(), figures.frames, v.measured.count, v.instants, o.rmse_m * 1e3,
-                o.worst_position_m * 1e3, o.worst_rotation_deg, figures.worst_where.c_str(), v.rig.max_position_m * 1e3,
-                v.seed.max_position_m * 1e3, v.coasted.count, o.worst_coasted_m * 1e3, chained, unchained,
-                o.worst_target_m * 1e3, o.nees,
-                v.counters.count("track.outlier") ? v.counters.at("track.outlier") : 0);
+    int chained = 0, unchained = 0;
+    for (const auto& [id, f] : fleet) {
+      if (f.first < 5) continue;
+      chained += f.second;
+      unchained += !f.second;
+      EXPECT_TRUE(f.second) << site.name << ": " << id << " seen " << f.first << " times is in no vehicle's map";
+    }
+    std::printf("%s: %d frames, targets %d chained (%d not) worst %.2f mm; worst pose %.2f mm %.3f deg (%s)\n",
+                site.name.c_str(), figures.frames, chained, unchained, o.worst_target_m * 1e3, o.worst_position_m * 1e3,
+                o.worst_rotation_deg, figures.worst_where.c_str());
+    double nees_sum = 0;
+    int nees_count = 0;
+    for (const auto& v : figures.vehicles) {
+      std::printf("  %s: %d measured poses of %d instants (first at %.2f s), RMSE %.2f mm, worst %.2f mm; seed stream "
+                  "worst %.2f mm; coasted %d worst %.1f mm (%.2f sigma); gated %d; NEES %.2f\n",
+                  v.id.c_str(), v.measured.count, v.instants, v.first_pose_t_s, v.measured.positionRmse() * 1e3,
+                  v.measured.max_position_m * 1e3, v.seed.max_position_m * 1e3, v.coasted.count,
+                  v.coasted.max_position_m * 1e3, v.coasted.max_position_sigmas, v.counters.count("track.outlier") ? v.counters.at("track.outlier") : 0,
+                  v.measured.meanNees());
+      o.rmse_m = std::max(o.rmse_m, v.measured.positionRmse());
+      o.worst_coasted_m = std::max(o.worst_coasted_m, v.coasted.max_position_m);
+      o.coasted_sigmas = std::max(o.coasted_sigmas, v.coasted.max_position_sigmas);
+      EXPECT_LE(v.coasted.max_position_sigmas, 3.0) << site.name << " " << v.id << ": a coasted pose";
+      nees_sum += v.measured.sum_nees;
+      nees_count += v.measured.nees_count;
+      EXPECT_GT(v.measured.count, 0) << site.name << " " << v.id;
+      EXPECT_LE(v.measured.positionRmse(), 0.02) << site.name << " " << v.id;
+    }
     std::fflush(stdout);
-    const double measured_worst = std::max({v.measured.max_position_m, v.rig.max_position_m, v.seed.max_position_m});
-    const double measured_worst_rot =
-        std::max({v.measured.max_rotation_rad, v.rig.max_rotation_rad, v.seed.max_rotation_rad}) * kRadToDeg;
-    EXPECT_LE(measured_worst, 0.10) << site.name;
-    EXPECT_LE(measured_worst_rot, 2.0) << site.name;
-    EXPECT_LE(o.rmse_m, 0.02) << site.name;
+    o.nees = nees_count ? nees_sum / nees_count : 0;
+    EXPECT_LE(o.worst_position_m, 0.10) << site.name << ": " << figures.worst_where;
+    EXPECT_LE(o.worst_rotation_deg, 2.0) << site.name;
     EXPECT_LE(o.worst_target_m, 0.03) << site.name;
-    EXPECT_GT(v.measured.count, 0) << site.name;
     outcomes.push_back(o);
   }
-  std::printf("aisle seeds %d-%d:\n", first, last);
+  std::printf("%s seeds %d-%d:\n", scenario::toString(kind), first, last);
   printDistribution("worst pose (any stream)", outcomes, &SeedOutcome::worst_position_m, 1e3, "mm");
   printDistribution("worst rotation", outcomes, &SeedOutcome::worst_rotation_deg, 1, "deg");
-  printDistribution("position RMSE", outcomes, &SeedOutcome::rmse_m, 1e3, "mm");
+  printDistribution("position RMSE (worst vehicle)", outcomes, &SeedOutcome::rmse_m, 1e3, "mm");
   printDistribution("worst chained target", outcomes, &SeedOutcome::worst_target_m, 1e3, "mm");
   printDistribution("worst coasted pose", outcomes, &SeedOutcome::worst_coasted_m, 1e3, "mm");
+  printDistribution("worst coasted pose in its sigma", outcomes, &SeedOutcome::coasted_sigmas, 1, "");
   printDistribution("mean NEES (x, y, yaw)", outcomes, &SeedOutcome::nees, 1, "");
+}
+
+TEST(GeneratedScenarios, AislesMeetTheBoundsOnEverySeed) { playGroundSeeds(scenario::GeneratedKind::kAisle); }
+
+TEST(GeneratedScenarios, FleetsMeetTheBoundsOnEverySeed) { playGroundSeeds(scenario::GeneratedKind::kFleet); }
+
+TEST(GeneratedScenarios, MothershipsSteerEveryDroneToItsDesiredPose) {
+  // Every pose the fusion core publishes (drones' and the mothership's) within 10 cm and 2 deg of the
+  // truth, every drone ending within 2 cm of its desired position.
+  const auto [first, last] = seedRange();
+  std::vector<SeedOutcome> outcomes;
+  for (int seed = first; seed <= last; ++seed) {
+    const scenario::Scenario site = scenario::generateScenario(scenario::GeneratedKind::kMothership, static_cast<std::uint64_t>(seed));
+    const auto figures = testing::replayMothership(site);
+    SeedOutcome o;
+    o.seed = seed;
+    const auto& m = figures.mothership;
+    std::printf("%s: %d frames; mothership %d poses, worst %.2f mm %.3f deg, NEES %.1f\n", site.name.c_str(),
+                figures.frames, m.count, m.max_position_m * 1e3, m.max_rotation_rad * kRadToDeg, m.meanNees());
+    EXPECT_GT(m.count, figures.frames / 2) << site.name;
+    o.worst_position_m = m.max_position_m;
+    o.worst_rotation_deg = m.max_rotation_rad * kRadToDeg;
+    double nees = m.sum_nees;
+    int nees_count = m.count;
+    for (const auto& d : figures.drones) {
+      std::printf("  %s: %d tracked, %d lost, %d ambiguous; %d poses, worst %.2f mm %.3f deg, NEES %.1f; ends %.2f mm "
+                  "%.3f deg from its desired pose\n",
+                  d.id.c_str(), d.tracked, d.lost, d.ambiguous, d.poses.count, d.poses.max_position_m * 1e3,
+                  d.poses.max_rotation_rad * kRadToDeg, d.poses.meanNees(), d.end_position_m * 1e3,
+                  d.end_rotation_rad * kRadToDeg);
+      o.worst_position_m = std::max(o.worst_position_m, d.poses.max_position_m);
+      o.worst_rotation_deg = std::max(o.worst_rotation_deg, d.poses.max_rotation_rad * kRadToDeg);
+      o.worst_target_m = std::max(o.worst_target_m, d.end_position_m);  // here: the worst drone's end
+      nees += d.poses.sum_nees;
+      nees_count += d.poses.count;
+      EXPECT_LE(d.end_position_m, 0.02) << site.name << " " << d.id;
+      EXPECT_GT(d.poses.count, 0) << site.name << " " << d.id;
+    }
+    o.nees = nees_count ? nees / nees_count : 0;
+    std::fflush(stdout);
+    EXPECT_LE(o.worst_position_m, 0.10) << site.name;
+    EXPECT_LE(o.worst_rotation_deg, 2.0) << site.name;
+    outcomes.push_back(o);
+  }
+  std::printf("mothership seeds %d-%d:\n", first, last);
+  printDistribution("worst pose", outcomes, &SeedOutcome::worst_position_m, 1e3, "mm");
+  printDistribution("worst rotation", outcomes, &SeedOutcome::worst_rotation_deg, 1, "deg");
+  printDistribution("worst drone's end", outcomes, &SeedOutcome::worst_target_m, 1e3, "mm");
+  printDistribution("mean NEES (6 dof)", outcomes, &SeedOutcome::nees, 1, "");
 }
 
 }  // namespace

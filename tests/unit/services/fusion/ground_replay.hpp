@@ -28,6 +28,8 @@ constexpr std::int64_t kReplayEpoch = 1'700'000'000'000'000'000;
 struct PoseErrors {
   double sum_position2 = 0, sum_rotation2 = 0, max_position_m = 0, max_rotation_rad = 0, worst_t_s = 0;
   double sum_nees = 0;
+  /// The largest position error in units of the pose's own position σ (√ trace of its position block).
+  double max_position_sigmas = 0;
   int count = 0, nees_count = 0;
   void add(double t_s, const VehicleEstimate& estimate, const Pose& truth) {
     const double e_p = (estimate.T_G_V.translation() - truth.translation()).norm();
@@ -37,6 +39,8 @@ struct PoseErrors {
     if (e_p > max_position_m) worst_t_s = t_s;
     max_position_m = std::max(max_position_m, e_p);
     max_rotation_rad = std::max(max_rotation_rad, e_r);
+    const double sigma = std::sqrt(estimate.covariance.topLeftCorner<3, 3>().trace());
+    if (sigma > 0) max_position_sigmas = std::max(max_position_sigmas, e_p / sigma);
     ++count;
     // NEES over the ground vehicle's degrees of freedom (x, y, yaw).
     const mapping::Vector6 e = mapping::poseDifference(estimate.T_G_V, truth);
@@ -59,7 +63,7 @@ struct TargetFigure {
   std::string id;
   std::string vehicle;  ///< whose map
   bool surveyed = false;
-  int sightings = 0;    ///< frames of any vehicle in which it was detected
+  int sightings = 0;    ///< frames of this vehicle in which it was detected
   mapping::TargetStatus status = mapping::TargetStatus::kUnknown;
   double error_m = 0;
 };
@@ -71,13 +75,14 @@ struct VehicleFigures {
   PoseErrors coasted;   ///< primary, coasted
   PoseErrors rig, seed; ///< the estimators' own streams
   std::map<std::string, int> counters;
+  double first_pose_t_s = -1;  ///< of the first measured primary pose
 };
 
 struct ReplayFigures {
   std::vector<VehicleFigures> vehicles;
   std::vector<TargetFigure> targets;
   int frames = 0;
-  /// The worst error of any pose any core published (primary or own streams, measured or coasted).
+  /// The worst error of any measured pose any core published (primary or the other estimator's stream).
   double worst_position_m = 0, worst_rotation_rad = 0;
   std::string worst_where;
 };
@@ -115,9 +120,10 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
   vision::AprilTagDetector detector;
   ReplayFigures figures;
   figures.vehicles.resize(vehicles.size());
-  std::map<std::uint64_t, int> sightings;
+  std::vector<std::map<std::uint64_t, int>> sightings(vehicles.size());  // per vehicle
   auto record = [&](PoseErrors& errors, const std::string& where, double t, const VehicleEstimate& e, const Pose& truth) {
     errors.add(t, e, truth);
+    if (e.coasted_ns > 0) return;  // coasted poses: PoseErrors of their own
     const double e_p = (e.T_G_V.translation() - truth.translation()).norm();
     const double e_r = geometry::rotationAngle(e.T_G_V.linear() * truth.linear().transpose());
     if (e_p > figures.worst_position_m) {
@@ -148,7 +154,7 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
         const auto o = runtime::observationOf(d);  // as the feature service publishes it
         if (!o) continue;
         f.targets.push_back(*o);
-        ++sightings[o->target_id];
+        ++sightings[index][o->target_id];
       }
       frames.push_back(runtime::toFrameObservations(f));
     }
@@ -170,6 +176,7 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
                              : p.estimate.coasted_ns > 0        ? vf.coasted
                                                                 : vf.measured;
         record(errors, where + (p.estimate.coasted_ns > 0 ? " coasted" : ""), t_pose, p.estimate, at);
+        if (&errors == &vf.measured && vf.first_pose_t_s < 0) vf.first_pose_t_s = t_pose;
       }
       for (auto id : r.changed_targets) {
         const auto e = publishedEstimate(vehicle.fusion, id, stamp);
@@ -182,11 +189,12 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
       }
     }
   }
-  for (const auto& vehicle : vehicles) {
+  for (std::size_t i = 0; i < vehicles.size(); ++i) {
+    const Vehicle& vehicle = vehicles[i];
     for (const auto& target : site.targets) {
       const auto id = targetIdOf(target);
       const auto* e = vehicle.fusion.map().find(id);
-      TargetFigure tf{target.id, vehicle.scenario->id, target.surveyed, sightings[id], mapping::TargetStatus::kUnknown, 0};
+      TargetFigure tf{target.id, vehicle.scenario->id, target.surveyed, sightings[i][id], mapping::TargetStatus::kUnknown, 0};
       if (e) {
         tf.status = e->status;
         tf.error_m = (e->T_G_T.translation() - target.T_G_T.translation()).norm();
