@@ -3,10 +3,13 @@
 /// the scenario's noise) -> detect (vision::AprilTagDetector) -> homography core -> fusion core, one pair
 /// of cores per vehicle, the target estimates each fusion core publishes handed to every other core as
 /// daisy/map/targets would. Records the error of every pose the fusion cores publish against the truth.
+/// DAISY_REPLAY_TRACE=1 prints every published pose more than 5 cm off (with what it rests on) and every
+/// map estimate more than 1 cm off when it changes.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
@@ -120,6 +123,12 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
   vision::AprilTagDetector detector;
   ReplayFigures figures;
   figures.vehicles.resize(vehicles.size());
+  const bool trace = std::getenv("DAISY_REPLAY_TRACE") != nullptr;
+  std::map<std::uint64_t, std::string> names;  // target and camera ids, for the trace
+  for (const auto& t : site.targets) names[targetIdOf(t)] = t.id;
+  for (const auto& v : site.vehicles)
+    for (const auto& c : v.cameras) names[runtime::stableId(c.id)] = c.id;
+  const auto nameOf = [&](std::uint64_t id) { return names.count(id) ? names.at(id) : std::to_string(id); };
   std::vector<std::map<std::uint64_t, int>> sightings(vehicles.size());  // per vehicle
   auto record = [&](PoseErrors& errors, const std::string& where, double t, const VehicleEstimate& e, const Pose& truth) {
     errors.add(t, e, truth);
@@ -177,11 +186,29 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
                                                                 : vf.measured;
         record(errors, where + (p.estimate.coasted_ns > 0 ? " coasted" : ""), t_pose, p.estimate, at);
         if (&errors == &vf.measured && vf.first_pose_t_s < 0) vf.first_pose_t_s = t_pose;
+        const double e_p = (p.estimate.T_G_V.translation() - at.translation()).norm();
+        if (trace && e_p > 0.05) {
+          std::printf("trace %s%s t=%.3f error %.1f mm sigma %.1f mm depth %d, targets (camera):", where.c_str(),
+                      p.estimate.coasted_ns > 0 ? " coasted" : "", t_pose, e_p * 1e3,
+                      std::sqrt(p.estimate.covariance.topLeftCorner<3, 3>().trace()) * 1e3, p.estimate.depth);
+          for (const auto& s : p.estimate.sources) std::printf(" %s (%s)", nameOf(s.target_id).c_str(), nameOf(s.camera_id).c_str());
+          std::printf("\n");
+        }
       }
       for (auto id : r.changed_targets) {
         const auto e = publishedEstimate(vehicle.fusion, id, stamp);
         if (!e) continue;
         const auto external = runtime::toExternalEstimate(*e);
+        const auto* entry = vehicle.fusion.map().find(id);
+        for (const auto& target : site.targets) {
+          if (!trace || targetIdOf(target) != id) continue;
+          const double error = (entry->T_G_T.translation() - target.T_G_T.translation()).norm();
+          const double rotation = geometry::rotationAngle(entry->T_G_T.linear() * target.T_G_T.linear().transpose());
+          if (error > 0.01)
+            std::printf("trace %s map t=%.3f %s %s error %.1f mm %.2f deg, %d observations, depth %d, sigma %.1f mm\n",
+                        vf.id.c_str(), t, target.id.c_str(), mapping::toString(entry->status), error * 1e3,
+                        rotation * 180 / M_PI, entry->observation_count, entry->depth, entry->positionSigma() * 1e3);
+        }
         for (auto& other : vehicles) {
           other.homography.setTarget(id, external);
           if (&other != &vehicle) other.fusion.onMapTarget(id, external);
