@@ -30,8 +30,6 @@ const char* toString(InstantEvent event) {
       return "dropped.rig_failed";
     case InstantEvent::kPrimaryFromRig:
       return "fallback.primary_from_rig";
-    case InstantEvent::kPrimaryFromSeed:
-      return "fallback.primary_from_seed";
     case InstantEvent::kUncertainRig:
       return "skipped.uncertain_rig";
     case InstantEvent::kUncertainSeed:
@@ -264,11 +262,13 @@ InstantResult FusionCore::estimateMeasured(const PendingInstant& pending) {
   if (selected) {
     primary = &*selected;
     result.primary_from = options_.primary;
-  } else if (other) {
+  } else if (other && !rig_first) {
+    // Only the rig stands in (for the seed method without homographies): when the rig estimator fails
+    // or is unsure, the instant's corners or targets are suspect and the seed method's pose from them
+    // is too (a generated fleet: 153 mm off at σ 16 mm, where the rig's fit had failed).
     primary = &*other;
-    result.primary_from = otherEstimator(options_.primary);
-    result.counters.push_back(
-        toString(rig_first ? InstantEvent::kPrimaryFromSeed : InstantEvent::kPrimaryFromRig));
+    result.primary_from = Estimator::kRig;
+    result.counters.push_back(toString(InstantEvent::kPrimaryFromRig));
   }
   if (!primary) {
     result.counters.push_back(toString(InstantEvent::kSkippedNoEstimate));

@@ -14,9 +14,10 @@
 /// the last measured one ("coasted.poses"); it chains nothing. The first measured pose after a coast
 /// reports how far the coast was off ("coasted.recoveries", InstantResult::recovery).
 ///
-/// Primary: the selected estimator's pose; when it has none at an instant (the seed method without
-/// homographies), the other estimator's, counted as "fallback.primary_from_<rig|seed>", so poses keep
-/// coming while the homography service restarts. The rig estimator starts from the previous pose (when at
+/// Primary: the selected estimator's pose; when the seed method is selected and has none at an instant
+/// (no homographies), the rig's, counted as "fallback.primary_from_rig", so poses keep coming while the
+/// homography service restarts. The seed method never stands in for the rig: the rig fails or is unsure
+/// only when the instant's corners or targets are suspect, and so is the seed method's pose from them. The rig estimator starts from the previous pose (when at
 /// most `previous_pose_max_age_ns` old), else the seed pose, else a plane pose.
 ///
 /// Not thread-safe: the node serializes calls.
@@ -88,7 +89,6 @@ enum class InstantEvent {
   kUnknownTarget,              ///< "dropped.unknown_target": a seen target the site does not have
   kRigFailed,                  ///< "dropped.rig_failed"
   kPrimaryFromRig,             ///< "fallback.primary_from_rig"
-  kPrimaryFromSeed,            ///< "fallback.primary_from_seed"
   kUncertainRig,               ///< "skipped.uncertain_rig": its σ above max_position_sigma_m
   kUncertainSeed,              ///< "skipped.uncertain_seed"
   /// "skipped.disagreeing_<rig|seed>": the estimator that is not the primary disagrees with it beyond
