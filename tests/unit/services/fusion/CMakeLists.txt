@@ -22,18 +22,18 @@ target_compile_definitions(services_uav_process_test PRIVATE DAISY_SOURCE_DIR="$
   DAISY_SERVO="$<TARGET_FILE:daisy-servo>")
 add_dependencies(services_uav_process_test daisy-homography daisy-fusion daisy-servo)
 # Generated layouts (scenario/generator.hpp) in-process, with the bounds of "no wrong pose goes out":
-# 10 aisle seeds (label integration); 10 fleet and 10 mothership seeds (label acceptance: they do not hold
-# on every seed yet, `make test-acceptance`); 200 aisle seeds (label long, `make test-long`).
+# 10 aisle and 10 fleet seeds (label integration); 10 mothership seeds (label acceptance: they do not hold
+# yet, `make test-acceptance`); 200 aisle seeds (label long, `make test-long`).
 daisy_test(services_generated_scenarios_test SOURCES generated_scenarios_test.cpp
   LIBS daisy_fusion_core daisy_homography_core daisy_uav_core daisy_uav_homography_core daisy_servo_core daisy_sim_core
        daisy_detection_message daisy_localization_messages LABELS integration TIMEOUT 1800)
 target_compile_definitions(services_generated_scenarios_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_tests_properties(services_generated_scenarios_test PROPERTIES ENVIRONMENT GTEST_FILTER=*Aisles*)
-foreach(kind Fleets Motherships)
-  add_test(NAME services_generated_${kind} COMMAND services_generated_scenarios_test --gtest_color=no)
-  set_tests_properties(services_generated_${kind} PROPERTIES TIMEOUT 3600 LABELS acceptance
-    ENVIRONMENT GTEST_FILTER=*${kind}*)
-endforeach()
+add_test(NAME services_generated_fleets COMMAND services_generated_scenarios_test --gtest_color=no)
+set_tests_properties(services_generated_fleets PROPERTIES TIMEOUT 3600 LABELS integration ENVIRONMENT GTEST_FILTER=*Fleets*)
+add_test(NAME services_generated_motherships COMMAND services_generated_scenarios_test --gtest_color=no)
+set_tests_properties(services_generated_motherships PROPERTIES TIMEOUT 3600 LABELS acceptance
+  ENVIRONMENT GTEST_FILTER=*Motherships*)
 add_test(NAME services_generated_scenarios_long COMMAND services_generated_scenarios_test --gtest_color=no)
 set_tests_properties(services_generated_scenarios_long PROPERTIES TIMEOUT 36000 LABELS long
   ENVIRONMENT "DAISY_GENERATED_SEEDS=1-200;GTEST_FILTER=*Aisles*")
