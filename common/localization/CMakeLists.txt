@@ -4,6 +4,7 @@
 add_library(daisy_localization
   camera_intake.cpp
   gated_mean.cpp
+  odometry.cpp
   pose_jacobians.cpp
   pose_track.cpp
   reference_view.cpp

@@ -50,7 +50,7 @@ const char* toString(TrackDecision decision) {
   return "outlier";
 }
 
-PoseTrack::PoseTrack(TrackOptions options) : options_(options) {
+PoseTrack::PoseTrack(TrackOptions options) : options_(options), odometry_(options.odometry) {
   gate_ = options_.gate > 0 ? options_.gate : (options_.planar ? kChi2Gate3Dof : kChi2Gate6Dof);
 }
 
@@ -76,7 +76,33 @@ PoseTrack::Filter PoseTrack::start(std::int64_t stamp_ns, const Pose& T_G_V, con
   return f;
 }
 
+std::optional<PoseTrack::Prediction> PoseTrack::predictByOdometry(const Filter& filter, std::int64_t stamp_ns) const {
+  if (stamp_ns - filter.stamp_ns > options_.max_odometry_coast_ns) return std::nullopt;
+  const std::vector<int> axes = freeAxes(options_.planar);
+  const auto k = static_cast<Eigen::Index>(axes.size());
+  Matrix6 P = filter.fix_covariance;
+  for (Eigen::Index i = 0; i < k; ++i)
+    for (Eigen::Index j = 0; j < k; ++j) P(axes[static_cast<std::size_t>(i)], axes[static_cast<std::size_t>(j)]) = filter.P(i, j);
+  const auto carried = odometry_.carry(filter.T, P, filter.stamp_ns, stamp_ns);
+  if (!carried) return std::nullopt;
+  Prediction out;
+  out.T = carried->T_G_V;
+  out.P = Eigen::MatrixXd::Zero(2 * k, 2 * k);
+  out.P.topLeftCorner(k, k) = freeBlock(carried->covariance, axes);
+  out.P.bottomRightCorner(k, k) = freeBlock(carried->velocity_covariance, axes);
+  out.velocity = carried->velocity_G;
+  out.from_odometry = true;
+  return out;
+}
+
+bool PoseTrack::continues(const Filter& filter, std::int64_t stamp_ns) const {
+  if (stamp_ns <= filter.stamp_ns) return false;
+  if (stamp_ns - filter.stamp_ns <= options_.max_gap_ns) return true;
+  return predictByOdometry(filter, stamp_ns).has_value();
+}
+
 PoseTrack::Prediction PoseTrack::predict(const Filter& filter, std::int64_t stamp_ns) const {
+  if (auto odometry = predictByOdometry(filter, stamp_ns)) return *odometry;
   const std::vector<int> axes = freeAxes(options_.planar);
   const auto k = static_cast<Eigen::Index>(axes.size());
   const double dt = static_cast<double>(stamp_ns - filter.stamp_ns) * 1e-9;
@@ -95,7 +121,11 @@ PoseTrack::Prediction PoseTrack::predict(const Filter& filter, std::int64_t stam
     Q(i, k + i) = Q(k + i, i) = q * dt * dt / 2;
     Q(k + i, k + i) = q * dt;
   }
-  return {predicted, Phi * filter.P * Phi.transpose() + Q};
+  Prediction out;
+  out.T = predicted;
+  out.P = Phi * filter.P * Phi.transpose() + Q;
+  out.velocity = filter.velocity;
+  return out;
 }
 
 void PoseTrack::remember(std::int64_t stamp_ns, const Pose& T_G_V, bool restart) {
@@ -186,11 +216,12 @@ std::optional<Pose> PoseTrack::fittedPose(std::int64_t stamp_ns) const {
 std::optional<CoastedPose> PoseTrack::coast(std::int64_t stamp_ns) const {
   if (!track_ || stamp_ns <= track_->stamp_ns) return std::nullopt;
   const std::int64_t since = stamp_ns - track_->stamp_ns;
-  if (since > std::min(options_.max_coast_ns, options_.max_gap_ns)) return std::nullopt;
-  const Prediction p = predict(*track_, stamp_ns);
+  auto odometry = predictByOdometry(*track_, stamp_ns);
+  if (!odometry && since > std::min(options_.max_coast_ns, options_.max_gap_ns)) return std::nullopt;
+  const Prediction p = odometry ? *odometry : predict(*track_, stamp_ns);
   const std::vector<int> axes = freeAxes(options_.planar);
   CoastedPose out;
-  out.T_G_V = fittedPose(stamp_ns).value_or(p.T);
+  out.T_G_V = odometry ? p.T : fittedPose(stamp_ns).value_or(p.T);
   out.covariance = track_->fix_covariance;
   for (std::size_t i = 0; i < axes.size(); ++i)
     for (std::size_t j = 0; j < axes.size(); ++j)
@@ -226,7 +257,7 @@ double PoseTrack::check(Filter& filter, std::int64_t stamp_ns, const Pose& T_G_V
   for (Eigen::Index i = 0; i < k; ++i) {
     const int axis = axes[static_cast<std::size_t>(i)];
     delta(axis) = e(i);
-    filter.velocity(axis) += e(k + i);
+    filter.velocity(axis) = prediction.velocity(axis) + e(k + i);
   }
   filter.T = predicted;
   filter.T.translation() += delta.head<3>();
@@ -237,13 +268,12 @@ double PoseTrack::check(Filter& filter, std::int64_t stamp_ns, const Pose& T_G_V
 }
 
 TrackCheck PoseTrack::update(std::int64_t stamp_ns, const Pose& T_G_V, const Matrix6& covariance) {
-  const auto fresh = [&](const std::optional<Filter>& f) {
-    return f && stamp_ns > f->stamp_ns && stamp_ns - f->stamp_ns <= options_.max_gap_ns;
-  };
+  const auto fresh = [&](const std::optional<Filter>& f) { return f && continues(*f, stamp_ns); };
   TrackCheck out;
   if (track_ && stamp_ns > track_->stamp_ns) {
     // Against what a coast would have published.
-    const Pose predicted = fittedPose(stamp_ns).value_or(predict(*track_, stamp_ns).T);
+    const Prediction p = predict(*track_, stamp_ns);
+    const Pose predicted = p.from_odometry ? p.T : fittedPose(stamp_ns).value_or(p.T);
     out.since_fix_ns = stamp_ns - track_->stamp_ns;
     out.correction_m = (T_G_V.translation() - predicted.translation()).norm();
     out.correction_rad = geometry::rotationAngle(T_G_V.linear() * predicted.linear().transpose());

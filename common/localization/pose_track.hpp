@@ -20,6 +20,11 @@
 /// the least-squares line through the fixes of the last `coast_window_ns` (position and rotation, each
 /// free axis against time; at 30 Hz and 2 mm of noise its velocity is good to about 4 mm/s instead of the
 /// filter's several cm/s). The first fix after a coast says how far the coasted pose was from it.
+///
+/// With wheel odometry (addOdometry) spanning the time since the last fix, the odometry predicts instead
+/// of the constant-velocity model: the pose is the last fix's carried along the odometry and P_δδ its
+/// covariance grown by the odometry's (localization/odometry.hpp), the velocity the odometry's. A pose
+/// then coasts, and a track bridges a gap, for up to `max_odometry_coast_ns`.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -27,6 +32,7 @@
 #include <optional>
 #include <utility>
 
+#include "localization/odometry.hpp"
 #include "localization/pose_jacobians.hpp"
 
 namespace daisy::localization {
@@ -53,6 +59,10 @@ struct TrackOptions {
   std::int64_t max_coast_ns = 1'000'000'000;
   /// The fixes the coasted pose's line is fitted to (at least three; fewer: the filter's velocity).
   std::int64_t coast_window_ns = 500'000'000;
+  /// With odometry spanning it: the longest coast and the longest gap a track bridges. At the
+  /// simulator's default odometry noise, 10 s at 0.5 m/s leave a position σ of about 5 cm.
+  std::int64_t max_odometry_coast_ns = 10'000'000'000;
+  OdometryOptions odometry;
 };
 
 /// What the track made of a fix.
@@ -93,6 +103,8 @@ class PoseTrack {
   /// Checks the fix T_G_V (covariance over (δt, δθ) in G) at `stamp_ns` against the track and takes it
   /// unless it is an outlier.
   TrackCheck update(std::int64_t stamp_ns, const Pose& T_G_V, const Matrix6& covariance);
+  /// A wheel odometry sample of the vehicle; false when not newer than the last one (ignored).
+  bool addOdometry(const OdometrySample& sample) { return odometry_.add(sample); }
 
   /// The track's pose at its last fix, when it has one.
   std::optional<Pose> pose() const;
@@ -115,8 +127,14 @@ class PoseTrack {
   struct Prediction {
     Pose T = Pose::Identity();
     Eigen::MatrixXd P;
+    Eigen::Matrix<double, 6, 1> velocity = Eigen::Matrix<double, 6, 1>::Zero();
+    bool from_odometry = false;
   };
+  /// The odometry's prediction when it spans (filter.stamp_ns, stamp_ns], else the constant-velocity one.
   Prediction predict(const Filter& filter, std::int64_t stamp_ns) const;
+  std::optional<Prediction> predictByOdometry(const Filter& filter, std::int64_t stamp_ns) const;
+  /// How long after `filter`'s last fix a fix at `stamp_ns` still continues it.
+  bool continues(const Filter& filter, std::int64_t stamp_ns) const;
   /// The pose at `stamp_ns` on the line fitted to recent_, when it holds enough fixes.
   std::optional<Pose> fittedPose(std::int64_t stamp_ns) const;
   /// Keeps the taken fix for the coast's line; `restart` forgets the earlier ones.
@@ -134,6 +152,7 @@ class PoseTrack {
   /// The track's fixes of the last coast_window_ns (the candidate's while it replaces the track).
   std::deque<std::pair<std::int64_t, Pose>> recent_;
   std::deque<std::pair<std::int64_t, Pose>> candidate_recent_;
+  OdometryHistory odometry_;
 };
 
 }  // namespace daisy::localization

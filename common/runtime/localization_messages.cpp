@@ -274,6 +274,14 @@ mapping::ExternalEstimate toExternalEstimate(const msg::TargetEstimate& e) {
   return out;
 }
 
+localization::OdometrySample toOdometrySample(const msg::Odometry& odometry) {
+  localization::OdometrySample out;
+  out.stamp_ns = odometry.stamp_ns;
+  out.T_O_V = toPose(odometry.T_O_V);
+  out.twist_covariance = matrix6FromRowMajor(odometry.covariance);
+  return out;
+}
+
 msg::TargetEstimate toMessage(const mapping::MapEntry& entry, std::uint64_t source_id,
                               std::int64_t fallback_stamp_ns) {
   msg::TargetEstimate out;

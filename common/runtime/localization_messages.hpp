@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "localization/camera_intake.hpp"
+#include "localization/odometry.hpp"
 #include "localization/target_homography.hpp"
 #include "localization/target_view.hpp"
 #include "localization/uav_error.hpp"
@@ -34,6 +35,8 @@ msg::HomographyEstimate toMessage(const localization::StampedHomography& homogra
 
 /// Another source's map record: its target id and estimate.
 mapping::ExternalEstimate toExternalEstimate(const msg::TargetEstimate& estimate);
+
+localization::OdometrySample toOdometrySample(const msg::Odometry& odometry);
 /// This source's estimate of a map entry; `fallback_stamp_ns` stamps one that has none of its own (a
 /// surveyed target).
 msg::TargetEstimate toMessage(const mapping::MapEntry& entry, std::uint64_t source_id,

@@ -224,6 +224,16 @@ Json noise(Draw& d, std::uint64_t seed) {
               {"seed", seed}};
 }
 
+/// Wheel odometry of a few per cent of the distance driven (idl/scenario.proto, WheelOdometry).
+Json odometry(Draw& d, std::uint64_t seed) {
+  return Json{{"linear_sigma_mps", rounded(d.uniform(0.005, 0.02), 1e-4)},
+              {"linear_sigma_fraction", rounded(d.uniform(0.02, 0.1), 1e-4)},
+              {"angular_sigma_radps", rounded(d.uniform(0.002, 0.01), 1e-4)},
+              {"angular_sigma_fraction", rounded(d.uniform(0.02, 0.1), 1e-4)},
+              {"angular_sigma_per_m", rounded(d.uniform(0.01, 0.04), 1e-4)},
+              {"seed", seed}};
+}
+
 Json aisleScenario(Draw& d, std::uint64_t seed) {
   int code = 0;
   std::vector<DrawnCamera> cameras;
@@ -424,13 +434,19 @@ std::optional<GeneratedKind> generatedKindFromName(const std::string& name) {
 std::string generateScenarioJson(GeneratedKind kind, std::uint64_t seed) {
   Draw d(seed);
   for (int attempt = 0; attempt < kMaxDraws; ++attempt) {
-    const Json j = kind == GeneratedKind::kAisle   ? aisleScenario(d, seed)
-                   : kind == GeneratedKind::kFleet ? fleetScenario(d, seed)
-                                                   : mothershipScenario(d, seed);
-    const std::string text = j.dump(1);
-    const auto loaded = parseScenario(text, j["name"].get<std::string>());
+    Json j = kind == GeneratedKind::kAisle   ? aisleScenario(d, seed)
+             : kind == GeneratedKind::kFleet ? fleetScenario(d, seed)
+                                             : mothershipScenario(d, seed);
+    const auto loaded = parseScenario(j.dump(1), j["name"].get<std::string>());
     if (!loaded.ok()) throw std::logic_error("generated scenario does not load: " + loaded.message());
-    if (feasible(*loaded.scenario, kind)) return text + "\n";
+    if (!feasible(*loaded.scenario, kind)) continue;
+    // Drawn after the layout, so that a layout does not depend on whether its robots have odometry.
+    for (Json& vehicle : j["vehicles"])
+      if (vehicle["kind"] == "ground" && d.chance(0.5)) vehicle["odometry"] = odometry(d, seed);
+    const std::string text = j.dump(1);
+    if (const auto with_odometry = parseScenario(text, j["name"].get<std::string>()); !with_odometry.ok())
+      throw std::logic_error("generated scenario does not load: " + with_odometry.message());
+    return text + "\n";
   }
   throw std::logic_error(std::string("no feasible ") + toString(kind) + " layout in " + std::to_string(kMaxDraws) +
                          " draws of seed " + std::to_string(seed));

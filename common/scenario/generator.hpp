@@ -38,6 +38,9 @@ std::optional<GeneratedKind> generatedKindFromName(const std::string& name);
 /// - motion: 0.2-1.0 m/s per leg with a few cm of lateral and 1.5 deg of heading wobble; at the end of
 ///   the aisle a U-turn (in place or on a radius up to 0.3 m, 0.3-1.0 rad/s) or reversing;
 /// - images: intensity noise 1-8 grey levels, blur 0-1.2 px;
+/// - wheel odometry on half of the ground robots (drawn after the layout, which does not depend on it):
+///   velocity σ 5-20 mm/s + 2-10 % of the speed, yaw rate σ 2-10 mrad/s + 2-10 % of the rate + 10-40
+///   mrad per metre driven;
 /// - mothership: height 5-8 m, every tag 0.5-0.9 m (the reference's and the drones' alike, as the UAV
 ///   paper has them), drones 1-2.5 m high 1-2.5 m off the reference, desired poses within 1.5 m of it,
 ///   tilt noise up to 1 deg.

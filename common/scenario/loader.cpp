@@ -246,6 +246,24 @@ Waypoint toWaypoint(const proto::Waypoint& in, VehicleKind kind, const std::stri
   return out;
 }
 
+WheelOdometry toWheelOdometry(const proto::WheelOdometry& in, const std::string& path) {
+  WheelOdometry out;
+  const auto take = [&](bool has, double value, const char* field, double& into) {
+    if (!has) return;
+    requireFinite(value, join(path, field));
+    if (value < 0) fail(join(path, field), "must be >= 0");
+    into = value;
+  };
+  take(in.has_linear_sigma_mps(), in.linear_sigma_mps(), "linear_sigma_mps", out.linear_sigma_mps);
+  take(in.has_linear_sigma_fraction(), in.linear_sigma_fraction(), "linear_sigma_fraction", out.linear_sigma_fraction);
+  take(in.has_angular_sigma_radps(), in.angular_sigma_radps(), "angular_sigma_radps", out.angular_sigma_radps);
+  take(in.has_angular_sigma_fraction(), in.angular_sigma_fraction(), "angular_sigma_fraction",
+       out.angular_sigma_fraction);
+  take(in.has_angular_sigma_per_m(), in.angular_sigma_per_m(), "angular_sigma_per_m", out.angular_sigma_per_m);
+  out.seed = in.seed();
+  return out;
+}
+
 Vehicle toVehicle(const proto::Vehicle& in, const std::string& path, std::set<std::string>& camera_ids) {
   Vehicle out;
   if (in.id().empty()) fail(join(path, "id"), "must be a non-empty string");
@@ -296,6 +314,11 @@ Vehicle toVehicle(const proto::Vehicle& in, const std::string& path, std::set<st
     requireFinite(in.tilt_noise_deg(), join(path, "tilt_noise_deg"));
     if (in.tilt_noise_deg() < 0) fail(join(path, "tilt_noise_deg"), "must be >= 0");
     out.tilt_noise_rad = in.tilt_noise_deg() * M_PI / 180.0;
+  }
+  if (in.has_odometry()) {
+    const std::string odometry = join(path, "odometry");
+    if (out.kind != VehicleKind::kGround) fail(odometry, "only allowed for a ground vehicle");
+    out.odometry = toWheelOdometry(in.odometry(), odometry);
   }
   return out;
 }

@@ -74,6 +74,18 @@ struct Waypoint {
   std::optional<Eigen::Quaterniond> q_G_V;
 };
 
+/// The noise of the wheel odometry the simulator publishes for a ground vehicle (idl/scenario.proto,
+/// WheelOdometry): white noise on each tick's twist, σ_v = linear_sigma_mps + linear_sigma_fraction |v|
+/// per axis, σ_ω = angular_sigma_radps + angular_sigma_fraction |ω| + angular_sigma_per_m |v|.
+struct WheelOdometry {
+  double linear_sigma_mps = 0.01;
+  double linear_sigma_fraction = 0.05;
+  double angular_sigma_radps = 0.005;
+  double angular_sigma_fraction = 0.05;
+  double angular_sigma_per_m = 0.02;
+  std::uint64_t seed = 0;
+};
+
 struct Vehicle {
   std::string id;
   VehicleKind kind = VehicleKind::kGround;
@@ -88,6 +100,8 @@ struct Vehicle {
   /// Commanded vehicles: roll and pitch drawn each tick with this sigma (radians): a drone that is not
   /// quite level, against the UAV paper's assumption.
   double tilt_noise_rad = 0;
+  /// Ground vehicles: the simulator publishes wheel odometry with this noise.
+  std::optional<WheelOdometry> odometry;
 };
 
 /// What the renderer adds to every image (DESIGN.md): never injected into corner truth.

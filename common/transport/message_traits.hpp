@@ -16,6 +16,7 @@ enum class MessageType : std::uint8_t {
   kFrameFeatures,
   kHomographyEstimate,
   kVehiclePose,
+  kOdometry,
   kTargetEstimate,
   kUavHomography,
   kUavError,
@@ -23,7 +24,7 @@ enum class MessageType : std::uint8_t {
   kSimTruth,
   kHeartbeat,
 };
-inline constexpr std::size_t kMessageTypeCount = 11;
+inline constexpr std::size_t kMessageTypeCount = 12;
 
 /// Key fields of a sample in IDL order (unused slots are zero). Every keyed daisy type has two
 /// uint64 keys (see idl/daisy.idl for why).
@@ -56,6 +57,7 @@ DAISY_TRAITS_2(CameraInfo, camera_id, vehicle_id)
 DAISY_TRAITS_2(FrameFeatures, camera_id, vehicle_id)
 DAISY_TRAITS_2(HomographyEstimate, camera_id, target_id)
 DAISY_TRAITS_2(VehiclePose, vehicle_id, source_id)
+DAISY_TRAITS_2(Odometry, vehicle_id, source_id)
 DAISY_TRAITS_2(TargetEstimate, target_id, source_id)
 DAISY_TRAITS_2(UavHomography, uav_id, camera_id)
 DAISY_TRAITS_2(UavError, uav_id, source_id)
@@ -85,6 +87,7 @@ decltype(auto) visitMessageType(MessageType type, F&& f, Unknown&& unknown) {
     case MessageType::kFrameFeatures: return f(MessageTag<msg::FrameFeatures>{});
     case MessageType::kHomographyEstimate: return f(MessageTag<msg::HomographyEstimate>{});
     case MessageType::kVehiclePose: return f(MessageTag<msg::VehiclePose>{});
+    case MessageType::kOdometry: return f(MessageTag<msg::Odometry>{});
     case MessageType::kTargetEstimate: return f(MessageTag<msg::TargetEstimate>{});
     case MessageType::kUavHomography: return f(MessageTag<msg::UavHomography>{});
     case MessageType::kUavError: return f(MessageTag<msg::UavError>{});

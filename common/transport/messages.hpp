@@ -136,6 +136,20 @@ struct VehiclePose {
   }
 };
 
+/// A ground vehicle's wheel odometry (topic daisy/vehicle/odometry): the dead-reckoned pose T_O_V in the
+/// odometry frame O and the twist of V (in V) over the interval since the previous sample, whose error has
+/// `covariance` over (v, ω); the motion between two samples then has covariance covariance · Δt².
+struct Odometry {
+  std::uint64_t vehicle_id = 0;  ///< key
+  std::uint64_t source_id = 0;   ///< key: the odometry source
+  std::int64_t stamp_ns = 0;
+  Pose T_O_V;
+  std::array<double, 3> linear_mps{};
+  std::array<double, 3> angular_radps{};
+  std::array<double, 36> covariance{};
+  auto tie() const { return std::tie(vehicle_id, source_id, stamp_ns, T_O_V, linear_mps, angular_radps, covariance); }
+};
+
 enum class TargetStatus : std::uint32_t { kUnknown, kSurveyed, kChained, kCalibrated, kRetired };
 
 /// One source's (vehicle's) estimate of one target (topic daisy/map/targets).
@@ -288,6 +302,7 @@ DAISY_MSG_EQUALITY(DecompositionCandidate)
 DAISY_MSG_EQUALITY(HomographyEstimate)
 DAISY_MSG_EQUALITY(PoseSource)
 DAISY_MSG_EQUALITY(VehiclePose)
+DAISY_MSG_EQUALITY(Odometry)
 DAISY_MSG_EQUALITY(TargetEstimate)
 DAISY_MSG_EQUALITY(UavPlaneHomography)
 DAISY_MSG_EQUALITY(UavHomography)

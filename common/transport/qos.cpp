@@ -33,6 +33,13 @@ Qos defaultQos(MessageType type) {
       qos.depth = 16;
       return qos;
     }
+    case MessageType::kOdometry: {
+      // Every sample counts (a lost one makes the fusion take a longer interval at once, which it
+      // bounds conservatively); at 100 Hz, 32 is a third of a second.
+      Qos qos = qosProfile(QosProfile::kState);
+      qos.depth = 32;
+      return qos;
+    }
     case MessageType::kUavError:
     case MessageType::kVelocityCommand: return qosProfile(QosProfile::kControl);
     case MessageType::kVehiclePose:

@@ -32,7 +32,7 @@ enum class QosProfile : std::uint8_t {
 /// The QoS of a profile.
 Qos qosProfile(QosProfile profile);
 
-/// The QoS DESIGN.md gives each topic type (features and homography: state with depth 16).
+/// The QoS DESIGN.md gives each topic type (features and homography: state with depth 16; odometry 32).
 Qos defaultQos(MessageType type);
 template <class T>
 Qos defaultQos() {
@@ -48,6 +48,7 @@ inline constexpr const char* kCameraInfo = "daisy/camera/info";
 inline constexpr const char* kFeatures = "daisy/features";
 inline constexpr const char* kHomography = "daisy/homography";
 inline constexpr const char* kVehiclePose = "daisy/vehicle/pose";
+inline constexpr const char* kVehicleOdometry = "daisy/vehicle/odometry";
 inline constexpr const char* kMapTargets = "daisy/map/targets";
 inline constexpr const char* kUavHomography = "daisy/uav/homography";
 inline constexpr const char* kUavError = "daisy/uav/error";

@@ -131,6 +131,13 @@ Validation validateMessage(const msg::VehiclePose& m) {
   return validateCovariance(m.covariance);
 }
 
+Validation validateMessage(const msg::Odometry& m) {
+  if (auto v = checkStamp(m.stamp_ns); !v.ok) return v;
+  if (auto v = validatePose(m.T_O_V); !v.ok) return v;
+  if (!allFinite(m.linear_mps) || !allFinite(m.angular_radps)) return Validation::fail(DropReason::kNonFinite);
+  return validateCovariance(m.covariance);
+}
+
 Validation validateMessage(const msg::TargetEstimate& m) {
   if (auto v = checkStamp(m.stamp_ns); !v.ok) return v;
   if (!std::isfinite(m.size_m)) return Validation::fail(DropReason::kNonFinite);

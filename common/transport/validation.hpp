@@ -56,6 +56,7 @@ Validation validateMessage(const msg::TargetEstimate& m);
 Validation validateMessage(const msg::UavHomography& m);
 Validation validateMessage(const msg::UavError& m);
 Validation validateMessage(const msg::VelocityCommand& m);
+Validation validateMessage(const msg::Odometry& m);
 Validation validateMessage(const msg::SimTruth& m);
 Validation validateMessage(const msg::Heartbeat& m);
 

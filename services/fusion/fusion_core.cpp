@@ -127,6 +127,13 @@ InputDecision FusionCore::onMapTarget(std::uint64_t target_id, const mapping::Ex
   return InputDecision::kAccepted;
 }
 
+InputDecision FusionCore::onOdometry(std::uint64_t vehicle_id, const localization::OdometrySample& sample) {
+  if (vehicle_id != options_.vehicle_id) return InputDecision::kOtherVehicle;
+  if (!track_.addOdometry(sample)) return InputDecision::kStale;
+  other_track_.addOdometry(sample);
+  return InputDecision::kAccepted;
+}
+
 std::vector<InstantResult> FusionCore::poll(std::int64_t now_ns) {
   std::vector<std::uint64_t> cameras;
   for (const auto& [id, camera] : cameras_) {

@@ -150,6 +150,9 @@ class FusionCore {
   InputDecision onHomography(localization::StampedHomography homography, std::int64_t now_ns);
   /// Another source's estimate of target `target_id` (daisy/map/targets); this core's own are ignored.
   InputDecision onMapTarget(std::uint64_t target_id, const mapping::ExternalEstimate& estimate);
+  /// A wheel odometry sample of vehicle `vehicle_id` (daisy/vehicle/odometry): the tracks predict and
+  /// coast on it (localization/pose_track.hpp). kStale when not newer than the last one.
+  InputDecision onOdometry(std::uint64_t vehicle_id, const localization::OdometrySample& sample);
 
   /// Estimates every instant that is ready at `now_ns` (complete, timed out, or older than a ready one).
   std::vector<InstantResult> poll(std::int64_t now_ns);

@@ -111,6 +111,12 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
         offer("map_targets", [&] { return core.onMapTarget(s.data.target_id, runtime::toExternalEstimate(s.data)); });
       });
   service.watchReader("map_targets", map_reader);
+  auto odometry_reader = participant.createReader<msg::Odometry>(
+      transport::topics::kVehicleOdometry, [&](transport::Sample<msg::Odometry>&& s) {
+        if (!s.info.valid_data) return;
+        offer("odometry", [&] { return core.onOdometry(s.data.vehicle_id, runtime::toOdometrySample(s.data)); });
+      });
+  service.watchReader("odometry", odometry_reader);
 
   // Map publication: every target with an estimate at start, then changed ones, at most map_publish_hz
   // per target (a status change goes at once).

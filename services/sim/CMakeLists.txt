@@ -1,5 +1,5 @@
 # daisy-sim: plays a scenario and publishes its truth.
-add_library(daisy_sim_core STATIC sim_core.cpp)
+add_library(daisy_sim_core STATIC sim_core.cpp wheel_odometry.cpp)
 target_include_directories(daisy_sim_core PUBLIC ${PROJECT_SOURCE_DIR}/services)
 target_link_libraries(daisy_sim_core PUBLIC daisy_scenario daisy_runtime_base)
 daisy_forbid_dds(daisy_sim_core)

@@ -131,9 +131,22 @@ void SimVehicle::advanceTo(double t_s) {
 }
 
 SimCore::SimCore(const scenario::Scenario& scenario, std::int64_t epoch_ns, std::string source_name)
-    : scenario_(&scenario), epoch_ns_(epoch_ns), source_id_(runtime::stableId(source_name)) {
+    : scenario_(&scenario), epoch_ns_(epoch_ns), source_id_(runtime::stableId(source_name)),
+      source_name_(std::move(source_name)) {
   vehicles_.reserve(scenario.vehicles.size());
-  for (const auto& vehicle : scenario.vehicles) vehicles_.emplace_back(vehicle, scenario.noise.seed);
+  for (const auto& vehicle : scenario.vehicles) {
+    vehicles_.emplace_back(vehicle, scenario.noise.seed);
+    odometry_.emplace_back();
+    if (vehicle.odometry)
+      odometry_.back().emplace(vehicle, runtime::stableId(source_name_ + "/odometry/" + vehicle.id));
+  }
+}
+
+std::vector<msg::Odometry> SimCore::odometryAt(const Tick& tick) {
+  std::vector<msg::Odometry> out;
+  for (std::size_t i = 0; i < vehicles_.size(); ++i)
+    if (odometry_[i]) out.push_back(odometry_[i]->sampleAt(epoch_ns_ + tick.t_ns, vehicles_[i].T_G_V()));
+  return out;
 }
 
 bool SimCore::command(const msg::VelocityCommand& command, double t_s) {

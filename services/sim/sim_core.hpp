@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "scenario/scenario.hpp"
+#include "sim/wheel_odometry.hpp"
 #include "transport/messages.hpp"
 
 namespace daisy::sim {
@@ -104,6 +105,9 @@ class SimCore {
   /// (kind kTarget; a mounted target where its vehicle is), per vehicle (kVehicle, kUav for a commanded
   /// one) and per due camera (kCamera, T_G_E = T_G_V * T_V_C), stamped epoch_ns + tick.t_ns.
   std::vector<msg::SimTruth> truthAt(const Tick& tick);
+  /// After truthAt(tick): the wheel odometry sample of each ground vehicle whose scenario gives odometry
+  /// (source_id stableId(source_name + "/odometry/" + vehicle)), stamped as the tick's truth.
+  std::vector<msg::Odometry> odometryAt(const Tick& tick);
   /// A velocity command for the commanded vehicle whose target is F (the twist of F in F), applied from
   /// scenario time t_s. False (and nothing applied) when uav_id names no commanded vehicle.
   bool command(const msg::VelocityCommand& command, double t_s);
@@ -117,6 +121,9 @@ class SimCore {
   double t_s_ = 0;
   std::uint64_t source_id_;
   std::vector<SimVehicle> vehicles_;
+  std::string source_name_;
+  /// By vehicle index; empty for vehicles without odometry.
+  std::vector<std::optional<WheelOdometrySim>> odometry_;
 };
 
 }  // namespace daisy::sim

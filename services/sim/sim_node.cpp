@@ -18,6 +18,10 @@ int runSim(runtime::Service& service, const SimOptions& options) {
   auto participant = service.makeParticipant();
   service.startHeartbeat(participant);
   auto writer = participant.createWriter<msg::SimTruth>(transport::topics::kSimTruth);
+  std::optional<transport::Writer<msg::Odometry>> odometry_writer;
+  if (std::any_of(scenario.vehicles.begin(), scenario.vehicles.end(),
+                  [](const scenario::Vehicle& v) { return v.odometry.has_value(); }))
+    odometry_writer.emplace(participant.createWriter<msg::Odometry>(transport::topics::kVehicleOdometry));
 
   SimCore core(scenario, epoch_ns);
   TickSchedule schedule(scenario, duration_s);
@@ -60,9 +64,18 @@ int runSim(runtime::Service& service, const SimOptions& options) {
     const std::int64_t late_ns = runtime::nowNs() - wall_target_ns;
     if (late_ns > 20'000'000) service.health().count("late.ticks");
     std::vector<msg::SimTruth> truths;
+    std::vector<msg::Odometry> odometry;
     {
       std::lock_guard<std::mutex> lock(core_mutex);
       truths = core.truthAt(*tick);
+      odometry = core.odometryAt(*tick);
+    }
+    for (const msg::Odometry& sample : odometry) {
+      if (odometry_writer->write(sample)) {
+        service.health().count("published.odometry");
+      } else {
+        service.health().drop("write_failed");
+      }
     }
     for (const msg::SimTruth& truth : truths) {
       if (writer.write(truth)) {

@@ -11,6 +11,7 @@ std::string messageTypeOfTopic(const std::string& topic) {
   static const std::pair<const char*, const char*> kTopics[] = {
       {"daisy/camera/info", "CameraInfo"},   {"daisy/features", "FrameFeatures"},
       {"daisy/homography", "HomographyEstimate"}, {"daisy/vehicle/pose", "VehiclePose"},
+      {"daisy/vehicle/odometry", "Odometry"},
       {"daisy/map/targets", "TargetEstimate"}, {"daisy/uav/homography", "UavHomography"}, {"daisy/uav/error", "UavError"},
       {"daisy/uav/command", "VelocityCommand"},
       {"daisy/sim/truth", "SimTruth"},       {"daisy/heartbeat", "Heartbeat"}};

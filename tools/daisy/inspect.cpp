@@ -99,6 +99,7 @@ int runTopics(const InspectOptions& options, runtime::StopSignal& stop) {
   topics.push_back(countTopic<msg::FrameFeatures>(participant, transport::topics::kFeatures, "FrameFeatures"));
   topics.push_back(countTopic<msg::HomographyEstimate>(participant, transport::topics::kHomography, "HomographyEstimate"));
   topics.push_back(countTopic<msg::VehiclePose>(participant, transport::topics::kVehiclePose, "VehiclePose"));
+  topics.push_back(countTopic<msg::Odometry>(participant, transport::topics::kVehicleOdometry, "Odometry"));
   topics.push_back(countTopic<msg::TargetEstimate>(participant, transport::topics::kMapTargets, "TargetEstimate"));
   topics.push_back(countTopic<msg::UavHomography>(participant, transport::topics::kUavHomography, "UavHomography"));
   topics.push_back(countTopic<msg::UavError>(participant, transport::topics::kUavError, "UavError"));
@@ -171,6 +172,7 @@ int runEcho(const InspectOptions& options, runtime::StopSignal& stop) {
   if (type == "FrameFeatures") return echoTopic<msg::FrameFeatures>(options, stop);
   if (type == "HomographyEstimate") return echoTopic<msg::HomographyEstimate>(options, stop);
   if (type == "VehiclePose") return echoTopic<msg::VehiclePose>(options, stop);
+  if (type == "Odometry") return echoTopic<msg::Odometry>(options, stop);
   if (type == "TargetEstimate") return echoTopic<msg::TargetEstimate>(options, stop);
   if (type == "UavHomography") return echoTopic<msg::UavHomography>(options, stop);
   if (type == "UavError") return echoTopic<msg::UavError>(options, stop);

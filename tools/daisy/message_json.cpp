@@ -92,6 +92,12 @@ json toJson(const msg::VehiclePose& m) {
           {"status", m.status == msg::PoseStatus::kCoasted ? "coasted" : "measured"}, {"coasted_s", m.coasted_s}};
 }
 
+json toJson(const msg::Odometry& m) {
+  return {{"vehicle_id", m.vehicle_id}, {"source_id", m.source_id}, {"stamp_ns", m.stamp_ns},
+          {"T_O_V", toJson(m.T_O_V)}, {"linear_mps", m.linear_mps}, {"angular_radps", m.angular_radps},
+          {"covariance", m.covariance}};
+}
+
 json toJson(const msg::TargetEstimate& m) {
   return {{"target_id", m.target_id}, {"source_id", m.source_id}, {"target_name", m.target_name},
           {"family", m.family}, {"code", m.code}, {"size_m", m.size_m}, {"stamp_ns", m.stamp_ns},

@@ -15,6 +15,7 @@ nlohmann::json toJson(const msg::CameraInfo& m);
 nlohmann::json toJson(const msg::FrameFeatures& m);
 nlohmann::json toJson(const msg::HomographyEstimate& m);
 nlohmann::json toJson(const msg::VehiclePose& m);
+nlohmann::json toJson(const msg::Odometry& m);
 nlohmann::json toJson(const msg::TargetEstimate& m);
 nlohmann::json toJson(const msg::UavHomography& m);
 nlohmann::json toJson(const msg::UavError& m);

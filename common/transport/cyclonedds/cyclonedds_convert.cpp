@@ -255,6 +255,26 @@ void fromCyclone(const daisy_VehiclePose& in, msg::VehiclePose& out) {
   out.coasted_s = in.coasted_s;
 }
 
+void toCyclone(const msg::Odometry& in, daisy_Odometry& out, CycloneScratch&) {
+  out.vehicle_id = in.vehicle_id;
+  out.source_id = in.source_id;
+  out.stamp_ns = in.stamp_ns;
+  toCPose(in.T_O_V, out.T_O_V);
+  toC(in.linear_mps, out.linear_mps);
+  toC(in.angular_radps, out.angular_radps);
+  toC(in.covariance, out.covariance);
+}
+
+void fromCyclone(const daisy_Odometry& in, msg::Odometry& out) {
+  out.vehicle_id = in.vehicle_id;
+  out.source_id = in.source_id;
+  out.stamp_ns = in.stamp_ns;
+  fromCPose(in.T_O_V, out.T_O_V);
+  toArray(in.linear_mps, out.linear_mps);
+  toArray(in.angular_radps, out.angular_radps);
+  toArray(in.covariance, out.covariance);
+}
+
 void toCyclone(const msg::TargetEstimate& in, daisy_TargetEstimate& out, CycloneScratch&) {
   out.target_id = in.target_id;
   out.source_id = in.source_id;

@@ -28,6 +28,7 @@ DAISY_CYCLONE_TYPES(CameraInfo)
 DAISY_CYCLONE_TYPES(FrameFeatures)
 DAISY_CYCLONE_TYPES(HomographyEstimate)
 DAISY_CYCLONE_TYPES(VehiclePose)
+DAISY_CYCLONE_TYPES(Odometry)
 DAISY_CYCLONE_TYPES(TargetEstimate)
 DAISY_CYCLONE_TYPES(UavHomography)
 DAISY_CYCLONE_TYPES(UavError)
@@ -50,6 +51,7 @@ void toCyclone(const msg::CameraInfo& in, daisy_CameraInfo& out, CycloneScratch&
 void toCyclone(const msg::FrameFeatures& in, daisy_FrameFeatures& out, CycloneScratch& scratch);
 void toCyclone(const msg::HomographyEstimate& in, daisy_HomographyEstimate& out, CycloneScratch& scratch);
 void toCyclone(const msg::VehiclePose& in, daisy_VehiclePose& out, CycloneScratch& scratch);
+void toCyclone(const msg::Odometry& in, daisy_Odometry& out, CycloneScratch& scratch);
 void toCyclone(const msg::TargetEstimate& in, daisy_TargetEstimate& out, CycloneScratch& scratch);
 void toCyclone(const msg::UavHomography& in, daisy_UavHomography& out, CycloneScratch& scratch);
 void toCyclone(const msg::UavError& in, daisy_UavError& out, CycloneScratch& scratch);
@@ -62,6 +64,7 @@ void fromCyclone(const daisy_CameraInfo& in, msg::CameraInfo& out);
 void fromCyclone(const daisy_FrameFeatures& in, msg::FrameFeatures& out);
 void fromCyclone(const daisy_HomographyEstimate& in, msg::HomographyEstimate& out);
 void fromCyclone(const daisy_VehiclePose& in, msg::VehiclePose& out);
+void fromCyclone(const daisy_Odometry& in, msg::Odometry& out);
 void fromCyclone(const daisy_TargetEstimate& in, msg::TargetEstimate& out);
 void fromCyclone(const daisy_UavHomography& in, msg::UavHomography& out);
 void fromCyclone(const daisy_UavError& in, msg::UavError& out);

@@ -245,6 +245,26 @@ void fromFast(::daisy::VehiclePose& in, msg::VehiclePose& out) {
   out.coasted_s = in.coasted_s();
 }
 
+void toFast(const msg::Odometry& in, ::daisy::Odometry& out) {
+  out.vehicle_id(in.vehicle_id);
+  out.source_id(in.source_id);
+  out.stamp_ns(in.stamp_ns);
+  toFastPose(in.T_O_V, out.T_O_V());
+  out.linear_mps(in.linear_mps);
+  out.angular_radps(in.angular_radps);
+  out.covariance(in.covariance);
+}
+
+void fromFast(::daisy::Odometry& in, msg::Odometry& out) {
+  out.vehicle_id = in.vehicle_id();
+  out.source_id = in.source_id();
+  out.stamp_ns = in.stamp_ns();
+  fromFastPose(in.T_O_V(), out.T_O_V);
+  out.linear_mps = in.linear_mps();
+  out.angular_radps = in.angular_radps();
+  out.covariance = in.covariance();
+}
+
 void toFast(const msg::TargetEstimate& in, ::daisy::TargetEstimate& out) {
   out.target_id(in.target_id);
   out.source_id(in.source_id);

@@ -54,6 +54,7 @@ DAISY_FAST_TYPES(CameraInfo)
 DAISY_FAST_TYPES(FrameFeatures)
 DAISY_FAST_TYPES(HomographyEstimate)
 DAISY_FAST_TYPES(VehiclePose)
+DAISY_FAST_TYPES(Odometry)
 DAISY_FAST_TYPES(TargetEstimate)
 DAISY_FAST_TYPES(UavHomography)
 DAISY_FAST_TYPES(UavError)
@@ -68,6 +69,7 @@ void toFast(const msg::CameraInfo& in, ::daisy::CameraInfo& out);
 void toFast(const msg::FrameFeatures& in, ::daisy::FrameFeatures& out);
 void toFast(const msg::HomographyEstimate& in, ::daisy::HomographyEstimate& out);
 void toFast(const msg::VehiclePose& in, ::daisy::VehiclePose& out);
+void toFast(const msg::Odometry& in, ::daisy::Odometry& out);
 void toFast(const msg::TargetEstimate& in, ::daisy::TargetEstimate& out);
 void toFast(const msg::UavHomography& in, ::daisy::UavHomography& out);
 void toFast(const msg::UavError& in, ::daisy::UavError& out);
@@ -81,6 +83,7 @@ void fromFast(::daisy::CameraInfo& in, msg::CameraInfo& out);
 void fromFast(::daisy::FrameFeatures& in, msg::FrameFeatures& out);
 void fromFast(::daisy::HomographyEstimate& in, msg::HomographyEstimate& out);
 void fromFast(::daisy::VehiclePose& in, msg::VehiclePose& out);
+void fromFast(::daisy::Odometry& in, msg::Odometry& out);
 void fromFast(::daisy::TargetEstimate& in, msg::TargetEstimate& out);
 void fromFast(::daisy::UavHomography& in, msg::UavHomography& out);
 void fromFast(::daisy::UavError& in, msg::UavError& out);

@@ -16,7 +16,7 @@ using testing::ChildProcess;
 using testing::TempDir;
 using namespace std::chrono_literals;
 
-const char* const kTypes[] = {"Image",      "CameraInfo",     "FrameFeatures", "HomographyEstimate", "VehiclePose",
+const char* const kTypes[] = {"Image",      "CameraInfo",     "FrameFeatures", "HomographyEstimate", "VehiclePose", "Odometry",
                               "TargetEstimate", "UavHomography", "UavError", "VelocityCommand", "SimTruth", "Heartbeat"};
 
 struct Direction {

@@ -126,7 +126,7 @@ TEST_P(Namespaces, EveryTypeCrossesTheBridge) {
     EXPECT_EQ(writer_exit, 0) << writer.output() << writer.errors();
   }  // both processes are gone before the namespaces are deleted
   EXPECT_EQ(reader_exit, 0) << reader_output;
-  for (const char* type : {"Image", "CameraInfo", "FrameFeatures", "HomographyEstimate", "VehiclePose",
+  for (const char* type : {"Image", "CameraInfo", "FrameFeatures", "HomographyEstimate", "VehiclePose", "Odometry",
                            "TargetEstimate", "UavHomography", "UavError", "VelocityCommand", "SimTruth", "Heartbeat"}) {
     EXPECT_NE(reader_output.find(std::string("RESULT ") + type + " ok"), std::string::npos) << type;
   }

@@ -135,7 +135,7 @@ bool waitAll(const std::function<bool()>& condition, Clock::time_point deadline)
 int runWriter(const Args& args) {
   Participant participant(args.options);
   auto writers = makeWriters<msg::Image, msg::CameraInfo, msg::FrameFeatures, msg::HomographyEstimate,
-                             msg::VehiclePose, msg::TargetEstimate, msg::UavHomography, msg::UavError, msg::VelocityCommand, msg::SimTruth,
+                             msg::VehiclePose, msg::Odometry, msg::TargetEstimate, msg::UavHomography, msg::UavError, msg::VelocityCommand, msg::SimTruth,
                              msg::Heartbeat>(participant, scenarioQos(args.scenario));
   const auto deadline = Clock::now() + std::chrono::seconds(args.timeout_s);
   auto all_matched = [&] {
@@ -258,7 +258,7 @@ std::vector<std::unique_ptr<AnyReader>> makeReaders(Participant& p, const Args& 
 int runReader(const Args& args) {
   Participant participant(args.options);
   auto readers = makeReaders<msg::Image, msg::CameraInfo, msg::FrameFeatures, msg::HomographyEstimate,
-                             msg::VehiclePose, msg::TargetEstimate, msg::UavHomography, msg::UavError, msg::VelocityCommand, msg::SimTruth,
+                             msg::VehiclePose, msg::Odometry, msg::TargetEstimate, msg::UavHomography, msg::UavError, msg::VelocityCommand, msg::SimTruth,
                              msg::Heartbeat>(participant, args);
   const auto deadline = Clock::now() + std::chrono::seconds(args.timeout_s);
   std::unique_ptr<Writer<msg::Heartbeat>> ready;

@@ -5,3 +5,4 @@ daisy_test(localization_estimators_test SOURCES estimators_test.cpp LIBS daisy_l
 daisy_test(localization_paper_experiment_path_test SOURCES paper_experiment_path_test.cpp LIBS daisy_paper_experiment
   LABELS unit)
 daisy_test(localization_pose_track_test SOURCES pose_track_test.cpp LIBS daisy_localization LABELS unit)
+daisy_test(localization_odometry_test SOURCES odometry_test.cpp LIBS daisy_localization LABELS unit)

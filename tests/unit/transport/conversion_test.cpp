@@ -23,7 +23,7 @@ template <class T>
 class Conversion : public ::testing::Test {};
 
 using AllMessages = ::testing::Types<msg::Image, msg::CameraInfo, msg::FrameFeatures, msg::HomographyEstimate,
-                                     msg::VehiclePose, msg::TargetEstimate, msg::UavHomography, msg::UavError, msg::VelocityCommand, msg::SimTruth,
+                                     msg::VehiclePose, msg::Odometry, msg::TargetEstimate, msg::UavHomography, msg::UavError, msg::VelocityCommand, msg::SimTruth,
                                      msg::Heartbeat>;
 TYPED_TEST_SUITE(Conversion, AllMessages);
 

@@ -153,6 +153,19 @@ inline msg::VehiclePose makeSample<msg::VehiclePose>(std::uint64_t key, std::uin
 }
 
 template <>
+inline msg::Odometry makeSample<msg::Odometry>(std::uint64_t key, std::uint64_t revision) {
+  msg::Odometry m;
+  m.vehicle_id = key;
+  m.source_id = 0xC000000000000000ULL + key;
+  m.stamp_ns = stampFor(key, revision);
+  m.T_O_V = makePose(key, revision);
+  m.linear_mps = {value(key, revision, 4), -value(key, revision, 5), 0.0};
+  m.angular_radps = {0.0, 0.0, value(key, revision, 6)};
+  m.covariance = makeCovariance(key, revision);
+  return m;
+}
+
+template <>
 inline msg::TargetEstimate makeSample<msg::TargetEstimate>(std::uint64_t key, std::uint64_t revision) {
   msg::TargetEstimate m;
   m.target_id = key;

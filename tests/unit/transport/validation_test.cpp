@@ -21,7 +21,7 @@ void expectDropped(const Validation& v, DropReason reason) {
 template <class T>
 class ValidationAll : public ::testing::Test {};
 using AllMessages = ::testing::Types<msg::Image, msg::CameraInfo, msg::FrameFeatures, msg::HomographyEstimate,
-                                     msg::VehiclePose, msg::TargetEstimate, msg::UavHomography, msg::UavError, msg::VelocityCommand, msg::SimTruth,
+                                     msg::VehiclePose, msg::Odometry, msg::TargetEstimate, msg::UavHomography, msg::UavError, msg::VelocityCommand, msg::SimTruth,
                                      msg::Heartbeat>;
 TYPED_TEST_SUITE(ValidationAll, AllMessages);
 

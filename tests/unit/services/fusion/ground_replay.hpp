@@ -2,7 +2,9 @@
 /// Every ground vehicle of a scenario played in-process at its cameras' rate: render (vision::Renderer,
 /// the scenario's noise) -> detect (vision::AprilTagDetector) -> homography core -> fusion core, one pair
 /// of cores per vehicle, the target estimates each fusion core publishes handed to every other core as
-/// daisy/map/targets would. Records the error of every pose the fusion cores publish against the truth.
+/// daisy/map/targets would; a vehicle whose scenario gives wheel odometry hands its core a sample at each
+/// frame time (sim::WheelOdometrySim, as the simulator publishes it). Records the error of every pose the
+/// fusion cores publish against the truth.
 /// DAISY_REPLAY_TRACE=1 prints every published pose more than 5 cm off (with what it rests on) and every
 /// map estimate more than 1 cm off when it changes.
 
@@ -20,6 +22,8 @@
 #include "homography/homography_core.hpp"
 #include "mapping/target_map.hpp"
 #include "runtime/detection_message.hpp"
+#include "runtime/localization_messages.hpp"
+#include "sim/wheel_odometry.hpp"
 #include "vision/apriltag_detector.hpp"
 #include "vision/renderer.hpp"
 
@@ -79,6 +83,9 @@ struct VehicleFigures {
   PoseErrors rig, seed; ///< the estimators' own streams
   std::map<std::string, int> counters;
   double first_pose_t_s = -1;  ///< of the first measured primary pose
+  bool odometry = false;
+  /// The longest coast that ended in a measured pose, and the worst correction such a pose made (m).
+  double longest_coast_s = 0, worst_recovery_m = 0;
 };
 
 struct ReplayFigures {
@@ -97,13 +104,16 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
     const scenario::Vehicle* scenario;
     FusionCore fusion;
     homography::HomographyCore homography;
+    std::optional<sim::WheelOdometrySim> odometry;
   };
   std::vector<Vehicle> vehicles;
   for (const auto& v : site.vehicles) {
     if (v.kind != scenario::VehicleKind::kGround) continue;
     vehicles.push_back(Vehicle{&v, FusionCore(fusionOptionsFor(site, v.id, primary), localization::siteTargets(site)),
                                homography::HomographyCore(homography::coreOptionsFor(site, v.id, 2.0),
-                                                          localization::siteTargets(site))});
+                                                          localization::siteTargets(site)),
+                               std::nullopt});
+    if (v.odometry) vehicles.back().odometry.emplace(v, runtime::stableId("sim/odometry/" + v.id));
     for (const auto& c : v.cameras) {
       if (vehicles.back().fusion.onCameraInfo(cameraInfo(v, c)) != localization::CameraDecision::kAccepted)
         throw std::runtime_error("camera " + c.id + " refused");
@@ -147,7 +157,12 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
     Vehicle& vehicle = vehicles[index];
     VehicleFigures& vf = figures.vehicles[index];
     vf.id = vehicle.scenario->id;
+    vf.odometry = vehicle.odometry.has_value();
     const std::int64_t stamp = kReplayEpoch + static_cast<std::int64_t>(std::llround(t * 1e9));
+    if (vehicle.odometry) {
+      const msg::Odometry sample = vehicle.odometry->sampleAt(stamp, scenario::vehiclePoseAt(*vehicle.scenario, t));
+      vehicle.fusion.onOdometry(sample.vehicle_id, runtime::toOdometrySample(sample));
+    }
     std::vector<localization::FrameObservations> frames;
     for (const auto& camera : vehicle.scenario->cameras) {
       const auto frame = renderer.render(*vehicle.scenario, camera, t);
@@ -175,6 +190,10 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
     for (const auto& r : vehicle.fusion.poll(stamp)) {
       ++vf.instants;
       for (const auto& c : r.counters) ++vf.counters[c];
+      if (r.recovery) {
+        vf.longest_coast_s = std::max(vf.longest_coast_s, static_cast<double>(r.recovery->since_fix_ns) * 1e-9);
+        vf.worst_recovery_m = std::max(vf.worst_recovery_m, r.recovery->correction_m);
+      }
       const FusionOptions& o = vehicle.fusion.options();
       for (const auto& p : r.poses) {
         const double t_pose = static_cast<double>(r.stamp_ns - kReplayEpoch) * 1e-9;
