@@ -11,7 +11,8 @@
 /// not published either.
 /// An instant with no pose (no target in view, none that localizes, no estimate, an outlier) publishes
 /// the track's coasted pose as the primary, marked coasted, for at most TrackOptions::max_coast_ns after
-/// the last measured one ("coasted.poses"); it chains nothing. The first measured pose after a coast
+/// the last measured one ("coasted.poses"), up to TrackOptions::max_odometry_coast_ns on the vehicle's
+/// wheel odometry (onOdometry); it chains nothing. The first measured pose after a coast
 /// reports how far the coast was off ("coasted.recoveries", InstantResult::recovery).
 ///
 /// Primary: the selected estimator's pose; when the seed method is selected and has none at an instant

@@ -50,11 +50,12 @@ foreach(backend ${backends})
     ${dir}/aisle_accuracy.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --dds ${backend} --domain ${domain})
   math(EXPR domain "${domain} + 1")
 endforeach()
-# An aisle with a stretch where no target is in view: the pose coasts there (domain 184).
+# An aisle with a stretch where no target is in view: the pose coasts there on the robot's wheel odometry
+# (domain 184), through all of it (3.2 s there and back at 30 Hz: about 190 coasted poses).
 set(gap ${PROJECT_SOURCE_DIR}/deploy/scenarios/greenhouse-gap.json)
 if(DAISY_WITH_FASTDDS)
   pipeline_test(pipeline_aisle_gap_fastdds 400 "integration;heavy"
-    ${dir}/aisle_accuracy.py --build ${CMAKE_BINARY_DIR} --scenario ${gap} --dds fastdds --domain 184 --expect-coasted)
+    ${dir}/aisle_accuracy.py --build ${CMAKE_BINARY_DIR} --scenario ${gap} --dds fastdds --domain 184 --expect-coasted --min-coasted 150)
 endif()
 # The same on Fast DDS with a container's default /dev/shm (64 MB): shared memory left out, no SIGBUS.
 if(DAISY_WITH_FASTDDS)

@@ -8,7 +8,8 @@ scenario's truth (pipeline_evaluate, common/scenario/truth):
     by pipeline_probe on the same domain during the run;
   - the report's summary states the numbers of both estimators (the seed method and the rig estimator).
 With --expect-coasted the scenario has a stretch without targets in view: the primary estimator must
-publish coasted poses there (status coasted), none more than --coasted-error-m from the truth.
+publish coasted poses there (status coasted), at least --min-coasted of them, none more than
+--coasted-error-m from the truth.
 With --dev-shm-mb M the demo runs in a mount namespace of its own with an M MiB tmpfs on /dev/shm (a
 container's default is 64 MB): every Fast DDS process must then say once that it leaves shared memory
 out, and none may die of it (SIGBUS).
@@ -51,6 +52,7 @@ def main():
     ap.add_argument("--duration", type=float, default=None, help="passed to daisy demo --duration")
     ap.add_argument("--expect-coasted", action="store_true")
     ap.add_argument("--coasted-error-m", type=float, default=0.10)
+    ap.add_argument("--min-coasted", type=int, default=1, help="with --expect-coasted: at least this many")
     ap.add_argument("--dev-shm-mb", type=int, default=None, help="run the demo with a /dev/shm of this size")
     args = ap.parse_args()
     if args.dev_shm_mb and os.geteuid() != 0:
@@ -168,9 +170,9 @@ def main():
         for v in report.get("summary", {}).get("vehicles", []):
             primary = v.get("estimators", {}).get(v.get("primary"), {})
             n, worst = primary.get("coasted", 0), primary.get("coasted_position_max_m")
-            pl.check(n > 0 and worst is not None and worst <= args.coasted_error_m,
-                     "%s: %d coasted poses, worst %s from the truth (<= %.0f cm)" % (
-                         v.get("vehicle"), n, "%.2f cm" % (100 * worst) if worst is not None else "-",
+            pl.check(n >= args.min_coasted and worst is not None and worst <= args.coasted_error_m,
+                     "%s: %d coasted poses (>= %d), worst %s from the truth (<= %.0f cm)" % (
+                         v.get("vehicle"), n, args.min_coasted, "%.2f cm" % (100 * worst) if worst is not None else "-",
                          100 * args.coasted_error_m), failures)
     if failures:
         print(demo.stderr_tail(40))

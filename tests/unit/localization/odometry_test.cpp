@@ -133,7 +133,7 @@ TEST(Odometry, RefusesWhatItCannotSpan) {
 /// Fixes of the arc (σ 2 mm, 0.2°) at 30 Hz, except in [gap_from, gap_to) s.
 struct ArcRun {
   int coasted = 0, outliers = 0;
-  double longest_coast_s = 0, worst_coast_sigmas = 0, worst_coast_m = 0;
+  double longest_unfixed_s = 0, worst_coast_sigmas = 0, worst_coast_m = 0;
   TrackCheck after_gap;
 };
 
@@ -153,7 +153,7 @@ ArcRun driveArc(bool with_odometry, double gap_from, double gap_to, const Pose* 
     if (t >= gap_from && t < gap_to) {
       if (const auto coasted = track.coast(sample.stamp_ns)) {
         ++run.coasted;
-        run.longest_coast_s = std::max(run.longest_coast_s, coasted->since_fix_ns * 1e-9);
+        run.longest_unfixed_s = std::max(run.longest_unfixed_s, coasted->since_fix_ns * 1e-9);
         const double e = (coasted->T_G_V.translation() - truth.translation()).norm();
         run.worst_coast_m = std::max(run.worst_coast_m, e);
         run.worst_coast_sigmas =
@@ -179,16 +179,16 @@ TEST(Odometry, ATrackCoastsThroughFiveSecondsWithoutFixesOnOdometry) {
   const ArcRun without = driveArc(false, 4, 9, nullptr);
   std::printf("5 s without fixes on an arc: with odometry %d coasted poses (%.2f s), worst %.1f mm (%.2f σ), "
               "back on the track (d² %.2f, correction %.1f mm); without, %d coasted (%.2f s), then %s\n",
-              with.coasted, with.longest_coast_s, with.worst_coast_m * 1e3, with.worst_coast_sigmas,
+              with.coasted, with.longest_unfixed_s, with.worst_coast_m * 1e3, with.worst_coast_sigmas,
               with.after_gap.mahalanobis2, with.after_gap.correction_m * 1e3, without.coasted,
-              without.longest_coast_s, toString(without.after_gap.decision));
+              without.longest_unfixed_s, toString(without.after_gap.decision));
   EXPECT_GE(with.coasted, 149);  // every frame of the gap
   EXPECT_LE(with.worst_coast_sigmas, 3.0);
   EXPECT_LT(with.worst_coast_m, 0.10);
   EXPECT_EQ(with.after_gap.decision, TrackDecision::kConsistent);
   EXPECT_EQ(with.outliers, 0);
   // Without odometry the coast ends after max_coast_ns and the track starts again after the gap.
-  EXPECT_LE(without.longest_coast_s, 1.0 + 1e-9);
+  EXPECT_LE(without.longest_unfixed_s, 1.0 + 1e-9);
   EXPECT_EQ(without.after_gap.decision, TrackDecision::kStarted);
 }
 

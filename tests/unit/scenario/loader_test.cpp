@@ -105,6 +105,25 @@ TEST(ScenarioLoader, ConvertsYawDegreesToRadians) {
   EXPECT_NEAR(*result.scenario->vehicles[0].trajectory[1].yaw_rad, M_PI / 2, 1e-15);
 }
 
+TEST(ScenarioLoader, ReadsWheelOdometryOfAGroundVehicleOnly) {
+  Json json = validScenario();
+  json["vehicles"][0]["odometry"] = Json{{"linear_sigma_mps", 0.02}, {"seed", 3}};
+  const ScenarioLoadResult result = parse(json);
+  ASSERT_TRUE(result.ok()) << result.message();
+  const auto& odometry = result.scenario->vehicles[0].odometry;
+  ASSERT_TRUE(odometry);
+  EXPECT_EQ(odometry->linear_sigma_mps, 0.02);
+  EXPECT_EQ(odometry->linear_sigma_fraction, WheelOdometry{}.linear_sigma_fraction);  // the default
+  EXPECT_EQ(odometry->seed, 3u);
+  EXPECT_FALSE(result.scenario->vehicles[1].odometry);
+
+  json["vehicles"][0]["odometry"]["angular_sigma_per_m"] = -0.1;
+  expectError(json, "vehicles[0].odometry.angular_sigma_per_m", "must be >= 0");
+  json = validScenario();
+  json["vehicles"][1]["odometry"] = Json::object();
+  expectError(json, "vehicles[1].odometry", "only allowed for a ground vehicle");
+}
+
 TEST(ScenarioLoader, LoadsEveryDeployedScenario) {
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(DAISY_SCENARIO_DIR)) {

@@ -29,6 +29,11 @@ daisy_test(services_generated_scenarios_test SOURCES generated_scenarios_test.cp
        daisy_detection_message daisy_localization_messages LABELS integration TIMEOUT 1800)
 target_compile_definitions(services_generated_scenarios_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_tests_properties(services_generated_scenarios_test PROPERTIES ENVIRONMENT GTEST_FILTER=*Aisles*)
+# A stretch of aisle without targets, with and without wheel odometry (about 2 minutes).
+daisy_test(services_dropout_replay_test SOURCES dropout_replay_test.cpp
+  LIBS daisy_fusion_core daisy_homography_core daisy_sim_core daisy_detection_message daisy_localization_messages
+  LABELS integration TIMEOUT 900)
+target_compile_definitions(services_dropout_replay_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME services_generated_fleets COMMAND services_generated_scenarios_test --gtest_color=no)
 set_tests_properties(services_generated_fleets PROPERTIES TIMEOUT 3600 LABELS integration ENVIRONMENT GTEST_FILTER=*Fleets*)
 add_test(NAME services_generated_motherships COMMAND services_generated_scenarios_test --gtest_color=no)

@@ -83,12 +83,12 @@ void playGroundSeeds(scenario::GeneratedKind kind) {
     int nees_count = 0;
     for (const auto& v : figures.vehicles) {
       std::printf("  %s: %d measured poses of %d instants (first at %.2f s), RMSE %.2f mm, worst %.2f mm; seed stream "
-                  "worst %.2f mm; coasted %d worst %.1f mm (%.2f sigma)%s, longest %.2f s, recovery worst %.1f mm; "
+                  "worst %.2f mm; coasted %d worst %.1f mm (%.2f sigma)%s, longest without a measured pose %.2f s, recovery worst %.1f mm; "
                   "gated %d; NEES %.2f\n",
                   v.id.c_str(), v.measured.count, v.instants, v.first_pose_t_s, v.measured.positionRmse() * 1e3,
                   v.measured.max_position_m * 1e3, v.seed.max_position_m * 1e3, v.coasted.count,
                   v.coasted.max_position_m * 1e3, v.coasted.max_position_sigmas, v.odometry ? " on odometry" : "",
-                  v.longest_coast_s, v.worst_recovery_m * 1e3,
+                  v.longest_unfixed_s, v.worst_recovery_m * 1e3,
                   v.counters.count("track.outlier") ? v.counters.at("track.outlier") : 0, v.measured.meanNees());
       o.rmse_m = std::max(o.rmse_m, v.measured.positionRmse());
       o.worst_coasted_m = std::max(o.worst_coasted_m, v.coasted.max_position_m);

@@ -84,8 +84,9 @@ struct VehicleFigures {
   std::map<std::string, int> counters;
   double first_pose_t_s = -1;  ///< of the first measured primary pose
   bool odometry = false;
-  /// The longest coast that ended in a measured pose, and the worst correction such a pose made (m).
-  double longest_coast_s = 0, worst_recovery_m = 0;
+  /// The longest time without a measured pose that ended in one (coasted or not), and the worst
+  /// correction of a measured pose after coasted ones (m).
+  double longest_unfixed_s = 0, worst_recovery_m = 0;
 };
 
 struct ReplayFigures {
@@ -191,7 +192,7 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
       ++vf.instants;
       for (const auto& c : r.counters) ++vf.counters[c];
       if (r.recovery) {
-        vf.longest_coast_s = std::max(vf.longest_coast_s, static_cast<double>(r.recovery->since_fix_ns) * 1e-9);
+        vf.longest_unfixed_s = std::max(vf.longest_unfixed_s, static_cast<double>(r.recovery->since_fix_ns) * 1e-9);
         vf.worst_recovery_m = std::max(vf.worst_recovery_m, r.recovery->correction_m);
       }
       const FusionOptions& o = vehicle.fusion.options();

@@ -147,6 +147,48 @@ TEST(SimCore, TruthPosesMatchTheScenarioTruth) {
   }
 }
 
+/// T_O_V of an odometry sample and its error against the true motion since the first tick.
+double odometryError(const msg::Odometry& sample, const scenario::Vehicle& vehicle, double t_s) {
+  const auto& q = sample.T_O_V.quaternion_wxyz;
+  geometry::Pose T_O_V = geometry::Pose::Identity();
+  T_O_V.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+  T_O_V.translation() = Eigen::Vector3d(sample.T_O_V.position_m.data());
+  const geometry::Pose truth = scenario::vehiclePoseAt(vehicle, 0).inverse() * scenario::vehiclePoseAt(vehicle, t_s);
+  return (T_O_V.translation() - truth.translation()).norm();
+}
+
+TEST(SimCore, PublishesWheelOdometryOfGroundVehiclesThatHaveIt) {
+  auto s = withRates(30, 30);
+  EXPECT_TRUE(SimCore(s, 1000).odometryAt(Tick{0, {}}).empty()) << "no odometry in the scenario";
+  // Without noise the odometry is the true motion; with the default noise it drifts, by a few cm over
+  // the aisle, and says how much it may in each sample's covariance.
+  for (const bool noisy : {false, true}) {
+    s.vehicles.at(0).odometry = scenario::WheelOdometry{};
+    if (!noisy) *s.vehicles.at(0).odometry = {0, 0, 0, 0, 0, 0};
+    SimCore core(s, 1000);
+    TickSchedule schedule(s, 20.0);
+    double worst = 0;
+    int samples = 0;
+    while (auto tick = schedule.next()) {
+      core.truthAt(*tick);
+      const auto odometry = core.odometryAt(*tick);
+      ASSERT_EQ(odometry.size(), 1u);
+      EXPECT_EQ(odometry[0].vehicle_id, runtime::stableId("wmr1"));
+      EXPECT_EQ(odometry[0].stamp_ns, 1000 + tick->t_ns);
+      EXPECT_EQ(odometry[0].covariance[0] > 0, noisy && tick->t_ns > 0);
+      worst = std::max(worst, odometryError(odometry[0], s.vehicles[0], static_cast<double>(tick->t_ns) * 1e-9));
+      ++samples;
+    }
+    EXPECT_EQ(samples, 601);
+    if (noisy) {
+      EXPECT_GT(worst, 1e-3);
+      EXPECT_LT(worst, 0.3);
+    } else {
+      EXPECT_LT(worst, 1e-9);
+    }
+  }
+}
+
 TEST(SimCore, VelocitiesFollowTheTrajectory) {
   auto s = loadAisle();
   // Turn while driving: 90 degrees over the 20 s.
