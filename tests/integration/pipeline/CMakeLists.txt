@@ -3,7 +3,7 @@
 #   pipeline_probe            passive reader: poses, heartbeats, features, homographies, map -> JSON lines
 #   pipeline_fault_publisher  malformed images, unknown targets/cameras, NaNs, stale stamps
 #   pipeline_evaluate         a report against the scenario's truth
-# DDS domains 180-230: aisle 180-182, aisle in a 64 MB /dev/shm 183, aisle with a gap 184, restart 185-189 (190-194 on Cyclone DDS, 225-229 mixed), bad input
+# DDS domains 126-129: generated layouts; 180-230: aisle 180-182, aisle in a 64 MB /dev/shm 183, aisle with a gap 184, restart 185-189 (190-194 on Cyclone DDS, 225-229 mixed), bad input
 # 195-197, the benchmark (tests/bench/pipeline) 200-219, hand runs 220-224.
 # Every test is RUN_SERIAL: a whole pipeline fills the 2 cores, so latency, drops and the restart
 # time would measure the other tests.
@@ -56,6 +56,20 @@ set(gap ${PROJECT_SOURCE_DIR}/deploy/scenarios/greenhouse-gap.json)
 if(DAISY_WITH_FASTDDS)
   pipeline_test(pipeline_aisle_gap_fastdds 400 "integration;heavy"
     ${dir}/aisle_accuracy.py --build ${CMAKE_BINARY_DIR} --scenario ${gap} --dds fastdds --domain 184 --expect-coasted --min-coasted 150)
+endif()
+# Layouts nobody tuned for over DDS (domains 126-129): two of the ten generated aisles and fleets that
+# generated_scenarios_test plays in-process, with its bounds (no measured pose of either estimator more
+# than 10 cm or 2 deg off, RMSE 2 cm, chained targets 3 cm). The shortest two of each kind, for CI's time:
+# aisle 4 (17 s, no odometry) and 10 (18 s, odometry), fleets 4 and 9 (49 s each, odometry on some robots).
+if(DAISY_WITH_FASTDDS)
+  set(domain 126)
+  foreach(generated aisle:4 aisle:10 fleet:4 fleet:9)
+    string(REPLACE ":" "_" name ${generated})
+    pipeline_test(pipeline_generated_${name}_fastdds 400 "integration;heavy"
+      ${dir}/aisle_accuracy.py --build ${CMAKE_BINARY_DIR} --generate ${generated} --dds fastdds --domain ${domain}
+      --max-position-m 0.10 --max-yaw-deg 2)
+    math(EXPR domain "${domain} + 1")
+  endforeach()
 endif()
 # The same on Fast DDS with a container's default /dev/shm (64 MB): shared memory left out, no SIGBUS.
 if(DAISY_WITH_FASTDDS)

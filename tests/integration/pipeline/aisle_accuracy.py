@@ -14,8 +14,11 @@ With --dev-shm-mb M the demo runs in a mount namespace of its own with an M MiB 
 container's default is 64 MB): every Fast DDS process must then say once that it leaves shared memory
 out, and none may die of it (SIGBUS).
 
-  aisle_accuracy.py --build BUILD --scenario FILE --dds fastdds|cyclonedds|mixed --domain N [--dev-shm-mb M]
-                    [--expect-coasted]
+With --generate KIND:SEED it plays the scenario `daisy scenario generate` draws (a layout nobody tuned
+for); --max-position-m and --max-yaw-deg bound the worst measured pose of each estimator's stream.
+
+  aisle_accuracy.py --build BUILD (--scenario FILE | --generate KIND:SEED) --dds fastdds|cyclonedds|mixed
+                    --domain N [--dev-shm-mb M] [--expect-coasted] [--max-position-m M] [--max-yaw-deg D]
 """
 import argparse
 import collections
@@ -42,7 +45,11 @@ def estimator_numbers(summary):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", required=True)
-    ap.add_argument("--scenario", required=True)
+    ap.add_argument("--scenario", help="the scenario file to play")
+    ap.add_argument("--generate", metavar="KIND:SEED",
+                    help="play `daisy scenario generate --kind KIND --seed SEED` instead of --scenario")
+    ap.add_argument("--max-position-m", type=float, default=None, help="no pose further off (m)")
+    ap.add_argument("--max-yaw-deg", type=float, default=None, help="no pose's yaw further off (deg)")
     ap.add_argument("--dds", required=True)
     ap.add_argument("--domain", type=int, required=True)
     ap.add_argument("--position-rmse-m", type=float, default=0.02)
@@ -61,6 +68,13 @@ def main():
 
     work = pl.temp_dir()
     failures = []
+    if args.generate:
+        kind, seed = args.generate.split(":")
+        args.scenario = os.path.join(work, "%s-%s.json" % (kind, seed))
+        subprocess.run([os.path.join(args.build, "bin", "daisy"), "scenario", "generate", "--kind", kind, "--seed", seed,
+                        "-o", args.scenario], check=True)
+    elif not args.scenario:
+        ap.error("--scenario or --generate")
     report_path = os.path.join(work, "report.json")
     probe = pl.Probe(args.build, "fastdds" if args.dds == "mixed" else args.dds, args.domain, work,
                      topics="features,map").start()
@@ -136,6 +150,7 @@ def main():
         pl.check(v["yaw_rmse_deg"] <= args.yaw_rmse_deg, "%s: yaw RMSE %.3f deg (max %.3f) <= %.2f deg" % (
             vehicle["id"], v["yaw_rmse_deg"], v["yaw_max_deg"], args.yaw_rmse_deg), failures)
 
+
     sightings = collections.Counter()
     for e in probe.snapshot("features"):
         for tid in set(e["targets"]):
@@ -166,6 +181,16 @@ def main():
         pl.check(both, "%s: summary states both estimators' position and yaw RMSE: %s" % (
             vehicle["id"], ", ".join("%s %.2f cm %.3f deg" % (m, 100 * p, y) if p is not None and y is not None
                                      else "%s -" % m for m, (p, y) in sorted(methods.items())) or "none"), failures)
+    # The worst measured pose of each estimator's stream (primary or not), from the report's summary.
+    for v in report.get("summary", {}).get("vehicles", []):
+        for method, e in sorted(v.get("estimators", {}).items()):
+            worst_m, worst_deg = e.get("position_max_m"), e.get("yaw_max_deg")
+            if args.max_position_m is not None and worst_m is not None:
+                pl.check(worst_m <= args.max_position_m, "%s %s: no measured pose more than %.0f cm off (worst %.2f cm)" % (
+                    v.get("vehicle"), method, 100 * args.max_position_m, 100 * worst_m), failures)
+            if args.max_yaw_deg is not None and worst_deg is not None:
+                pl.check(worst_deg <= args.max_yaw_deg, "%s %s: no measured pose's yaw more than %.1f deg off (worst %.3f)" % (
+                    v.get("vehicle"), method, args.max_yaw_deg, worst_deg), failures)
     if args.expect_coasted:
         for v in report.get("summary", {}).get("vehicles", []):
             primary = v.get("estimators", {}).get(v.get("primary"), {})
