@@ -183,8 +183,14 @@ mapping::TargetObservation targetObservation(const Pose& T_G_T, const Matrix6& p
   observation.stamp_ns = stamp_ns;
   observation.localizer_depth = localizer_depth;
   const Matrix6 J = composeJacobian(vehicle.T_G_V, T_G_T);
-  observation.common_covariance = symmetric(J * vehicle.covariance * J.transpose());
-  observation.covariance = symmetric(pixel_covariance) + observation.common_covariance;
+  const Matrix6 vehicle_part = symmetric(J * vehicle.covariance * J.transpose());
+  // The pixel part is common too: a target's corner errors repeat from frame to frame (the detector's
+  // bias for that view, not the image noise, dominates them), so they do not average down over the
+  // observations. Taken as independent, the chained targets of the generated aisles (seeds 1-10) had a
+  // mean NEES of 16.5 over six axes (median over seeds; seed 4: 463, z off by 22σ); taken as common, 0.41
+  // (worst 6.7), and the vehicle poses resting on them 0.83 instead of 2.3 (worst 8.7 instead of 102).
+  observation.common_covariance = vehicle_part + symmetric(pixel_covariance);
+  observation.covariance = symmetric(pixel_covariance) + vehicle_part;
   return observation;
 }
 

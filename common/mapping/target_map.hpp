@@ -7,9 +7,10 @@
 /// R <- exp([δθ]x) R, vectors ordered (δt, δθ)): every observation z_k with covariance Σ_k updates the
 /// information Λ <- Λ + Σ_k⁻¹ and the mean by one Gauss-Newton step, T <- exp(Λ⁻¹ Σ_k⁻¹ (z_k ⊖ T)) T.
 /// Observations of one target share the error of the vehicle poses they came from (the chain's parent
-/// targets), which information-weighting would average away; the observation therefore says which
-/// part of Σ_k is that common part, and the reported covariance is Λ⁻¹ + the smallest common part seen
-/// (conservative: the chain's error does not shrink with more sightings from the same parents).
+/// targets) and the detector's error for the target's corners, which information-weighting would
+/// average away; the observation therefore says which part of Σ_k is that common part, and the
+/// reported covariance is Λ⁻¹ + the smallest common part seen (conservative: the chain's error does not
+/// shrink with more sightings from the same parents, nor below what one view of the target gives).
 ///
 /// Promotion rule (documented, PromotionRule): chained after the first accepted observation;
 /// calibrated when it has >= min_observations observations and the reported covariance's position
@@ -79,7 +80,8 @@ struct TargetObservation {
   Pose T_G_T = Pose::Identity();
   /// Total covariance over (δt, δθ) in G.
   Matrix6 covariance = Matrix6::Identity();
-  /// The part of `covariance` that comes from the vehicle pose (shared with other observations).
+  /// The part of `covariance` shared with other observations of the target, which does not average down:
+  /// the vehicle pose's, and the corners' (localization::targetObservation).
   Matrix6 common_covariance = Matrix6::Zero();
   /// Largest chain depth of the targets the vehicle pose rests on.
   int localizer_depth = 0;

@@ -1,8 +1,9 @@
 /// Layouts nobody tuned daisy for: scenarios drawn by `daisy scenario generate` (scenario/generator.hpp),
 /// played in-process through the services' cores (ground_replay.hpp), and the goals asserted for every
 /// seed: no measured pose published (primary or the other estimator's) more than 10 cm or 2 deg from the
-/// truth, no coasted one (no tag in view: its covariance grows, σ 1.2 m after 1 s) further off than three
-/// times its own position σ, each vehicle's position RMSE <= 2 cm, every target that is not surveyed and
+/// truth; coasted ones (no tag in view: on the constant-velocity model σ 1.2 m after 1 s, on wheel
+/// odometry a few cm) as far off as their covariance says: at most 5% beyond three times their position
+/// σ, none beyond five; each vehicle's position RMSE <= 2 cm, every target that is not surveyed and
 /// was seen at least 5 times chained within 3 cm. DAISY_GENERATED_SEEDS=FIRST-LAST picks the seeds
 /// (default 1-10; the `long` test runs 1-200); the distribution over the seeds is printed at the end.
 /// DAISY_SCENARIO_FILE=FILE plays that file instead.
@@ -35,6 +36,7 @@ struct SeedOutcome {
   int seed = 0;
   double worst_position_m = 0, worst_rotation_deg = 0, rmse_m = 0, worst_target_m = 0, worst_coasted_m = 0;
   double nees = 0;
+  double target_nees = 0;     ///< mean NEES of the chained targets' estimates over their six axes (χ²₆: 6)
   double coasted_sigmas = 0;  ///< the worst coasted position error in units of its own σ
 };
 
@@ -62,13 +64,24 @@ void playGroundSeeds(scenario::GeneratedKind kind) {
     // Every target some vehicle saw 5 times or more is chained in some vehicle's map (the fleet's map: the
     // others localize on it through daisy/map/targets), and every chained estimate is within 3 cm.
     std::map<std::string, std::pair<int, bool>> fleet;  // sightings by all, chained by any
+    double target_nees_sum = 0, worst_target_nees = 0;
+    int target_nees_count = 0, worst_target_nees_depth = 0;
     for (const auto& t : figures.targets) {
       if (t.surveyed) continue;
       const bool ok = t.status == mapping::TargetStatus::kChained || t.status == mapping::TargetStatus::kCalibrated;
       fleet[t.id].first += t.sightings;
       fleet[t.id].second = fleet[t.id].second || ok;
       if (ok) o.worst_target_m = std::max(o.worst_target_m, t.error_m);
+      if (ok && t.nees > 0) {
+        target_nees_sum += t.nees;
+        ++target_nees_count;
+        if (t.nees > worst_target_nees) {
+          worst_target_nees = t.nees;
+          worst_target_nees_depth = t.depth;
+        }
+      }
     }
+    o.target_nees = target_nees_count ? target_nees_sum / target_nees_count : 0;
     int chained = 0, unchained = 0;
     for (const auto& [id, f] : fleet) {
       if (f.first < 5) continue;
@@ -76,24 +89,32 @@ void playGroundSeeds(scenario::GeneratedKind kind) {
       unchained += !f.second;
       EXPECT_TRUE(f.second) << site.name << ": " << id << " seen " << f.first << " times is in no vehicle's map";
     }
-    std::printf("%s: %d frames, targets %d chained (%d not) worst %.2f mm; worst pose %.2f mm %.3f deg (%s)\n",
-                site.name.c_str(), figures.frames, chained, unchained, o.worst_target_m * 1e3, o.worst_position_m * 1e3,
+    std::printf("%s: %d frames, targets %d chained (%d not) worst %.2f mm, NEES mean %.1f worst %.1f (depth %d); "
+                "worst pose %.2f mm %.3f deg (%s)\n",
+                site.name.c_str(), figures.frames, chained, unchained, o.worst_target_m * 1e3, o.target_nees,
+                worst_target_nees, worst_target_nees_depth, o.worst_position_m * 1e3,
                 o.worst_rotation_deg, figures.worst_where.c_str());
     double nees_sum = 0;
     int nees_count = 0;
     for (const auto& v : figures.vehicles) {
       std::printf("  %s: %d measured poses of %d instants (first at %.2f s), RMSE %.2f mm, worst %.2f mm; seed stream "
-                  "worst %.2f mm; coasted %d worst %.1f mm (%.2f sigma)%s, longest without a measured pose %.2f s, recovery worst %.1f mm; "
+                  "worst %.2f mm; coasted %d worst %.1f mm (%.2f sigma, %d beyond 3 sigma)%s, longest without a measured pose %.2f s, recovery worst %.1f mm; "
                   "gated %d; NEES %.2f\n",
                   v.id.c_str(), v.measured.count, v.instants, v.first_pose_t_s, v.measured.positionRmse() * 1e3,
                   v.measured.max_position_m * 1e3, v.seed.max_position_m * 1e3, v.coasted.count,
-                  v.coasted.max_position_m * 1e3, v.coasted.max_position_sigmas, v.odometry ? " on odometry" : "",
+                  v.coasted.max_position_m * 1e3, v.coasted.max_position_sigmas, v.coasted.beyond_3_sigma,
+                  v.odometry ? " on odometry" : "",
                   v.longest_unfixed_s, v.worst_recovery_m * 1e3,
                   v.counters.count("track.outlier") ? v.counters.at("track.outlier") : 0, v.measured.meanNees());
       o.rmse_m = std::max(o.rmse_m, v.measured.positionRmse());
       o.worst_coasted_m = std::max(o.worst_coasted_m, v.coasted.max_position_m);
       o.coasted_sigmas = std::max(o.coasted_sigmas, v.coasted.max_position_sigmas);
-      EXPECT_LE(v.coasted.max_position_sigmas, 3.0) << site.name << " " << v.id << ": a coasted pose";
+      // A coasted pose is as far off as its covariance says. With an honest covariance some lie beyond 3σ:
+      // 0.27% where one axis dominates (along the odometry's heading), more along one coast, whose drift
+      // is a random walk (the worst of a walk's 75 steps is past 3σ of its own spread far more often
+      // than one step is). At most 5% of a vehicle's coasted poses (at least one) may, none beyond 5σ.
+      EXPECT_LE(v.coasted.max_position_sigmas, 5.0) << site.name << " " << v.id << ": a coasted pose";
+      EXPECT_LE(v.coasted.beyond_3_sigma, std::max(1, v.coasted.count / 20)) << site.name << " " << v.id;
       nees_sum += v.measured.sum_nees;
       nees_count += v.measured.nees_count;
       EXPECT_GT(v.measured.count, 0) << site.name << " " << v.id;
@@ -114,6 +135,7 @@ void playGroundSeeds(scenario::GeneratedKind kind) {
   printDistribution("worst coasted pose", outcomes, &SeedOutcome::worst_coasted_m, 1e3, "mm");
   printDistribution("worst coasted pose in its sigma", outcomes, &SeedOutcome::coasted_sigmas, 1, "");
   printDistribution("mean NEES (x, y, yaw)", outcomes, &SeedOutcome::nees, 1, "");
+  printDistribution("mean chained-target NEES (6)", outcomes, &SeedOutcome::target_nees, 1, "");
 }
 
 TEST(GeneratedScenarios, AislesMeetTheBoundsOnEverySeed) { playGroundSeeds(scenario::GeneratedKind::kAisle); }

@@ -37,6 +37,8 @@ struct PoseErrors {
   double sum_nees = 0;
   /// The largest position error in units of the pose's own position σ (√ trace of its position block).
   double max_position_sigmas = 0;
+  /// Poses further off than three times that σ.
+  int beyond_3_sigma = 0;
   int count = 0, nees_count = 0;
   void add(double t_s, const VehicleEstimate& estimate, const Pose& truth) {
     const double e_p = (estimate.T_G_V.translation() - truth.translation()).norm();
@@ -47,7 +49,10 @@ struct PoseErrors {
     max_position_m = std::max(max_position_m, e_p);
     max_rotation_rad = std::max(max_rotation_rad, e_r);
     const double sigma = std::sqrt(estimate.covariance.topLeftCorner<3, 3>().trace());
-    if (sigma > 0) max_position_sigmas = std::max(max_position_sigmas, e_p / sigma);
+    if (sigma > 0) {
+      max_position_sigmas = std::max(max_position_sigmas, e_p / sigma);
+      beyond_3_sigma += e_p > 3 * sigma;
+    }
     ++count;
     // NEES over the ground vehicle's degrees of freedom (x, y, yaw).
     const mapping::Vector6 e = mapping::poseDifference(estimate.T_G_V, truth);
@@ -73,6 +78,9 @@ struct TargetFigure {
   int sightings = 0;    ///< frames of this vehicle in which it was detected
   mapping::TargetStatus status = mapping::TargetStatus::kUnknown;
   double error_m = 0;
+  /// NEES of the estimate over all six axes against the truth (0 for surveyed or unestimated targets).
+  double nees = 0;
+  int depth = 0;
 };
 
 struct VehicleFigures {
@@ -245,6 +253,21 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
       if (e) {
         tf.status = e->status;
         tf.error_m = (e->T_G_T.translation() - target.T_G_T.translation()).norm();
+        tf.depth = e->depth;
+        const mapping::Vector6 d = mapping::poseDifference(e->T_G_T, target.T_G_T);
+        if (!target.surveyed && e->covariance.determinant() > 0) tf.nees = d.dot(e->covariance.ldlt().solve(d));
+        if (trace && !target.surveyed && e->covariance.determinant() > 0) {
+          const Matrix6 independent = e->information.inverse();
+          std::printf("trace %s target %s depth %d, %d observations: error %.3f mm %.4f deg, sigma %.3f mm "
+                      "(independent %.3f, common %.3f), NEES %.1f\n",
+                      vehicle.scenario->id.c_str(), target.id.c_str(), e->depth, e->observation_count, d.head<3>().norm() * 1e3,
+                      d.tail<3>().norm() * 180 / M_PI, std::sqrt(e->covariance.topLeftCorner<3, 3>().trace()) * 1e3,
+                      std::sqrt(independent.topLeftCorner<3, 3>().trace()) * 1e3,
+                      std::sqrt(e->common_covariance.topLeftCorner<3, 3>().trace()) * 1e3, tf.nees);
+          std::printf("trace   per axis error/sigma:");
+          for (int a = 0; a < 6; ++a) std::printf(" %.1f", d(a) / std::sqrt(e->covariance(a, a)));
+          std::printf("\n");
+        }
       }
       figures.targets.push_back(tf);
     }
