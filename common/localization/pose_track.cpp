@@ -34,6 +34,14 @@ Eigen::MatrixXd freeBlock(const Matrix6& M, const std::vector<int>& axes) {
   return out;
 }
 
+/// M with its free block (rows and columns `axes`) replaced by `block`.
+Matrix6 withFreeBlock(Matrix6 M, const Eigen::MatrixXd& block, const std::vector<int>& axes) {
+  for (std::size_t i = 0; i < axes.size(); ++i)
+    for (std::size_t j = 0; j < axes.size(); ++j)
+      M(axes[i], axes[j]) = block(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+  return M;
+}
+
 }  // namespace
 
 const char* toString(TrackDecision decision) {
@@ -80,9 +88,7 @@ std::optional<PoseTrack::Prediction> PoseTrack::predictByOdometry(const Filter& 
   if (stamp_ns - filter.stamp_ns > options_.max_odometry_coast_ns) return std::nullopt;
   const std::vector<int> axes = freeAxes(options_.planar);
   const auto k = static_cast<Eigen::Index>(axes.size());
-  Matrix6 P = filter.fix_covariance;
-  for (Eigen::Index i = 0; i < k; ++i)
-    for (Eigen::Index j = 0; j < k; ++j) P(axes[static_cast<std::size_t>(i)], axes[static_cast<std::size_t>(j)]) = filter.P(i, j);
+  const Matrix6 P = withFreeBlock(filter.fix_covariance, filter.P.topLeftCorner(k, k), axes);
   const auto carried = odometry_.carry(filter.T, P, filter.stamp_ns, stamp_ns);
   if (!carried) return std::nullopt;
   Prediction out;
@@ -222,10 +228,8 @@ std::optional<CoastedPose> PoseTrack::coast(std::int64_t stamp_ns) const {
   const std::vector<int> axes = freeAxes(options_.planar);
   CoastedPose out;
   out.T_G_V = odometry ? p.T : fittedPose(stamp_ns).value_or(p.T);
-  out.covariance = track_->fix_covariance;
-  for (std::size_t i = 0; i < axes.size(); ++i)
-    for (std::size_t j = 0; j < axes.size(); ++j)
-      out.covariance(axes[i], axes[j]) = p.P(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+  const auto k = static_cast<Eigen::Index>(axes.size());
+  out.covariance = withFreeBlock(track_->fix_covariance, p.P.topLeftCorner(k, k), axes);
   out.since_fix_ns = since;
   return out;
 }

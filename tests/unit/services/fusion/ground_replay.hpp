@@ -6,7 +6,8 @@
 /// frame time (sim::WheelOdometrySim, as the simulator publishes it). Records the error of every pose the
 /// fusion cores publish against the truth.
 /// DAISY_REPLAY_TRACE=1 prints every published pose more than 5 cm off (with what it rests on) and every
-/// map estimate more than 1 cm off when it changes.
+/// map estimate more than 1 cm off when it changes, and at the end every estimated target's error
+/// against its covariance (independent and common parts, per axis in σ).
 
 #include <algorithm>
 #include <cmath>
