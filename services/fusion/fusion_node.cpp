@@ -84,6 +84,7 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
   for (const auto event : {InstantEvent::kCoastedPose, InstantEvent::kRecovered, InstantEvent::kDisagreeingRig,
                            InstantEvent::kDisagreeingSeed}) health.count(toString(event), 0);
   health.count(std::string("chain.") + localization::toString(localization::ChainEvent::kAmbiguous), 0);
+  health.count("coasted.correction_mm_total", 0);  // how far the coasts were off, summed over the recoveries
   auto pose_writer = participant.createWriter<msg::VehiclePose>(transport::topics::kVehiclePose);
   auto map_writer = participant.createWriter<msg::TargetEstimate>(transport::topics::kMapTargets);
 
@@ -191,6 +192,8 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
         if (r.track && r.track->decision == localization::TrackDecision::kReinitialised)
           log.warn("stamp {}: the track restarts where {} agreeing poses put the vehicle", r.stamp_ns,
                    core_options.track.reinitialise_after);
+        if (r.recovery)
+          health.count("coasted.correction_mm_total", static_cast<std::uint64_t>(std::llround(r.recovery->correction_m * 1e3)));
         if (r.recovery)
           log.info("stamp {}: measured again after {:.2f} s without: the coasted pose was {:.1f} cm, {:.2f} deg off",
                    r.stamp_ns, static_cast<double>(r.recovery->since_fix_ns) * 1e-9, r.recovery->correction_m * 100,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <set>
 #include <sstream>
 
@@ -622,8 +623,12 @@ std::string summaryText(const json& report) {
     gated << "  " << s.value("name", "?") << ": primary " << track("track.");
     for (const char* other : {"rig", "seed"})
       if (c.contains(std::string("track.") + other + ".outlier")) gated << "; " << other << " " << track(std::string("track.") + other + ".");
-    gated << "; " << count("coasted.poses") << " poses coasted, " << count("coasted.recoveries")
-          << " returns to measured; not sure enough to publish: rig " << count("skipped.uncertain_rig") << ", seed "
+    const auto recoveries = count("coasted.recoveries");
+    gated << "; " << count("coasted.poses") << " poses coasted, " << recoveries << " returns to measured";
+    if (recoveries > 0)
+      gated << " (mean correction " << std::fixed << std::setprecision(1)
+            << static_cast<double>(count("coasted.correction_mm_total")) / static_cast<double>(recoveries) << " mm)";
+    gated << "; not sure enough to publish: rig " << count("skipped.uncertain_rig") << ", seed "
           << count("skipped.uncertain_seed") << "; disagreeing with the primary: rig " << count("skipped.disagreeing_rig")
           << ", seed " << count("skipped.disagreeing_seed") << "; ambiguous target observations not chained "
           << count("chain.ambiguous") << "\n";

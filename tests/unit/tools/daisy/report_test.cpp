@@ -243,7 +243,8 @@ TEST_F(RunRecorderTest, CoastedPosesAreCountedApartWithTheirWorstError) {
   beat.stamp_ns = kEpoch;
   beat.counters = {{"track.started", 1},       {"track.consistent", 98},   {"track.outlier", 1},
                    {"track.reinitialised", 0}, {"track.seed.outlier", 2},  {"track.seed.consistent", 97},
-                   {"coasted.poses", 10},      {"coasted.recoveries", 1},  {"skipped.uncertain_seed", 3},
+                   {"coasted.poses", 10},      {"coasted.recoveries", 2},  {"coasted.correction_mm_total", 37},
+                   {"skipped.uncertain_seed", 3},
                    {"skipped.disagreeing_seed", 4}, {"chain.ambiguous", 5}};
   recorder.addHeartbeat(beat);
 
@@ -259,7 +260,7 @@ TEST_F(RunRecorderTest, CoastedPosesAreCountedApartWithTheirWorstError) {
   const std::string text = summaryText(report);
   EXPECT_NE(text.find("      10   10.00 cm"), std::string::npos) << text;
   EXPECT_NE(text.find("fusion/r1: primary 1 gated out, 0 restarts of 100; seed 2 gated out, 0 restarts of 99; "
-                      "10 poses coasted, 1 returns to measured; not sure enough to publish: rig 0, seed 3; "
+                      "10 poses coasted, 2 returns to measured (mean correction 18.5 mm); not sure enough to publish: rig 0, seed 3; "
                       "disagreeing with the primary: rig 0, seed 4; ambiguous target observations not chained 5\n"),
             std::string::npos)
       << text;
