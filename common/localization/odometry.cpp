@@ -33,14 +33,6 @@ Pose partial(const Pose& D, double s) {
 
 double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 
-/// ε in V at T_G_V, as a left perturbation in G: A = diag(R_G_V, R_G_V).
-Matrix6 bodyToWorld(const Pose& T_G_V) {
-  Matrix6 A = Matrix6::Zero();
-  A.topLeftCorner<3, 3>() = T_G_V.linear();
-  A.bottomRightCorner<3, 3>() = T_G_V.linear();
-  return A;
-}
-
 }  // namespace
 
 OdometryHistory::OdometryHistory(OdometryOptions options) : options_(options) {}
@@ -108,7 +100,7 @@ std::optional<DeadReckoned> OdometryHistory::carry(const Pose& T_G_V, const Matr
   const Matrix6 J0 = composeJacobian(T_G_V, T);
   out.covariance = J0 * P * J0.transpose();
   for (const Piece& piece : pieces) {
-    const Matrix6 JA = composeJacobian(piece.T_G_V, T) * bodyToWorld(piece.T_G_V);
+    const Matrix6 JA = composeJacobian(piece.T_G_V, T) * cameraToWorldJacobian(piece.T_G_V);
     out.covariance += JA * piece.covariance * JA.transpose();
   }
   out.covariance = symmetric(out.covariance);
@@ -118,7 +110,7 @@ std::optional<DeadReckoned> OdometryHistory::carry(const Pose& T_G_V, const Matr
   const OdometrySample& s1 = samples_[b->interval_end];
   const Pose D = s0.T_O_V.inverse() * s1.T_O_V;
   const double dt = seconds(s1.stamp_ns - s0.stamp_ns);
-  const Matrix6 A = bodyToWorld(T);
+  const Matrix6 A = cameraToWorldJacobian(T);
   Eigen::Matrix<double, 6, 1> twist;
   twist << D.translation() / dt, geometry::logSO3(D.linear()) / dt;
   out.velocity_G = A * twist;

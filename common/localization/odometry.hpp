@@ -10,7 +10,7 @@
 /// Carried into G from a pose T_G_V(from) with covariance P (left perturbation in G,
 /// localization/pose_jacobians.hpp): T_G_V(to) = T_G_V(from) D_1 ⋯ D_k and
 ///   P(to) = J_0 P J_0ᵀ + Σ_i J_i A_i (Σ_i Δt_i²) A_iᵀ J_iᵀ,
-/// with A_i = diag(R_G_Vi, R_G_Vi) taking ε_i from V_i to G and J_i = composeJacobian(T_G_Vi, T_G_V(to))
+/// with A_i = diag(R_G_Vi, R_G_Vi) (cameraToWorldJacobian) taking ε_i from V_i to G and J_i = composeJacobian(T_G_Vi, T_G_V(to))
 /// carrying it to the end (a heading error at V_i moves every later position sideways).
 /// An end between two samples takes the fraction s of that interval's motion (geodesic) and s² of its
 /// covariance; an end up to `max_extrapolation_ns` past the newest sample continues its twist.
