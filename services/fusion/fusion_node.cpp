@@ -192,12 +192,12 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
         if (r.track && r.track->decision == localization::TrackDecision::kReinitialised)
           log.warn("stamp {}: the track restarts where {} agreeing poses put the vehicle", r.stamp_ns,
                    core_options.track.reinitialise_after);
-        if (r.recovery)
+        if (r.recovery) {
           health.count("coasted.correction_mm_total", static_cast<std::uint64_t>(std::llround(r.recovery->correction_m * 1e3)));
-        if (r.recovery)
           log.info("stamp {}: measured again after {:.2f} s without: the coasted pose was {:.1f} cm, {:.2f} deg off",
                    r.stamp_ns, static_cast<double>(r.recovery->since_fix_ns) * 1e-9, r.recovery->correction_m * 100,
                    r.recovery->correction_rad * 180 / M_PI);
+        }
         for (const auto& pose : r.poses) {
           if (!pose_writer.write(runtime::toMessage(pose.estimate, core_options.vehicle_id, pose.source_id, r.stamp_ns)))
             health.drop("write_failed");
