@@ -2,11 +2,11 @@
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 
-# What the cores share without DDS: atomic file writes (the map needs them), stable ids, the decision
+# What the cores share without DDS: atomic file writes (the map needs them), stable ids, the network options, the decision
 # convention (decision.hpp, header only), msg::Pose <-> geometry::Pose.
-add_library(daisy_runtime_base atomic_file.cpp ids.cpp pose_message.cpp)
+add_library(daisy_runtime_base atomic_file.cpp ids.cpp network_options.cpp pose_message.cpp)
 target_include_directories(daisy_runtime_base PUBLIC ${PROJECT_SOURCE_DIR}/common)
-target_link_libraries(daisy_runtime_base PUBLIC daisy_messages daisy_geometry)
+target_link_libraries(daisy_runtime_base PUBLIC daisy_messages daisy_geometry CLI11::CLI11)
 target_compile_options(daisy_runtime_base PRIVATE ${DAISY_WARNINGS})
 daisy_forbid_dds(daisy_runtime_base)
 

@@ -1,4 +1,6 @@
 #include "runtime/service.hpp"
+
+#include <filesystem>
 #include "runtime/number_checks.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -91,16 +93,22 @@ class HeartbeatPublisher {
 Service::Service(std::string name, std::string description) : name_(std::move(name)), app_(std::move(description), "daisy-" + name_) {
   if (const char* env = std::getenv("DAISY_DDS")) options_.dds = env;
   if (options_.dds.empty()) options_.dds = "fastdds";
-  app_.set_config("--config", "", "Read options from a TOML file (keys are the long option names)");
+  // The environment gives defaults (as compose files set them once for every service): the command line
+  // comes first, then --config files, then DAISY_*.
+  const char* config_env = std::getenv("DAISY_CONFIG");
+  app_.set_config("--config", config_env ? config_env : "",
+                  "Read options from a TOML file (keys are the long option names); repeatable (default: $DAISY_CONFIG)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app_.allow_config_extras(CLI::config_extras_mode::error);
-  app_.add_option("--scenario", options_.scenario_path, "Scenario / site file (JSON)")->check(CLI::ExistingFile);
+  app_.add_option("--scenario", options_.scenario_path, "Scenario / site file (JSON; default: $DAISY_SCENARIO)")
+      ->check(CLI::ExistingFile)
+      ->envname("DAISY_SCENARIO");
   app_.add_option("--dds", options_.dds, "DDS vendor: fastdds or cyclonedds (default: $DAISY_DDS, else fastdds)")
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
-  app_.add_option("--domain", options_.domain, "DDS domain id (0-232)")->check(CLI::Range(0, 232));
-  app_.add_option("--peer", options_.peers, "Unicast discovery peer (IPv4 address); repeatable");
-  app_.add_option("--interface", options_.interfaces, "Network interface address to use (IPv4); repeatable");
-  app_.add_flag("--no-multicast", options_.no_multicast, "Discover by --peer only");
-  app_.add_flag("--loopback", options_.loopback, "Loopback only: 127.0.0.1, no multicast");
+  app_.add_option("--domain", options_.domain, "DDS domain id (0-232; default: $DAISY_DOMAIN, else 0)")
+      ->check(CLI::Range(0, 232))
+      ->envname("DAISY_DOMAIN");
+  addNetworkOptions(app_, options_.network);
   app_.add_option("--log-level", options_.log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   app_.add_option("--instance", options_.instance, "Instance name in heartbeats and logs (default: the service's)");
@@ -114,6 +122,10 @@ Service::~Service() {
 
 std::optional<int> Service::parse(int argc, char** argv) {
   const std::string program = "daisy-" + name_;
+  if (const char* config_env = std::getenv("DAISY_CONFIG"); config_env && !std::filesystem::is_regular_file(config_env)) {
+    std::cerr << program << ": DAISY_CONFIG: " << config_env << " is not a file\n";
+    return 2;
+  }
   try {
     app_.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -141,7 +153,12 @@ std::optional<int> Service::parse(int argc, char** argv) {
     }
     scenario_ = std::make_unique<scenario::Scenario>(std::move(*loaded.scenario));
   }
-  const std::string problem = participantOptions().validate();
+  std::string problem;
+  try {
+    problem = participantOptions().validate();
+  } catch (const std::exception& e) {
+    problem = e.what();
+  }
   if (!problem.empty()) {
     std::cerr << program << ": " << problem << "\n";
     return 2;
@@ -171,17 +188,8 @@ const scenario::Scenario& Service::requireScenario() const {
 
 transport::ParticipantOptions Service::participantOptions() const {
   const auto backend = transport::parseBackend(options_.dds).value_or(transport::Backend::kFastDds);
-  transport::ParticipantOptions p =
-      options_.loopback ? transport::ParticipantOptions::loopback(backend, options_.domain) : transport::ParticipantOptions{};
-  p.backend = backend;
-  p.domain_id = options_.domain;
-  p.name = "daisy-" + (options_.instance.empty() ? name_ : options_.instance);
-  if (!options_.loopback) {
-    p.interfaces = options_.interfaces;
-    p.peers = options_.peers;
-    p.multicast = !options_.no_multicast;
-  }
-  return p;
+  return participantOptionsFor(backend, options_.domain, "daisy-" + (options_.instance.empty() ? name_ : options_.instance),
+                               options_.network);
 }
 
 void Service::startHeartbeat(transport::Participant& participant) {

@@ -1,6 +1,6 @@
 #pragma once
 /// What every daisy service shares: the common command line (`--help`, `--config FILE`,
-/// `--scenario FILE`, `--dds`, `--domain`, `--peer`, `--interface`, `--no-multicast`, `--log-level`,
+/// `--scenario FILE`, `--dds`, `--domain`, the network options of runtime/network_options.hpp, `--log-level`,
 /// `--instance`), logging to stderr, SIGINT/SIGTERM handling and the heartbeat.
 ///
 ///   int main(int argc, char** argv) {
@@ -34,6 +34,7 @@
 #include <spdlog/spdlog.h>
 
 #include "runtime/health.hpp"
+#include "runtime/network_options.hpp"
 #include "runtime/stop_signal.hpp"
 #include "scenario/scenario.hpp"
 #include "transport/participant.hpp"
@@ -46,10 +47,7 @@ struct CommonOptions {
   std::string scenario_path;  ///< scenario / site file (JSON, idl/scenario.proto)
   std::string dds;            ///< "fastdds" | "cyclonedds"; default from DAISY_DDS, else fastdds
   std::uint32_t domain = 0;
-  std::vector<std::string> peers;
-  std::vector<std::string> interfaces;
-  bool no_multicast = false;
-  bool loopback = false;      ///< loopback only (127.0.0.1), as tests and `daisy demo` run
+  NetworkOptions network;     ///< --peer, --interface, --no-multicast, --loopback, ...
   std::string log_level = "info";
   std::string instance;       ///< instance name; default the service name (plus its key option)
   double heartbeat_period_s = 1.0;

@@ -43,16 +43,6 @@ bool backendAvailable(Backend backend) {
   return false;
 }
 
-ParticipantOptions ParticipantOptions::loopback(Backend backend, std::uint32_t domain_id) {
-  ParticipantOptions options;
-  options.backend = backend;
-  options.domain_id = domain_id;
-  options.interfaces = {"127.0.0.1"};
-  options.peers = {"127.0.0.1"};
-  options.multicast = false;
-  return options;
-}
-
 std::string ParticipantOptions::validate() const {
   if (domain_id > 232) return "domain_id: " + std::to_string(domain_id) + " is above 232";
   if (!backendAvailable(backend)) {

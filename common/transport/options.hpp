@@ -55,7 +55,15 @@ struct ParticipantOptions {
   LargeSampleOptions large;
 
   /// Loopback only: interface 127.0.0.1, peer 127.0.0.1, no multicast. Tests and benchmarks use it.
-  static ParticipantOptions loopback(Backend backend, std::uint32_t domain_id);
+  static ParticipantOptions loopback(Backend backend, std::uint32_t domain_id) {
+    ParticipantOptions options;
+    options.backend = backend;
+    options.domain_id = domain_id;
+    options.interfaces = {"127.0.0.1"};
+    options.peers = {"127.0.0.1"};
+    options.multicast = false;
+    return options;
+  }
   /// Empty if the options are usable, else "field: problem".
   std::string validate() const;
 };

@@ -1,5 +1,5 @@
 # The `daisy` command. daisy_tool_core holds the testable logic (options, launch plan, supervisor,
-# domain lock, report, message JSON; DDS-free, checked); demo.cpp and inspect.cpp are the DDS adapters.
+# domain lock, report, message JSON; DDS-free, checked); demo.cpp, watch.cpp and inspect.cpp are the DDS adapters.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
@@ -20,7 +20,7 @@ target_link_libraries(daisy_tool_core PUBLIC daisy_scenario daisy_localization d
 target_compile_options(daisy_tool_core PRIVATE ${DAISY_WARNINGS})
 daisy_forbid_dds(daisy_tool_core)
 
-add_executable(daisy main.cpp demo.cpp inspect.cpp)
+add_executable(daisy main.cpp demo.cpp inspect.cpp watch.cpp)
 target_link_libraries(daisy PRIVATE daisy_tool_core daisy_runtime daisy_transport)
 target_compile_definitions(daisy PRIVATE DAISY_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 target_compile_options(daisy PRIVATE ${DAISY_WARNINGS})

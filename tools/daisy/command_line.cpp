@@ -65,12 +65,30 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
       ->check(runtime::finitePositive())
       ->capture_default_str();
 
+  std::string network_file;
   auto addInspect = [&](CLI::App* cmd) {
     cmd->add_option("--dds", inspect.dds, "fastdds or cyclonedds (default: $DAISY_DDS, else fastdds)")
         ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
-    cmd->add_option("--domain", inspect.domain, "DDS domain id 0-232")->check(CLI::Range(0, 232))->capture_default_str();
-    cmd->add_flag("--loopback", inspect.loopback, "Loopback only (127.0.0.1), as `daisy demo` runs the services");
+    cmd->add_option("--domain", inspect.domain, "DDS domain id 0-232 (default: $DAISY_DOMAIN, else 0)")
+        ->check(CLI::Range(0, 232))
+        ->envname("DAISY_DOMAIN");
+    runtime::addNetworkOptions(*cmd, inspect.network);
+    cmd->add_option("--config", network_file, "Network options from a TOML file, as the services read it ($DAISY_CONFIG)")
+        ->check(CLI::ExistingFile)
+        ->envname("DAISY_CONFIG");
   };
+  CLI::App* watch_cmd =
+      app.add_subcommand("watch", "Join a running daisy system, record it, print daisy demo's summary and report");
+  addInspect(watch_cmd);
+  watch_cmd->add_option("--scenario", line.watch.scenario_path, "The scenario the simulator plays (for errors against its truth)")
+      ->check(CLI::ExistingFile);
+  double watch_duration = 0;
+  CLI::Option* watch_duration_opt =
+      watch_cmd->add_option("--duration", watch_duration, "Seconds to record (default: until Ctrl-C)")->check(runtime::finitePositive());
+  watch_cmd->add_option("--report", line.watch.report_path, "Write the JSON report here");
+  watch_cmd->add_option("--estimator", line.watch.estimator, "The fusion services' primary estimator: rig or seed")
+      ->check(CLI::IsMember({"rig", "seed"}))
+      ->capture_default_str();
   CLI::App* topics_cmd = app.add_subcommand("topics", "Writers and samples/s of every daisy topic");
   addInspect(topics_cmd);
   topics_cmd->add_option("--seconds", inspect.seconds, "How long to count")->check(runtime::finitePositive())->capture_default_str();
@@ -110,6 +128,7 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
     app.parse(reversed);
   } catch (const CLI::CallForHelp&) {
     const CLI::App* which = demo_cmd->parsed()     ? demo_cmd
+                            : watch_cmd->parsed()  ? watch_cmd
                             : topics_cmd->parsed() ? topics_cmd
                             : echo_cmd->parsed()   ? echo_cmd
                             : health_cmd->parsed() ? health_cmd
@@ -136,6 +155,9 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
     line.command = Command::kGenerate;
     outcome.command_line = line;
     return outcome;
+  } else if (watch_cmd->parsed()) {
+    line.command = Command::kWatch;
+    if (watch_duration_opt->count() > 0) line.watch.duration_s = watch_duration;
   } else if (topics_cmd->parsed()) {
     line.command = Command::kTopics;
   } else if (health_cmd->parsed()) {
@@ -152,11 +174,23 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
       return outcome;
     }
   }
+  if (!network_file.empty()) {
+    const CLI::App* cmd = watch_cmd->parsed()    ? watch_cmd
+                          : topics_cmd->parsed() ? topics_cmd
+                          : health_cmd->parsed() ? health_cmd
+                                                 : echo_cmd;
+    if (std::string problem = runtime::mergeNetworkFile(network_file, *cmd, inspect.network); !problem.empty()) {
+      outcome.exit_code = 2;
+      outcome.stderr_text = "daisy: " + problem + "\n";
+      return outcome;
+    }
+  }
   if (line.command != Command::kDemo && inspect.dds != "fastdds" && inspect.dds != "cyclonedds") {
     outcome.exit_code = 2;
     outcome.stderr_text = "daisy: --dds: " + inspect.dds + " is not fastdds or cyclonedds (from $DAISY_DDS)\n";
     return outcome;
   }
+  line.watch.join = inspect;
   outcome.command_line = line;
   return outcome;
 }

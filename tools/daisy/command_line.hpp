@@ -1,6 +1,6 @@
 #pragma once
 /// The `daisy` command line: `daisy demo greenhouse|mothership [...]`, `daisy topics [...]`,
-/// `daisy echo TOPIC [...]`, `daisy health SERVICE [...]`,
+/// `daisy watch [...]`, `daisy echo TOPIC [...]`, `daisy health SERVICE [...]`,
 /// `daisy scenario generate --seed N [--kind K] -o FILE`. Parsing and validation only (no DDS, no processes), so that every
 /// message for a bad argument is tested.
 
@@ -8,6 +8,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "runtime/network_options.hpp"
 
 namespace daisy::tools {
 
@@ -32,13 +34,22 @@ struct DemoOptions {
 struct InspectOptions {
   std::string dds;             ///< fastdds | cyclonedds; default $DAISY_DDS, else fastdds
   std::uint32_t domain = 0;
-  bool loopback = false;       ///< 127.0.0.1 only, as `daisy demo` runs the services
+  runtime::NetworkOptions network;  ///< --loopback (as `daisy demo` runs the services), --peer, --config, ...
   double seconds = 3.0;        ///< topics: how long to count
   std::string topic;           ///< echo: the topic
   std::uint64_t count = 0;     ///< echo: stop after this many samples; 0: until Ctrl-C
   double timeout_s = 0;        ///< echo: stop after this many seconds; 0: no limit. health: give up (10 s)
   std::string service;         ///< health: the service instance's name in its heartbeats ("fusion/wmr1")
   double window_s = 2.0;       ///< health: heartbeats at least this far apart are compared
+};
+
+/// Options of `daisy watch`.
+struct WatchOptions {
+  InspectOptions join;            ///< --dds, --domain and the network options
+  std::string scenario_path;      ///< errors against the simulator's truth need the scenario (its targets, sources)
+  std::optional<double> duration_s;  ///< wall seconds to record; default: until Ctrl-C
+  std::string report_path;        ///< JSON report; empty: none written
+  std::string estimator = "rig";  ///< the fusion services' primary estimator
 };
 
 /// Options of `daisy scenario generate`.
@@ -48,12 +59,13 @@ struct GenerateOptions {
   std::string output_path;     ///< the scenario file; "-" for standard output
 };
 
-enum class Command { kDemo, kTopics, kEcho, kHealth, kGenerate };
+enum class Command { kDemo, kWatch, kTopics, kEcho, kHealth, kGenerate };
 
 struct CommandLine {
   Command command = Command::kDemo;
   DemoOptions demo;
   InspectOptions inspect;
+  WatchOptions watch;
   GenerateOptions generate;
 };
 

@@ -24,6 +24,7 @@
 #include "runtime/service.hpp"
 #include "scenario/loader.hpp"
 #include "supervisor.hpp"
+#include "watch.hpp"
 #include "transport/participant.hpp"
 
 namespace daisy::tools {
@@ -32,7 +33,8 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr auto kProbeQuiet = std::chrono::milliseconds(500);
+/// A candidate domain is free when no heartbeat arrives on it within this time.
+constexpr int kProbeQuietMs = 500;
 /// The simulator's t = 0 is this far after its start: time for it to join and match the services.
 constexpr std::int64_t kEpochLeadNs = 1'500'000'000;
 /// Pause between starting two services, so that they do not all load their scenario and join DDS in
@@ -46,69 +48,6 @@ transport::ParticipantOptions monitorOptions(const std::string& backend, std::ui
       transport::ParticipantOptions::loopback(*transport::parseBackend(backend), domain);
   options.name = "daisy-demo";
   return options;
-}
-
-/// daisy's own subscriptions on the run's domain.
-struct Monitor {
-  std::unique_ptr<transport::Participant> participant;
-  std::optional<transport::Reader<msg::Heartbeat>> heartbeats;
-  std::optional<transport::Reader<msg::VehiclePose>> poses;
-  std::optional<transport::Reader<msg::TargetEstimate>> targets;
-  std::optional<transport::Reader<msg::FrameFeatures>> features;
-  std::optional<transport::Reader<msg::UavError>> uav;
-  std::optional<transport::Reader<msg::VelocityCommand>> commands;
-  std::optional<transport::Reader<msg::SimTruth>> truth;
-  std::atomic<std::uint64_t> heartbeat_count{0};
-  std::atomic<std::uint64_t> truth_count{0};
-};
-
-/// Joins `domain` and listens for heartbeats. With `require_quiet`, gives up (nullptr) when a
-/// heartbeat arrives within kProbeQuiet: someone else uses the domain.
-std::unique_ptr<Monitor> joinDomain(const std::string& backend, std::uint32_t domain, bool require_quiet,
-                                    RunRecorder* recorder) {
-  auto monitor = std::make_unique<Monitor>();
-  monitor->participant = std::make_unique<transport::Participant>(monitorOptions(backend, domain));
-  Monitor* m = monitor.get();
-  monitor->heartbeats.emplace(monitor->participant->createReader<msg::Heartbeat>(
-      transport::topics::kHeartbeat, [m, recorder](transport::Sample<msg::Heartbeat>&& s) {
-        m->heartbeat_count.fetch_add(1);
-        if (recorder && s.info.valid_data) recorder->addHeartbeat(s.data);
-      }));
-  if (require_quiet) {
-    std::this_thread::sleep_for(kProbeQuiet);
-    if (monitor->heartbeat_count.load() > 0) return nullptr;
-  }
-  return monitor;
-}
-
-void subscribeRun(Monitor& m, RunRecorder& recorder) {
-  transport::Participant& p = *m.participant;
-  m.poses.emplace(p.createReader<msg::VehiclePose>(transport::topics::kVehiclePose,
-                                                   [&recorder](transport::Sample<msg::VehiclePose>&& s) {
-                                                     if (s.info.valid_data) recorder.addPose(s.data, runtime::nowNs());
-                                                   }));
-  m.targets.emplace(p.createReader<msg::TargetEstimate>(transport::topics::kMapTargets,
-                                                        [&recorder](transport::Sample<msg::TargetEstimate>&& s) {
-                                                          if (s.info.valid_data) recorder.addTarget(s.data);
-                                                        }));
-  m.features.emplace(p.createReader<msg::FrameFeatures>(transport::topics::kFeatures,
-                                                        [&recorder](transport::Sample<msg::FrameFeatures>&& s) {
-                                                          if (s.info.valid_data) recorder.addFeatures(s.data);
-                                                        }));
-  m.uav.emplace(p.createReader<msg::UavError>(transport::topics::kUavError,
-                                              [&recorder](transport::Sample<msg::UavError>&& s) {
-                                                if (s.info.valid_data) recorder.addUavError(s.data, runtime::nowNs());
-                                              }));
-  m.commands.emplace(p.createReader<msg::VelocityCommand>(
-      transport::topics::kUavCommand, [&recorder](transport::Sample<msg::VelocityCommand>&& s) {
-        if (s.info.valid_data) recorder.addCommand(s.data, runtime::nowNs());
-      }));
-  Monitor* mp = &m;
-  m.truth.emplace(p.createReader<msg::SimTruth>(transport::topics::kSimTruth,
-                                                [mp, &recorder](transport::Sample<msg::SimTruth>&& s) {
-                                                  mp->truth_count.fetch_add(1);
-                                                  if (s.info.valid_data) recorder.addTruth(s.data);
-                                                }));
 }
 
 std::string absolutePath(const std::string& path) {
@@ -192,7 +131,7 @@ int runDemo(const DemoOptions& options, runtime::StopSignal& stop) {
   info.rate = options.rate;
   auto recorder_ptr = std::make_unique<RunRecorder>(scenario, info);
   std::optional<DomainLock> lock;
-  std::unique_ptr<Monitor> monitor;
+  std::unique_ptr<RunMonitor> monitor;
   try {
     if (options.domain) {
       lock = DomainLock::tryLock(*options.domain);
@@ -202,13 +141,13 @@ int runDemo(const DemoOptions& options, runtime::StopSignal& stop) {
         cleanup(false);
         return 2;
       }
-      monitor = joinDomain(monitor_backend, *options.domain, false, recorder_ptr.get());
+      monitor = joinDomain(monitorOptions(monitor_backend, *options.domain), 0, recorder_ptr.get());
     } else {
       for (std::uint32_t candidate : domainCandidates()) {
         if (stop.requested()) break;
         lock = DomainLock::tryLock(candidate);
         if (!lock) continue;
-        monitor = joinDomain(monitor_backend, candidate, true, recorder_ptr.get());
+        monitor = joinDomain(monitorOptions(monitor_backend, candidate), kProbeQuietMs, recorder_ptr.get());
         if (monitor) break;
         lock.reset();
       }
@@ -342,23 +281,16 @@ int runDemo(const DemoOptions& options, runtime::StopSignal& stop) {
 
   // The simulator's own truth first (a commanded drone has no other), the scenario's trajectories else.
   const VehicleTruthFn from_scenario = scenarioTruth(scenario);
-  const nlohmann::json report = recorder.buildReport([&](const std::string& vehicle, double t_s) {
-    if (auto recorded = recorder.recordedTruth(vehicle, t_s)) return recorded;
-    for (const scenario::Vehicle& v : scenario.vehicles)
-      if (v.id == vehicle && v.commanded) return std::optional<geometry::Pose>{};  // only the simulator knows
-    return from_scenario(vehicle, t_s);
-  });
-  std::cout << summaryText(report) << std::flush;
-  if (!options.report_path.empty()) {
-    std::ofstream out(options.report_path);
-    out << report.dump(1) << "\n";
-    if (!out) {
-      std::fprintf(stderr, "daisy: cannot write the report %s\n", options.report_path.c_str());
-      if (exit_code == 0) exit_code = 1;
-    } else {
-      std::cout << "report: " << options.report_path << "\n";
-    }
-  }
+  const bool written = reportRun(
+      recorder,
+      [&](const std::string& vehicle, double t_s) {
+        if (auto recorded = recorder.recordedTruth(vehicle, t_s)) return recorded;
+        for (const scenario::Vehicle& v : scenario.vehicles)
+          if (v.id == vehicle && v.commanded) return std::optional<geometry::Pose>{};  // only the simulator knows
+        return from_scenario(vehicle, t_s);
+      },
+      options.report_path);
+  if (!written && exit_code == 0) exit_code = 1;
   const bool keep = exit_code != 0 || !options.run_dir.empty();
   if (keep && temporary_run_dir) std::fprintf(stderr, "daisy: logs kept in %s/logs\n", run_dir.c_str());
   cleanup(keep);

@@ -23,12 +23,7 @@ using Clock = std::chrono::steady_clock;
 
 transport::ParticipantOptions participantOptions(const InspectOptions& options, const char* name) {
   const transport::Backend backend = *transport::parseBackend(options.dds);
-  transport::ParticipantOptions p = options.loopback ? transport::ParticipantOptions::loopback(backend, options.domain)
-                                                     : transport::ParticipantOptions{};
-  p.backend = backend;
-  p.domain_id = options.domain;
-  p.name = name;
-  return p;
+  return runtime::participantOptionsFor(backend, options.domain, name, options.network);
 }
 
 /// A reader that only counts, type-erased.

@@ -1,4 +1,4 @@
-// daisy: `daisy demo greenhouse|mothership`, `daisy topics`, `daisy echo TOPIC`, `daisy health SERVICE`,
+// daisy: `daisy demo greenhouse|mothership`, `daisy watch`, `daisy topics`, `daisy echo TOPIC`, `daisy health SERVICE`,
 // `daisy scenario generate`
 // (tools/daisy/*.hpp).
 #include <cstdio>
@@ -14,6 +14,7 @@
 #include "generate.hpp"
 #include "inspect.hpp"
 #include "runtime/stop_signal.hpp"
+#include "watch.hpp"
 
 namespace {
 std::string executableDir(const char* argv0) {
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   try {
     switch (parsed.command_line->command) {
       case daisy::tools::Command::kDemo: return daisy::tools::runDemo(parsed.command_line->demo, stop);
+      case daisy::tools::Command::kWatch: return daisy::tools::runWatch(parsed.command_line->watch, stop);
       case daisy::tools::Command::kTopics: return daisy::tools::runTopics(parsed.command_line->inspect, stop);
       case daisy::tools::Command::kEcho: return daisy::tools::runEcho(parsed.command_line->inspect, stop);
       case daisy::tools::Command::kHealth: return daisy::tools::runHealth(parsed.command_line->inspect, stop);

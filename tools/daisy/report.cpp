@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iomanip>
 #include <set>
 #include <sstream>
@@ -488,12 +489,13 @@ nlohmann::json RunRecorder::buildReport(const VehicleTruthFn& truth) const {
   // Services: as supervised, with the counters of their newest heartbeat (matched by pid).
   json services = json::array();
   json died = json::array();
-  std::set<std::uint32_t> matched_pids;
-  auto countersOf = [&](std::uint32_t pid, std::string* state) {
+  // A heartbeat is a supervised process's when its pid and name match; the others (another tool's
+  // services, containers, where every service is pid 1) are told apart by their service id.
+  auto countersOf = [&](const std::function<bool(const msg::Heartbeat&)>& of, std::string* state) {
     json counters = json::object(), dropped = json::object();
     const msg::Heartbeat* newest = nullptr;
     for (const auto& [key, beat] : heartbeats_)
-      if (beat.pid == pid && (!newest || beat.stamp_ns > newest->stamp_ns)) newest = &beat;
+      if (of(beat) && (!newest || beat.stamp_ns > newest->stamp_ns)) newest = &beat;
     if (newest) {
       for (const msg::Counter& c : newest->counters) {
         counters[c.name] = c.value;
@@ -505,10 +507,18 @@ nlohmann::json RunRecorder::buildReport(const VehicleTruthFn& truth) const {
     }
     return std::make_pair(counters, dropped);
   };
+  const auto supervised = [&](const msg::Heartbeat& beat) {
+    return std::any_of(services_.begin(), services_.end(), [&](const ServiceRecord& s) {
+      return static_cast<std::uint32_t>(s.pid) == beat.pid && s.name == beat.service_name;
+    });
+  };
   for (const ServiceRecord& s : services_) {
     std::string state = "no heartbeat";
-    auto [counters, dropped] = countersOf(static_cast<std::uint32_t>(s.pid), &state);
-    matched_pids.insert(static_cast<std::uint32_t>(s.pid));
+    auto [counters, dropped] = countersOf(
+        [&](const msg::Heartbeat& beat) {
+          return beat.pid == static_cast<std::uint32_t>(s.pid) && beat.service_name == s.name;
+        },
+        &state);
     services.push_back({{"name", s.name},
                         {"pid", s.pid},
                         {"ended", s.ended},
@@ -519,14 +529,17 @@ nlohmann::json RunRecorder::buildReport(const VehicleTruthFn& truth) const {
                         {"counters", counters}});
     if (s.died) died.push_back(s.name);
   }
-  // Heartbeats of processes daisy did not start (another tool on the domain, a restarted service).
+  // Heartbeats of processes daisy did not start (another tool on the domain, a restarted service, containers).
+  std::set<std::uint64_t> listed;
   for (const auto& [key, beat] : heartbeats_) {
-    if (matched_pids.count(beat.pid)) continue;
-    matched_pids.insert(beat.pid);
+    if (supervised(beat) || !listed.insert(beat.service_id).second) continue;
     std::string state;
-    auto [counters, dropped] = countersOf(beat.pid, &state);
+    const std::uint64_t service_id = beat.service_id;
+    auto [counters, dropped] = countersOf(
+        [&](const msg::Heartbeat& other) { return other.service_id == service_id && !supervised(other); }, &state);
     services.push_back({{"name", beat.service_name},
                         {"pid", beat.pid},
+                        {"host", beat.host},
                         {"ended", "not supervised"},
                         {"died", false},
                         {"last_state", state},

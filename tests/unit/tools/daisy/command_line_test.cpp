@@ -81,7 +81,7 @@ TEST(CommandLine, TopicsAndEcho) {
   EXPECT_EQ(out.command_line->command, Command::kTopics);
   EXPECT_EQ(out.command_line->inspect.domain, 7u);
   EXPECT_DOUBLE_EQ(out.command_line->inspect.seconds, 1.5);
-  EXPECT_TRUE(out.command_line->inspect.loopback);
+  EXPECT_TRUE(out.command_line->inspect.network.loopback);
   EXPECT_EQ(out.command_line->inspect.dds, "cyclonedds");
   out = parse({"echo", "daisy/camera/wmr1-fwd/image", "--count", "3"});
   ASSERT_TRUE(out.command_line) << out.stderr_text;
