@@ -4,9 +4,9 @@ BUILD_DIR      ?= build
 ASAN_BUILD_DIR ?= build-asan
 JOBS           ?= $(shell nproc)
 GENERATOR      := $(shell command -v ninja >/dev/null 2>&1 && echo Ninja || echo "Unix Makefiles")
-CTEST_ARGS     ?= -LE 'long|acceptance'
+CTEST_ARGS     ?= -LE 'long|acceptance|image_from_source'
 
-.PHONY: all deps configure build test test-long test-acceptance test-asan bench demo paper-experiment format clean
+.PHONY: all deps configure build test test-long test-acceptance test-image test-asan bench demo paper-experiment format clean
 
 all: build
 
@@ -27,6 +27,10 @@ test: build
 # The long runs (label `long`, over an hour): 200 generated layouts.
 test-long: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -L long
+
+# The image built from source by docker/Dockerfile's whole multi-stage build, then deployed (tests/deploy).
+test-image: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -L image_from_source
 
 # The acceptance tests of open issues that do not hold yet (label `acceptance`).
 test-acceptance: build

@@ -7,7 +7,8 @@ the poses, kill -9 of the fusion service and its restart, `down` and `up` with t
 three robot projects beside one simulator project, and the mothership. Everything it made (containers,
 network, volumes, images, temporary files) is removed at the end, pass or fail.
 
-  deploy_test.py --source DIR --bin-dir DIR --outside-reader FILE [--keep-base-image] [--phases LIST]
+  deploy_test.py --source DIR --bin-dir DIR --outside-reader FILE [--from-source] [--keep-base-image]
+                 [--phases LIST]
 """
 import argparse
 import datetime
@@ -97,21 +98,27 @@ class Deployment:
         log(f"base image {BASE_IMAGE} made with debootstrap in {time.monotonic() - start:.0f} s")
 
     def build_image(self):
-        context = os.path.join(self.tmp, "context")
-        os.makedirs(os.path.join(context, "deploy"))
-        shutil.copytree(os.path.join(self.args.source, "docker"), os.path.join(context, "docker"))
-        for part in ("scenarios", "compose"):
-            shutil.copytree(os.path.join(self.args.source, "deploy", part), os.path.join(context, "deploy", part))
-        self.run([os.path.join(self.args.source, "docker", "collect-runtime.sh"), self.args.bin_dir,
-                  os.path.join(context, "dist")])
         start = time.monotonic()
-        self.podman("build", "--pull=never", "-f", os.path.join(context, "docker", "Dockerfile"), "--target",
-                    "runtime-prebuilt", "-t", self.image, context, timeout=900)
+        if self.args.from_source:
+            # The whole multi-stage build (target runtime) with the source as the context.
+            self.podman("build", "--pull=never", "-f", os.path.join(self.args.source, "docker", "Dockerfile"), "-t",
+                        self.image, self.args.source, timeout=7200)
+            target = "runtime, from source"
+        else:
+            context = os.path.join(self.tmp, "context")
+            os.makedirs(os.path.join(context, "deploy"))
+            shutil.copytree(os.path.join(self.args.source, "docker"), os.path.join(context, "docker"))
+            for part in ("scenarios", "compose"):
+                shutil.copytree(os.path.join(self.args.source, "deploy", part), os.path.join(context, "deploy", part))
+            self.run([os.path.join(self.args.source, "docker", "collect-runtime.sh"), self.args.bin_dir,
+                      os.path.join(context, "dist")])
+            self.podman("build", "--pull=never", "-f", os.path.join(context, "docker", "Dockerfile"), "--target",
+                        "runtime-prebuilt", "-t", self.image, context, timeout=900)
+            shutil.rmtree(context)
+            target = "runtime-prebuilt"
         self.image_built = True
         size = int(self.podman("image", "inspect", "--format", "{{.Size}}", self.image).stdout.strip())
-        log(f"image {self.image} (target runtime-prebuilt) built in {time.monotonic() - start:.0f} s, "
-            f"{size / 1e6:.0f} MB")
-        shutil.rmtree(context)
+        log(f"image {self.image} (target {target}) built in {time.monotonic() - start:.0f} s, {size / 1e6:.0f} MB")
         # Every executable starts in the image (its libraries are all there).
         for exe in ("daisy", "daisy-sim", "daisy-camera", "daisy-feature", "daisy-homography", "daisy-fusion",
                     "daisy-servo"):
@@ -335,6 +342,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--source", required=True)
     ap.add_argument("--bin-dir", required=True)
+    ap.add_argument("--from-source", action="store_true",
+                    help="build the image's default target from the source (the whole multi-stage build)")
     ap.add_argument("--outside-reader", required=True)
     ap.add_argument("--keep-base-image", action="store_true", help="leave the debootstrap image made for the test")
     ap.add_argument("--phases", default="greenhouse,fleet,mothership")

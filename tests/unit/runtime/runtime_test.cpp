@@ -102,6 +102,58 @@ TEST(Service, ParsesCommonOptionsAndConfigFile) {
   std::filesystem::remove_all(dir);
 }
 
+// What compose files give every container: DAISY_* defaults, a mounted network file; the command line
+// still comes first, then the --config files, then the environment.
+TEST(Service, EnvironmentAndNetworkFilesGiveDefaults) {
+  const auto dir = std::filesystem::temp_directory_path() / ("daisy_runtime_env_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto network = dir / "network.toml";
+  std::ofstream(network) << "no-shared-memory = true\nno-multicast = true\npeer = [\"127.0.0.1\", \"localhost\"]\n";
+  const auto service_file = dir / "service.toml";
+  std::ofstream(service_file) << "heartbeat-period = 0.5\n";
+  ::setenv("DAISY_DOMAIN", "23", 1);
+  ::setenv("DAISY_CONFIG", network.c_str(), 1);
+  {
+    Service service("env", "test");
+    EXPECT_EQ(parseArgs(service, {"--config", service_file.string()}), std::nullopt);
+    const auto p = service.participantOptions();
+    EXPECT_EQ(p.domain_id, 23u);
+    EXPECT_DOUBLE_EQ(service.options().heartbeat_period_s, 0.5);
+    EXPECT_TRUE(p.shared_memory);  // --config replaces DAISY_CONFIG: env3 gives both files
+  }
+  {
+    Service service("env2", "test");
+    EXPECT_EQ(parseArgs(service, {"--domain", "5"}), std::nullopt);
+    const auto p = service.participantOptions();
+    EXPECT_EQ(p.domain_id, 5u);  // the command line wins over DAISY_DOMAIN
+    EXPECT_FALSE(p.shared_memory);
+    EXPECT_FALSE(p.multicast);
+    EXPECT_EQ(p.peers, (std::vector<std::string>{"127.0.0.1", "127.0.0.1"}));  // localhost resolved
+  }
+  {
+    Service service("env3", "test");
+    EXPECT_EQ(parseArgs(service, {"--config", network.string(), "--config", service_file.string()}), std::nullopt);
+    EXPECT_FALSE(service.participantOptions().shared_memory);
+    EXPECT_DOUBLE_EQ(service.options().heartbeat_period_s, 0.5);
+  }
+  ::setenv("DAISY_CONFIG", (dir / "missing.toml").c_str(), 1);
+  {
+    Service service("env4", "test");
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(parseArgs(service, {}), 2);
+    EXPECT_NE(testing::internal::GetCapturedStderr().find("DAISY_CONFIG"), std::string::npos);
+  }
+  ::unsetenv("DAISY_CONFIG");
+  {
+    Service service("env5", "test");
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(parseArgs(service, {"--peer", "no-such-host.invalid"}), 2);
+    EXPECT_NE(testing::internal::GetCapturedStderr().find("no-such-host.invalid"), std::string::npos);
+  }
+  ::unsetenv("DAISY_DOMAIN");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Service, BadInputEndsWithExitCode2) {
   const auto dir = std::filesystem::temp_directory_path() / ("daisy_runtime_bad_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+
 namespace daisy::tools {
 namespace {
 
@@ -104,6 +107,33 @@ TEST(CommandLine, HealthNamesAServiceAndWaitsTenSecondsAtMost) {
   EXPECT_DOUBLE_EQ(out.command_line->inspect.window_s, 0.5);
   EXPECT_EQ(parse({"health"}).exit_code, 2);
   EXPECT_EQ(parse({"health", "sim", "--window", "nan"}).exit_code, 2);
+}
+
+TEST(CommandLine, WatchAndTheNetworkFile) {
+  const std::string file = ::testing::TempDir() + "/daisy_watch_network.toml";
+  std::ofstream(file) << "no-multicast = true\npeer = [\"10.0.0.7\"]\nno-shared-memory = true\n";
+  auto out = parse({"watch", "--domain", "9", "--config", file, "--duration", "3", "--report", "r.json"});
+  ASSERT_TRUE(out.command_line) << out.stderr_text;
+  EXPECT_EQ(out.command_line->command, Command::kWatch);
+  const WatchOptions& watch = out.command_line->watch;
+  EXPECT_EQ(watch.join.domain, 9u);
+  EXPECT_EQ(*watch.duration_s, 3.0);
+  EXPECT_EQ(watch.report_path, "r.json");
+  EXPECT_TRUE(watch.join.network.no_multicast);
+  EXPECT_TRUE(watch.join.network.no_shared_memory);
+  EXPECT_EQ(watch.join.network.peers, std::vector<std::string>{"10.0.0.7"});
+  // An option given on the command line wins over the file.
+  out = parse({"health", "fusion/wmr1", "--config", file, "--peer", "10.0.0.8"});
+  ASSERT_TRUE(out.command_line) << out.stderr_text;
+  EXPECT_EQ(out.command_line->inspect.network.peers, std::vector<std::string>{"10.0.0.8"});
+  EXPECT_TRUE(out.command_line->inspect.network.no_multicast);
+  // A key that is not a network option is named.
+  std::ofstream(file) << "camera = \"x\"\n";
+  out = parse({"topics", "--config", file});
+  EXPECT_FALSE(out.command_line);
+  EXPECT_EQ(out.exit_code, 2);
+  EXPECT_NE(out.stderr_text.find("camera"), std::string::npos) << out.stderr_text;
+  std::remove(file.c_str());
 }
 
 TEST(CommandLine, ScenarioGenerateNeedsASeedAndAFile) {
