@@ -21,7 +21,7 @@ set_target_properties(deploy_outside_pose_reader PROPERTIES RUNTIME_OUTPUT_DIREC
 add_test(NAME deploy_compose
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy_test.py --source ${PROJECT_SOURCE_DIR}
                  --bin-dir ${CMAKE_BINARY_DIR}/bin --outside-reader $<TARGET_FILE:deploy_outside_pose_reader>)
-set_tests_properties(deploy_compose PROPERTIES LABELS "deploy" TIMEOUT 1500 RUN_SERIAL TRUE)
+set_tests_properties(deploy_compose PROPERTIES LABELS "deploy" TIMEOUT 1500 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 
 # The image built from source by its own multi-stage Dockerfile (target runtime), then the greenhouse
 # phase: too long for CI beside the rest (label image_from_source, left out of `make test`; run it with
@@ -30,4 +30,5 @@ add_test(NAME deploy_image_from_source
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy_test.py --source ${PROJECT_SOURCE_DIR}
                  --bin-dir ${CMAKE_BINARY_DIR}/bin --outside-reader $<TARGET_FILE:deploy_outside_pose_reader>
                  --from-source --phases greenhouse)
-set_tests_properties(deploy_image_from_source PROPERTIES LABELS "image_from_source" TIMEOUT 7200 RUN_SERIAL TRUE)
+set_tests_properties(deploy_image_from_source PROPERTIES LABELS "image_from_source" TIMEOUT 7200 RUN_SERIAL TRUE
+  SKIP_RETURN_CODE 77)

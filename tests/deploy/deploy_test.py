@@ -36,6 +36,7 @@ runtime = "runc"
 BASE_IMAGE = "docker.io/library/debian:bookworm"
 
 failures = []
+SKIPPED = 77  # ctest's SKIP_RETURN_CODE for this test
 
 
 def log(text):
@@ -84,18 +85,11 @@ class Deployment:
 
     # --- image
     def make_base_image(self):
-        if self.podman("image", "exists", BASE_IMAGE, check_rc=False, quiet=True).returncode == 0:
-            return
-        rootfs = os.path.join(self.tmp, "rootfs")
         start = time.monotonic()
-        self.run(["debootstrap", "--variant=minbase", "bookworm", rootfs], timeout=900)
-        tar = subprocess.Popen(["tar", "-C", rootfs, "-c", "."], stdout=subprocess.PIPE)
-        subprocess.run(["podman", "import", "-", BASE_IMAGE], stdin=tar.stdout, env=self.env, check=True,
-                       stdout=subprocess.DEVNULL)
-        tar.wait()
-        shutil.rmtree(rootfs)
-        self.made_base_image = not self.args.keep_base_image
-        log(f"base image {BASE_IMAGE} made with debootstrap in {time.monotonic() - start:.0f} s")
+        made = self.run([os.path.join(self.args.source, "tests", "deploy", "make_base_image.sh")], timeout=900)
+        if made.stdout.strip() == "made":
+            self.made_base_image = not self.args.keep_base_image
+            log(f"base image {BASE_IMAGE} made with debootstrap in {time.monotonic() - start:.0f} s")
 
     def build_image(self):
         start = time.monotonic()
@@ -353,6 +347,9 @@ def main():
     if os.geteuid() != 0:
         log("deploy_test: needs root (podman networks)")
         return 1
+    if os.path.exists("/run/.containerenv") or os.path.exists("/.dockerenv"):
+        log("deploy_test: skipped inside a container (podman would have to run nested)")
+        return SKIPPED
     for tool in ("podman", "podman-compose", "debootstrap", "runc"):
         if shutil.which(tool) is None:
             log(f"deploy_test: {tool} is missing (scripts/debian-packages.txt installs it)")
