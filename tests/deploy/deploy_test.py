@@ -293,8 +293,10 @@ def greenhouse(d):
 def fleet(d):
     sim_project = f"{d.lan}-sim"
     scenario = "/usr/share/daisy/scenarios/greenhouse-fleet.json"
+    # wmr3's services on Cyclone DDS, the others and the simulator on Fast DDS: one fleet, two vendors.
     for vehicle in ("wmr1", "wmr2", "wmr3"):
-        d.up(f"{d.lan}-{vehicle}", ["robot.yml"], VEHICLE=vehicle, DAISY_SCENARIO=scenario)
+        d.up(f"{d.lan}-{vehicle}", ["robot.yml"], VEHICLE=vehicle, DAISY_SCENARIO=scenario,
+             DAISY_DDS="cyclonedds" if vehicle == "wmr3" else "fastdds")
     d.up(sim_project, ["greenhouse.yml"], DAISY_SCENARIO=scenario)
     check(d.wait_healthy(d.container(sim_project, "sim")), "fleet: the simulator's health check passes")
     d.watch("fleet.json", 45, "greenhouse-fleet.json")
@@ -347,8 +349,9 @@ def main():
     if os.geteuid() != 0:
         log("deploy_test: needs root (podman networks)")
         return 1
-    if os.path.exists("/run/.containerenv") or os.path.exists("/.dockerenv"):
-        log("deploy_test: skipped inside a container (podman would have to run nested)")
+    if os.environ.get("DAISY_DEPLOY_TEST") == "skip":
+        # Set by make_test_in_container.sh: there podman would have to run nested.
+        log("deploy_test: skipped (DAISY_DEPLOY_TEST=skip)")
         return SKIPPED
     for tool in ("podman", "podman-compose", "debootstrap", "runc"):
         if shutil.which(tool) is None:

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs the README's set-up and test command in a fresh debian:bookworm container with the container's
 # default 64 MB /dev/shm, as a new user would: the committed tree (git archive HEAD), as root,
-# --privileged for the tests that make network namespaces; tests/deploy skips itself there (podman
-# would run nested). Removes the container and, when it made it, the base image.
+# --privileged for the tests that make network namespaces; tests/deploy is skipped there
+# (DAISY_DEPLOY_TEST=skip: podman would have to run nested). Removes the container and, when it made it, the base image.
 #   tests/deploy/make_test_in_container.sh [COMMAND]     (default: CI=true bash .ci/run)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -20,5 +20,5 @@ cleanup() {
 }
 trap cleanup EXIT
 git -C "$source_dir" archive --format=tar HEAD |
-  podman run -i --name "$name" --privileged docker.io/library/debian:bookworm \
+  podman run -i --name "$name" --privileged -e DAISY_DEPLOY_TEST=skip docker.io/library/debian:bookworm \
     bash -c "mkdir -p /work/daisy && tar -x -C /work/daisy && cd /work/daisy && df -h /dev/shm && $command"

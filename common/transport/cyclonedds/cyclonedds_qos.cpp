@@ -14,7 +14,11 @@ std::string configXml(const ParticipantOptions& options) {
     for (const auto& address : options.interfaces) xml << "<NetworkInterface address=\"" << address << "\"/>";
     xml << "</Interfaces>";
   }
-  xml << "<AllowMulticast>" << (options.multicast ? "default" : "false") << "</AllowMulticast>";
+  // Multicast for discovery only, data by unicast: Debian's Fast DDS 2.9.1 aborts (an assertion in its
+  // statistics, OutputTrafficManager) when it sends to the multicast data locator a Cyclone reader
+  // announces, as the simulator did in a compose fleet; and images sent to every host of a Wi-Fi are
+  // a flood.
+  xml << "<AllowMulticast>" << (options.multicast ? "spdp" : "false") << "</AllowMulticast>";
   xml << "<MaxMessageSize>" << options.large.max_message_bytes << "B</MaxMessageSize>";
   xml << "<FragmentSize>" << options.large.fragment_bytes << "B</FragmentSize>";
   // A retransmitted fragment must fit in one retransmit message, else a lost fragment stalls
