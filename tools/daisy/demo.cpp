@@ -289,7 +289,7 @@ int runDemo(const DemoOptions& options, runtime::StopSignal& stop) {
           if (v.id == vehicle && v.commanded) return std::optional<geometry::Pose>{};  // only the simulator knows
         return from_scenario(vehicle, t_s);
       },
-      options.report_path);
+      options.report_path, "daisy demo");
   if (!written && exit_code == 0) exit_code = 1;
   const bool keep = exit_code != 0 || !options.run_dir.empty();
   if (keep && temporary_run_dir) std::fprintf(stderr, "daisy: logs kept in %s/logs\n", run_dir.c_str());

@@ -555,7 +555,7 @@ nlohmann::json RunRecorder::buildReport(const VehicleTruthFn& truth) const {
 std::string summaryText(const json& report) {
   std::ostringstream out;
   const json& summary = report.at("summary");
-  out << "daisy demo: scenario " << report.value("scenario", "?") << " on " << report.value("dds", "?")
+  out << report.value("tool", "daisy demo") << ": scenario " << report.value("scenario", "?") << " on " << report.value("dds", "?")
       << " (domain " << summary.value("domain", 0) << "), primary estimator " << summary.value("estimator", "?")
       << ", poses up to t = " << fixed(summary.value("last_pose_t", json()), 1.0, 1, "s") << "\n";
   for (const json& v : summary.at("vehicles")) {

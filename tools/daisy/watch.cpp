@@ -59,8 +59,10 @@ void subscribeRun(RunMonitor& m, RunRecorder& recorder) {
                                                 }));
 }
 
-bool reportRun(const RunRecorder& recorder, const VehicleTruthFn& truth, const std::string& report_path) {
-  const nlohmann::json report = recorder.buildReport(truth);
+bool reportRun(const RunRecorder& recorder, const VehicleTruthFn& truth, const std::string& report_path,
+               const std::string& tool) {
+  nlohmann::json report = recorder.buildReport(truth);
+  report["tool"] = tool;
   std::cout << summaryText(report) << std::flush;
   if (report_path.empty()) return true;
   if (const std::string problem = runtime::writeFileAtomically(report_path, report.dump(1) + "\n"); !problem.empty()) {
@@ -127,7 +129,7 @@ int runWatch(const WatchOptions& options, runtime::StopSignal& stop) {
   monitor.reset();  // stop receiving before the report
   const bool written = reportRun(
       recorder, [&](const std::string& vehicle, double t_s) { return recorder.recordedTruth(vehicle, t_s); },
-      options.report_path);
+      options.report_path, "daisy watch");
   if (!written) return 1;
   if (poses == 0) {
     std::fprintf(stderr, "daisy watch: no pose received\n");

@@ -37,9 +37,10 @@ std::unique_ptr<RunMonitor> joinDomain(const transport::ParticipantOptions& opti
 /// Records poses, map targets, detections, UAV errors, commands and the simulator's truth into `recorder`.
 void subscribeRun(RunMonitor& monitor, RunRecorder& recorder);
 
-/// Builds the report with `truth`, prints its summary and writes it to `report_path` (when not empty).
-/// Returns false when the report could not be written.
-bool reportRun(const RunRecorder& recorder, const VehicleTruthFn& truth, const std::string& report_path);
+/// Builds the report with `truth`, prints its summary and writes it to `report_path` (when not empty);
+/// `tool` ("daisy demo", "daisy watch") heads both. Returns false when the report could not be written.
+bool reportRun(const RunRecorder& recorder, const VehicleTruthFn& truth, const std::string& report_path,
+               const std::string& tool);
 
 /// Runs `daisy watch`. Returns 0, 1 when nothing was received, 2 for bad options or files.
 int runWatch(const WatchOptions& options, runtime::StopSignal& stop);
