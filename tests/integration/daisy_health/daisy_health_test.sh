@@ -21,13 +21,16 @@ for dds in fastdds cyclonedds; do
   "$bin/daisy-fusion" "${common[@]}" --instance fusion/wmr1 --vehicle wmr1 > "$tmp/fusion-$dds.log" 2>&1 &
   pids+=($!)
   health=("$bin/daisy" health --dds "$dds" --domain "$domain" --loopback --window 1)
+  # The verdict, without the one line Fast DDS participants log where /dev/shm is too small for
+  # shared memory (a container's default 64 MB).
+  verdict() { grep -v '^daisy transport: Fast DDS without shared memory' <<<"$1"; }
 
-  out="$("${health[@]}" sim 2>&1)"; rc=$?
+  out="$("${health[@]}" sim 2>&1)"; rc=$?; out="$(verdict "$out")"
   [ "$rc" -eq 0 ] && [[ "$out" == "sim: working (published."* ]] && ok "$dds: $out" || fail "$dds: sim: exit $rc: $out"
-  out="$("${health[@]}" fusion/wmr1 2>&1)"; rc=$?
+  out="$("${health[@]}" fusion/wmr1 2>&1)"; rc=$?; out="$(verdict "$out")"
   [ "$rc" -eq 1 ] && [[ "$out" == "fusion/wmr1: took no input and published nothing in "* ]] && ok "$dds: $out" ||
     fail "$dds: fusion without input: exit $rc: $out"
-  out="$("${health[@]}" nobody --timeout 2 2>&1)"; rc=$?
+  out="$("${health[@]}" nobody --timeout 2 2>&1)"; rc=$?; out="$(verdict "$out")"
   [ "$rc" -eq 1 ] && [ "$out" = "nobody: no heartbeat within 2.0 s" ] && ok "$dds: $out" || fail "$dds: nobody: exit $rc: $out"
 
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
