@@ -69,6 +69,7 @@ class Deployment:
         self.projects = []  # (name, files, env)
         self.made_base_image = False
         self.image_built = False
+        self.stages = []  # untagged images of the build stage (--from-source)
 
     # --- commands
     def run(self, cmd, env=None, check_rc=True, timeout=600, quiet=False):
@@ -94,9 +95,13 @@ class Deployment:
     def build_image(self):
         start = time.monotonic()
         if self.args.from_source:
-            # The whole multi-stage build (target runtime) with the source as the context.
+            # The whole multi-stage build (target runtime) with the source as the context. The build stage
+            # stays behind as an untagged image: removed with the rest.
+            before = set(self.podman("images", "-a", "-q", "--no-trunc").stdout.split())
             self.podman("build", "--pull=never", "-f", os.path.join(self.args.source, "docker", "Dockerfile"), "-t",
                         self.image, self.args.source, timeout=7200)
+            after = self.podman("images", "-q", "--no-trunc", "--filter", "dangling=true").stdout.split()
+            self.stages = [i for i in after if i not in before]
             target = "runtime, from source"
         else:
             context = os.path.join(self.tmp, "context")
@@ -197,7 +202,7 @@ class Deployment:
                 self.podman("volume", "rm", "-f", volume, check_rc=False, quiet=True)
         self.podman("network", "rm", "-f", self.lan, check_rc=False, quiet=True)
         if self.image_built:
-            self.podman("rmi", "-f", self.image, check_rc=False, quiet=True)
+            self.podman("rmi", "-f", self.image, *self.stages, check_rc=False, quiet=True)
         if self.made_base_image:
             self.podman("rmi", "-f", BASE_IMAGE, check_rc=False, quiet=True)
         shutil.rmtree(self.tmp, ignore_errors=True)
