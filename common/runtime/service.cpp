@@ -1,6 +1,4 @@
 #include "runtime/service.hpp"
-
-#include <filesystem>
 #include "runtime/number_checks.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -8,6 +6,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
 
