@@ -88,7 +88,8 @@ class Deployment:
     def make_base_image(self):
         start = time.monotonic()
         made = self.run([os.path.join(self.args.source, "tests", "deploy", "make_base_image.sh")], timeout=900)
-        if made.stdout.strip() == "made":
+        lines = made.stdout.strip().splitlines()  # debootstrap's progress comes first, on stderr
+        if lines and lines[-1] == "made":
             self.made_base_image = not self.args.keep_base_image
             log(f"base image {BASE_IMAGE} made with debootstrap in {time.monotonic() - start:.0f} s")
 
