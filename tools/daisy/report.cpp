@@ -507,18 +507,15 @@ nlohmann::json RunRecorder::buildReport(const VehicleTruthFn& truth) const {
     }
     return std::make_pair(counters, dropped);
   };
+  const auto beatOf = [](const ServiceRecord& s, const msg::Heartbeat& beat) {
+    return static_cast<std::uint32_t>(s.pid) == beat.pid && s.name == beat.service_name;
+  };
   const auto supervised = [&](const msg::Heartbeat& beat) {
-    return std::any_of(services_.begin(), services_.end(), [&](const ServiceRecord& s) {
-      return static_cast<std::uint32_t>(s.pid) == beat.pid && s.name == beat.service_name;
-    });
+    return std::any_of(services_.begin(), services_.end(), [&](const ServiceRecord& s) { return beatOf(s, beat); });
   };
   for (const ServiceRecord& s : services_) {
     std::string state = "no heartbeat";
-    auto [counters, dropped] = countersOf(
-        [&](const msg::Heartbeat& beat) {
-          return beat.pid == static_cast<std::uint32_t>(s.pid) && beat.service_name == s.name;
-        },
-        &state);
+    auto [counters, dropped] = countersOf([&](const msg::Heartbeat& beat) { return beatOf(s, beat); }, &state);
     services.push_back({{"name", s.name},
                         {"pid", s.pid},
                         {"ended", s.ended},
