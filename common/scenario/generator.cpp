@@ -1,5 +1,6 @@
 #include "scenario/generator.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -310,9 +311,11 @@ Json mothershipScenario(Draw& d, std::uint64_t seed) {
   for (int i = 1; i <= drones; ++i) {
     const std::string id = "uav" + std::to_string(i);
     const Eigen::Vector3d start = Eigen::Vector3d(d.uniform(1, 2.5), 0, 0);
-    const Eigen::Matrix3d around = geometry::yawRotation(2 * M_PI * (i - 1) / drones + d.uniform(-0.5, 0.5));
-    const Eigen::Vector3d start_G = around * start + Eigen::Vector3d(0, 0, d.uniform(1, 2.5));
-    const Eigen::Vector3d desired_G(d.uniform(-1.5, 1.5), d.uniform(-1.5, 1.5), d.uniform(1.2, 2.2));
+    const double bearing = 2 * M_PI * (i - 1) / drones + d.uniform(-0.5, 0.5);
+    const Eigen::Vector3d start_G = geometry::yawRotation(bearing) * start + Eigen::Vector3d(0, 0, d.uniform(1, 2.5));
+    // Each drone's goal in its own sector around the reference object, so that most ways there pass by it.
+    const Eigen::Vector3d desired_G = geometry::yawRotation(bearing + d.uniform(-1, 1)) * Eigen::Vector3d(d.uniform(0.8, 1.8), 0, 0) +
+                                      Eigen::Vector3d(0, 0, d.uniform(1.2, 2.2));
     Json drone{{"id", id}, {"kind", "air"}, {"commanded", true}, {"tilt_noise_deg", tilt_noise},
                {"trajectory", Json::array({Json{{"t", 0}, {"position", vec(start_G)},
                                                 {"quaternion_wxyz", quaternion(geometry::yawRotation(d.uniform(-30, 30) * kDeg))}}})},
@@ -370,6 +373,25 @@ bool feasible(const Scenario& s, GeneratedKind kind) {
     if (!s.reference_camera_pose || !apart(camera.intrinsics, *s.reference_camera_pose, placedTargets(s, 0, true), 20))
       return false;
     if (!apart(camera.intrinsics, cameraPoseAt(mother, camera, 0), placedTargets(s, 0, false), 20)) return false;
+    // Nor does a drone hide the reference object on its way to its goal (the straight line between): the
+    // paper's errors need F* in every image, and without them every drone holds where it is, the one in
+    // front of F* too.
+    for (double t = 0; t <= mother.trajectory.back().t_s; t += 1.0) {
+      const Pose T_G_C = cameraPoseAt(mother, camera, t);
+      for (std::size_t i = 1; i < s.targets.size(); ++i) {
+        const Vehicle& drone = s.vehicles.at(i);
+        const Pose start = vehiclePoseAt(drone, 0);
+        const Eigen::Quaterniond q0(start.linear()), q1(drone.desired_pose->linear());
+        for (double u = 0; u <= 1.0; u += 0.05) {
+          Pose T_G_V = Pose::Identity();
+          T_G_V.linear() = q0.slerp(u, q1).toRotationMatrix();
+          T_G_V.translation() = (1 - u) * start.translation() + u * drone.desired_pose->translation();
+          Target at = s.targets[i];
+          at.T_G_T = T_G_V * at.T_V_T;
+          if (!apart(camera.intrinsics, T_G_C, {s.targets.front(), at}, 20)) return false;
+        }
+      }
+    }
     for (double t = 0; t <= mother.trajectory.back().t_s; t += 1.0) {
       const Pose T_G_C = cameraPoseAt(mother, camera, t);
       if (!sees(camera.intrinsics, T_G_C, s.targets.front(), kMinTagPx)) return false;

@@ -88,6 +88,9 @@ void SimVehicle::advanceTo(double t_s) {
   if (vehicle_->commanded) {
     // Exact for a constant command: yaw turns at w_z while the body-frame velocity turns with it.
     const double dt = std::max(0.0, t_s - t_s_);
+    // A command at the current time changes the velocity, not the pose the camera saw: the tilt is drawn
+    // again only when time moves on.
+    const bool moved = t_s > t_s_;
     const bool fresh = t_s - command_t_s_ <= kCommandTimeout_s;
     const Eigen::Vector3d v = fresh ? command_v_V_ : Eigen::Vector3d::Zero();
     const double w_z = fresh ? command_w_V_.z() : 0.0;
@@ -108,15 +111,14 @@ void SimVehicle::advanceTo(double t_s) {
     const Eigen::Matrix3d level = Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     v_G_ = level * v;
     w_G_ = Eigen::Vector3d(0, 0, w_z);
-    Eigen::Matrix3d tilt = Eigen::Matrix3d::Identity();
-    if (vehicle_->tilt_noise_rad > 0) {
+    if (moved && vehicle_->tilt_noise_rad > 0) {
       const double roll = vehicle_->tilt_noise_rad * normal(noise_state_);
       const double pitch = vehicle_->tilt_noise_rad * normal(noise_state_);
-      tilt = (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                 .toRotationMatrix();
+      tilt_ = (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                  .toRotationMatrix();
     }
     T_G_V_ = geometry::Pose::Identity();
-    T_G_V_.linear() = level * tilt;
+    T_G_V_.linear() = level * tilt_;
     T_G_V_.translation() = position_G_;
     return;
   }

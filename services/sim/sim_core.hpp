@@ -91,6 +91,7 @@ class SimVehicle {
   Eigen::Vector3d command_w_V_ = Eigen::Vector3d::Zero();
   double command_t_s_ = -1e300;
   std::uint64_t noise_state_ = 0;
+  Eigen::Matrix3d tilt_ = Eigen::Matrix3d::Identity();  ///< the tilt noise drawn when time last moved on
   Eigen::Vector3d v_G_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_G_ = Eigen::Vector3d::Zero();
 };
