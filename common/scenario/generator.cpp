@@ -330,10 +330,25 @@ Json mothershipScenario(Draw& d, std::uint64_t seed) {
               {"reference_camera_pose", pose({d.uniform(-0.3, 0.3), d.uniform(-0.3, 0.3), height - 0.2 + d.uniform(-0.2, 0.2)}, R_ref)}};
 }
 
+/// A mothership's tag must show a tilt of kMothershipTiltRad, the pose bound of the generated tests (no
+/// published pose more than 2 deg off), as at least kMothershipTiltPx of change in its sides' lengths.
+/// A tag s px across, tilted by θ, has its near side longer than its far side by about s²θ/f px (f the
+/// focal length), and a single tag's tilt is no better than that difference is measured. 0.2 px is a
+/// chosen margin, not a measured limit: it keeps the references of 30-45 px out of the layouts, whose
+/// mothership poses were 4-10 deg off.
+constexpr double kMothershipTiltRad = 2.0 * kDeg;
+constexpr double kMothershipTiltPx = 0.2;
+
 /// A target at its pose in G (a mounted one where its vehicle is at `T_G_V`).
 bool sees(const geometry::CameraModel& K, const Pose& T_G_C, const Target& target, double min_px) {
   const auto seen = projectTarget(K, T_G_C, target);
   return seen.in_front && seen.facing && seen.inside_image && seen.min_side_px >= min_px;
+}
+
+/// Whether the target, seen from T_G_C, resolves a tilt of kMothershipTiltRad (see there).
+bool resolvesTilt(const geometry::CameraModel& K, const Pose& T_G_C, const Target& target) {
+  const double s = projectTarget(K, T_G_C, target).min_side_px;
+  return s * s * kMothershipTiltRad / K.fx >= kMothershipTiltPx;
 }
 
 /// The image boxes of `targets` seen from T_G_C are apart by at least `margin_px` (no tag hides another).
@@ -394,13 +409,15 @@ bool feasible(const Scenario& s, GeneratedKind kind) {
     }
     for (double t = 0; t <= mother.trajectory.back().t_s; t += 1.0) {
       const Pose T_G_C = cameraPoseAt(mother, camera, t);
-      if (!sees(camera.intrinsics, T_G_C, s.targets.front(), kMinTagPx)) return false;
+      if (!sees(camera.intrinsics, T_G_C, s.targets.front(), kMinTagPx) ||
+          !resolvesTilt(camera.intrinsics, T_G_C, s.targets.front()))
+        return false;
       for (std::size_t i = 1; i < s.targets.size(); ++i) {
         const Vehicle& drone = s.vehicles.at(i);
         for (const Pose& T_G_V : {vehiclePoseAt(drone, 0), *drone.desired_pose}) {
           Target at = s.targets[i];
           at.T_G_T = T_G_V * at.T_V_T;
-          if (!sees(camera.intrinsics, T_G_C, at, kMinTagPx)) return false;
+          if (!sees(camera.intrinsics, T_G_C, at, kMinTagPx) || !resolvesTilt(camera.intrinsics, T_G_C, at)) return false;
         }
       }
     }

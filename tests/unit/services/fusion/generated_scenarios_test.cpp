@@ -147,8 +147,11 @@ TEST(GeneratedScenarios, MothershipsSteerEveryDroneToItsDesiredPose) {
   // truth, every drone ending within 2 cm of its desired position.
   const auto [first, last] = seedRange();
   std::vector<SeedOutcome> outcomes;
-  for (int seed = first; seed <= last; ++seed) {
-    const scenario::Scenario site = scenario::generateScenario(scenario::GeneratedKind::kMothership, static_cast<std::uint64_t>(seed));
+  const char* file = std::getenv("DAISY_SCENARIO_FILE");  // one scenario file instead of the seeds
+  for (int seed = first; seed <= (file ? first : last); ++seed) {
+    const scenario::Scenario site =
+        file ? *scenario::loadScenario(file).scenario
+             : scenario::generateScenario(scenario::GeneratedKind::kMothership, static_cast<std::uint64_t>(seed));
     const auto figures = testing::replayMothership(site);
     SeedOutcome o;
     o.seed = seed;
