@@ -388,25 +388,11 @@ bool feasible(const Scenario& s, GeneratedKind kind) {
     if (!s.reference_camera_pose || !apart(camera.intrinsics, *s.reference_camera_pose, placedTargets(s, 0, true), 20))
       return false;
     if (!apart(camera.intrinsics, cameraPoseAt(mother, camera, 0), placedTargets(s, 0, false), 20)) return false;
-    // Nor does a drone hide the reference object on its way to its goal (the straight line between): the
-    // paper's errors need F* in every image, and without them every drone holds where it is, the one in
-    // front of F* too.
-    for (double t = 0; t <= mother.trajectory.back().t_s; t += 1.0) {
-      const Pose T_G_C = cameraPoseAt(mother, camera, t);
-      for (std::size_t i = 1; i < s.targets.size(); ++i) {
-        const Vehicle& drone = s.vehicles.at(i);
-        const Pose start = vehiclePoseAt(drone, 0);
-        const Eigen::Quaterniond q0(start.linear()), q1(drone.desired_pose->linear());
-        for (double u = 0; u <= 1.0; u += 0.05) {
-          Pose T_G_V = Pose::Identity();
-          T_G_V.linear() = q0.slerp(u, q1).toRotationMatrix();
-          T_G_V.translation() = (1 - u) * start.translation() + u * drone.desired_pose->translation();
-          Target at = s.targets[i];
-          at.T_G_T = T_G_V * at.T_V_T;
-          if (!apart(camera.intrinsics, T_G_C, {s.targets.front(), at}, 20)) return false;
-        }
-      }
-    }
+    const auto carried = [&](std::size_t i, const Pose& T_G_V) {  // drone i's tag with the drone at T_G_V
+      Target at = s.targets[i];
+      at.T_G_T = T_G_V * at.T_V_T;
+      return at;
+    };
     for (double t = 0; t <= mother.trajectory.back().t_s; t += 1.0) {
       const Pose T_G_C = cameraPoseAt(mother, camera, t);
       if (!sees(camera.intrinsics, T_G_C, s.targets.front(), kMinTagPx) ||
@@ -414,10 +400,20 @@ bool feasible(const Scenario& s, GeneratedKind kind) {
         return false;
       for (std::size_t i = 1; i < s.targets.size(); ++i) {
         const Vehicle& drone = s.vehicles.at(i);
-        for (const Pose& T_G_V : {vehiclePoseAt(drone, 0), *drone.desired_pose}) {
-          Target at = s.targets[i];
-          at.T_G_T = T_G_V * at.T_V_T;
+        const Pose start = vehiclePoseAt(drone, 0);
+        for (const Pose& T_G_V : {start, *drone.desired_pose}) {
+          const Target at = carried(i, T_G_V);
           if (!sees(camera.intrinsics, T_G_C, at, kMinTagPx) || !resolvesTilt(camera.intrinsics, T_G_C, at)) return false;
+        }
+        // Nor does a drone hide the reference object on its way to its goal (the straight line between):
+        // the paper's errors need F* in every image, and without them every drone holds where it is, the
+        // one in front of F* too.
+        const Eigen::Quaterniond q0(start.linear()), q1(drone.desired_pose->linear());
+        for (double u = 0; u <= 1.0; u += 0.05) {
+          Pose T_G_V = Pose::Identity();
+          T_G_V.linear() = q0.slerp(u, q1).toRotationMatrix();
+          T_G_V.translation() = (1 - u) * start.translation() + u * drone.desired_pose->translation();
+          if (!apart(camera.intrinsics, T_G_C, {s.targets.front(), carried(i, T_G_V)}, 20)) return false;
         }
       }
     }

@@ -88,9 +88,6 @@ void SimVehicle::advanceTo(double t_s) {
   if (vehicle_->commanded) {
     // Exact for a constant command: yaw turns at w_z while the body-frame velocity turns with it.
     const double dt = std::max(0.0, t_s - t_s_);
-    // A command at the current time changes the velocity, not the pose the camera saw: the tilt is drawn
-    // again only when time moves on.
-    const bool moved = t_s > t_s_;
     const bool fresh = t_s - command_t_s_ <= kCommandTimeout_s;
     const Eigen::Vector3d v = fresh ? command_v_V_ : Eigen::Vector3d::Zero();
     const double w_z = fresh ? command_w_V_.z() : 0.0;
@@ -111,7 +108,9 @@ void SimVehicle::advanceTo(double t_s) {
     const Eigen::Matrix3d level = Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     v_G_ = level * v;
     w_G_ = Eigen::Vector3d(0, 0, w_z);
-    if (moved && vehicle_->tilt_noise_rad > 0) {
+    // A command at the current time (dt 0) changes the velocity, not the pose the camera saw: the tilt is
+    // drawn again only when time moves on.
+    if (dt > 0 && vehicle_->tilt_noise_rad > 0) {
       const double roll = vehicle_->tilt_noise_rad * normal(noise_state_);
       const double pitch = vehicle_->tilt_noise_rad * normal(noise_state_);
       tilt_ = (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))

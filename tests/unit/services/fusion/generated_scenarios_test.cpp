@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,10 +27,21 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
+/// The seeds to play: DAISY_GENERATED_SEEDS, or only the first with DAISY_SCENARIO_FILE.
 std::pair<int, int> seedRange() {
   int first = 1, last = 10;
   if (const char* s = std::getenv("DAISY_GENERATED_SEEDS")) std::sscanf(s, "%d-%d", &first, &last);
+  if (std::getenv("DAISY_SCENARIO_FILE")) last = first;
   return {first, std::max(first, last)};
+}
+
+/// The layout of `seed`, or the file DAISY_SCENARIO_FILE names.
+scenario::Scenario siteFor(scenario::GeneratedKind kind, int seed) {
+  const char* file = std::getenv("DAISY_SCENARIO_FILE");
+  if (!file) return scenario::generateScenario(kind, static_cast<std::uint64_t>(seed));
+  auto loaded = scenario::loadScenario(file);
+  if (!loaded.ok()) throw std::runtime_error(loaded.message());
+  return *loaded.scenario;
 }
 
 struct SeedOutcome {
@@ -52,10 +64,8 @@ void printDistribution(const char* what, std::vector<SeedOutcome> outcomes, doub
 void playGroundSeeds(scenario::GeneratedKind kind) {
   const auto [first, last] = seedRange();
   std::vector<SeedOutcome> outcomes;
-  const char* file = std::getenv("DAISY_SCENARIO_FILE");  // one scenario file instead of the seeds
-  for (int seed = first; seed <= (file ? first : last); ++seed) {
-    const scenario::Scenario site =
-        file ? *scenario::loadScenario(file).scenario : scenario::generateScenario(kind, static_cast<std::uint64_t>(seed));
+  for (int seed = first; seed <= last; ++seed) {
+    const scenario::Scenario site = siteFor(kind, seed);
     const auto figures = testing::replayGround(site, Estimator::kRig);
     SeedOutcome o;
     o.seed = seed;
@@ -147,11 +157,8 @@ TEST(GeneratedScenarios, MothershipsSteerEveryDroneToItsDesiredPose) {
   // truth, every drone ending within 2 cm of its desired position.
   const auto [first, last] = seedRange();
   std::vector<SeedOutcome> outcomes;
-  const char* file = std::getenv("DAISY_SCENARIO_FILE");  // one scenario file instead of the seeds
-  for (int seed = first; seed <= (file ? first : last); ++seed) {
-    const scenario::Scenario site =
-        file ? *scenario::loadScenario(file).scenario
-             : scenario::generateScenario(scenario::GeneratedKind::kMothership, static_cast<std::uint64_t>(seed));
+  for (int seed = first; seed <= last; ++seed) {
+    const scenario::Scenario site = siteFor(scenario::GeneratedKind::kMothership, seed);
     const auto figures = testing::replayMothership(site);
     SeedOutcome o;
     o.seed = seed;
