@@ -42,6 +42,9 @@ function(daisy_test name)
   endif()
   add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
   set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+  if("unit" IN_LIST ARG_LABELS)
+    set_property(GLOBAL APPEND PROPERTY DAISY_UNIT_TEST_TARGETS ${name})
+  endif()
 endfunction()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -53,3 +56,8 @@ add_subdirectory(tools)
 add_subdirectory(tests)
 
 daisy_check_all_dds_free()
+
+# `unit-tests` builds only what the tests labelled `unit` run, so the sanitizer build skips the rest.
+get_property(daisy_unit_test_targets GLOBAL PROPERTY DAISY_UNIT_TEST_TARGETS)
+add_custom_target(unit-tests)
+add_dependencies(unit-tests ${daisy_unit_test_targets} daisy-scenario-check)

@@ -32,6 +32,40 @@ Pose mirroredPlanePose(const Pose& T_C_T) {
   return out;
 }
 
+namespace {
+
+/// The 6-DOF least-squares refinement of T_C_T from `start`.
+PlanePoseResult refinePlanePose(const Points2& corners_T, const Points2& pixels_px, const Eigen::Matrix3d& K,
+                                double sigma_px, const Pose& start) {
+  // Refine as a target problem in the camera frame (the camera plays G, T_G_C = I): the target turns
+  // about its own centre, near its corners, which keeps rotation and translation nearly decoupled
+  // (perturbing the camera about its own centre couples them and converges slowly).
+  std::vector<PoseObservation> observations(corners_T.size());
+  const Eigen::Matrix2d covariance = sigma_px * sigma_px * Eigen::Matrix2d::Identity();
+  for (size_t i = 0; i < corners_T.size(); ++i) {
+    observations[i].K = K;
+    observations[i].point = Eigen::Vector3d(corners_T[i].x(), corners_T[i].y(), 0.0);  // in the target
+    observations[i].pixel_px = pixels_px[i];
+    observations[i].covariance_px = covariance;
+  }
+  // Four corners fix the tilt weakly, so the iteration converges linearly (each step about a tenth of
+  // the last). A step below 1e-4 (m, rad) is taken as the last: what remains is ~1e-5, a hundredth of
+  // what corner noise of 0.5 px leaves (bench_geometry: 2.9 mm, 0.89 deg, unchanged by stopping here).
+  PoseEstimationOptions options;
+  options.step_tolerance = 1e-4;
+  options.relative_cost_tolerance = 1e-6;
+  const PoseEstimate refined = estimateTargetPose(observations, start, PoseModel::kFull6Dof, options);
+  PlanePoseResult result;
+  result.status = refined.status;
+  result.T_C_T = refined.T_G_B;
+  result.covariance = refined.covariance;
+  result.rms_px = refined.rms_px;
+  result.iterations = refined.iterations;
+  return result;
+}
+
+}  // namespace
+
 PlanePoseResult estimatePlanePose(const Points2& corners_T, const Points2& pixels_px, const Eigen::Matrix3d& K,
                                   double sigma_px) {
   PlanePoseResult result;
@@ -55,32 +89,18 @@ PlanePoseResult estimatePlanePose(const Points2& corners_T, const Points2& pixel
                         : PoseStatus::kDegenerate;
     return result;
   }
-  const Pose T_C_T_initial = poseFromPlaneHomography(homography.G);
+  return refinePlanePose(corners_T, pixels_px, K, sigma_px, poseFromPlaneHomography(homography.G));
+}
 
-  // Refine as a target problem in the camera frame (the camera plays G, T_G_C = I): the target turns
-  // about its own centre, near its corners, which keeps rotation and translation nearly decoupled
-  // (perturbing the camera about its own centre couples them and converges slowly).
-  std::vector<PoseObservation> observations(corners_T.size());
-  const Eigen::Matrix2d covariance = sigma_px * sigma_px * Eigen::Matrix2d::Identity();
-  for (size_t i = 0; i < corners_T.size(); ++i) {
-    observations[i].K = K;
-    observations[i].point = Eigen::Vector3d(corners_T[i].x(), corners_T[i].y(), 0.0);  // in the target
-    observations[i].pixel_px = pixels_px[i];
-    observations[i].covariance_px = covariance;
-  }
-  // Four corners fix the tilt weakly, so the iteration converges linearly (each step about a tenth of
-  // the last). A step below 1e-4 (m, rad) is taken as the last: what remains is ~1e-5, a hundredth of
-  // what corner noise of 0.5 px leaves (bench_geometry: 2.9 mm, 0.89 deg, unchanged by stopping here).
-  PoseEstimationOptions options;
-  options.step_tolerance = 1e-4;
-  options.relative_cost_tolerance = 1e-6;
-  const PoseEstimate refined = estimateTargetPose(observations, T_C_T_initial, PoseModel::kFull6Dof, options);
-  result.status = refined.status;
-  result.T_C_T = refined.T_G_B;
-  result.covariance = refined.covariance;
-  result.rms_px = refined.rms_px;
-  result.iterations = refined.iterations;
-  return result;
+std::optional<PlanePoseResult> runnerUpPlanePose(const Points2& corners_T, const Points2& pixels_px,
+                                                 const Eigen::Matrix3d& K, double sigma_px,
+                                                 const PlanePoseResult& best) {
+  if (!best.ok()) return std::nullopt;
+  PlanePoseResult other = refinePlanePose(corners_T, pixels_px, K, sigma_px, mirroredPlanePose(best.T_C_T));
+  // Converged back to `best` (a target seen face-on has a single solution).
+  if (!other.ok() || rotationAngle(other.T_C_T.linear() * best.T_C_T.linear().transpose()) < 1e-3)
+    return std::nullopt;
+  return other;
 }
 
 }  // namespace daisy::geometry

@@ -3,6 +3,7 @@
 /// form [r1 r2 t] ~ A⁻¹ G (Zhang 2000), then 6-DOF least squares on reprojection error.
 
 #include <Eigen/Core>
+#include <optional>
 
 #include "geometry/camera.hpp"
 #include "geometry/homography.hpp"
@@ -37,5 +38,12 @@ PlanePoseResult estimatePlanePose(const Points2& corners_T, const Points2& pixel
 /// toward the camera or away from it by the same angle fits its corners nearly alike). The translation
 /// is kept; refining from here finds the runner-up.
 Pose mirroredPlanePose(const Pose& T_C_T);
+
+/// The other planar-pose solution of the corners `best` was estimated from (refined from
+/// mirroredPlanePose(best.T_C_T)); nullopt when the refinement fails or converges back to `best`. Its
+/// rms_px against best's says how well the corners tell the two apart.
+std::optional<PlanePoseResult> runnerUpPlanePose(const Points2& corners_T, const Points2& pixels_px,
+                                                 const Eigen::Matrix3d& K, double sigma_px,
+                                                 const PlanePoseResult& best);
 
 }  // namespace daisy::geometry

@@ -6,6 +6,7 @@ add_library(daisy_localization
   gated_mean.cpp
   odometry.cpp
   pose_jacobians.cpp
+  pose_mixture.cpp
   pose_track.cpp
   reference_view.cpp
   rig_estimator.cpp

@@ -67,6 +67,22 @@ std::optional<Pose> PoseTrack::pose() const {
   return track_->T;
 }
 
+std::optional<CoastedPose> PoseTrack::filtered() const {
+  if (!track_) return std::nullopt;
+  const std::vector<int> axes = freeAxes(options_.planar);
+  const auto k = static_cast<Eigen::Index>(axes.size());
+  CoastedPose out;
+  out.T_G_V = track_->T;
+  out.covariance = withFreeBlock(track_->fix_covariance, track_->P.topLeftCorner(k, k), axes);
+  return out;
+}
+
+std::optional<double> PoseTrack::distance2(std::int64_t stamp_ns, const Pose& T_G_V, const Matrix6& covariance) const {
+  if (!track_ || !continues(*track_, stamp_ns)) return std::nullopt;
+  Filter f = *track_;
+  return check(f, stamp_ns, T_G_V, covariance, false);
+}
+
 PoseTrack::Filter PoseTrack::start(std::int64_t stamp_ns, const Pose& T_G_V, const Matrix6& covariance) const {
   const std::vector<int> axes = freeAxes(options_.planar);
   const auto k = static_cast<Eigen::Index>(axes.size());

@@ -108,6 +108,12 @@ class PoseTrack {
 
   /// The track's pose at its last fix, when it has one.
   std::optional<Pose> pose() const;
+  /// The filter's estimate at its last fix (the fixes so far weighed by the motion model, not the last
+  /// fix alone), its covariance P_δδ on the free axes; nullopt without a track.
+  std::optional<CoastedPose> filtered() const;
+  /// d² of a fix at `stamp_ns` against the track's prediction, without taking it; nullopt when the fix
+  /// would not continue the track (none, too old, or not newer than its last fix).
+  std::optional<double> distance2(std::int64_t stamp_ns, const Pose& T_G_V, const Matrix6& covariance) const;
   /// The coasted pose at `stamp_ns`: nullopt without a track, at or before its last fix, or more than
   /// max_coast_ns after it.
   std::optional<CoastedPose> coast(std::int64_t stamp_ns) const;

@@ -7,6 +7,7 @@
 #include "geometry/plane_pose.hpp"
 #include "geometry/uav_regulation.hpp"
 #include "localization/pose_jacobians.hpp"
+#include "localization/pose_mixture.hpp"
 #include "geometry/target_corners.hpp"
 #include "runtime/ids.hpp"
 
@@ -19,6 +20,9 @@ using localization::TargetView;
 using localization::UavErrorEstimate;
 using localization::UavHomographySample;
 using localization::UavTrack;
+
+/// A mothership fix is counted ambiguous when the runner-up solution has at least this weight in it.
+constexpr double kAmbiguousWeight = 0.01;
 
 Eigen::Matrix<double, 6, 1> errorVector(const geometry::uav::RegulationError& e) {
   Eigen::Matrix<double, 6, 1> v;
@@ -69,7 +73,62 @@ std::optional<Eigen::Matrix<double, 6, 6>> errorCovariance(const UavHomographySa
 }  // namespace
 
 UavCore::UavCore(UavSite site, UavOptions options)
-    : site_(std::move(site)), options_(options), source_id_(runtime::stableId("fusion/" + site_.mothership)) {}
+    : site_(std::move(site)),
+      options_(options),
+      source_id_(runtime::stableId("fusion/" + site_.mothership)),
+      mothership_track_(options_.mothership_track) {}
+
+const std::optional<localization::VehicleEstimate>& UavCore::cameraAt(const UavHomographySample& h,
+                                                                      UavOutcome& out) {
+  if (h.stamp_ns == camera_stamp_ns_) return camera_;
+  camera_.reset();
+  if (h.stamp_ns < camera_stamp_ns_ || !h.reference || h.reference->target_id != site_.reference_id)
+    return camera_;
+  camera_stamp_ns_ = h.stamp_ns;
+  const Eigen::Matrix3d A = site_.camera.K();
+  const Points2 plane = geometry::planeCorners(site_.target_width_m, site_.target_height_m);
+  const Points2 pixels = localization::pixelsOf(*h.reference);
+  const double sigma_px = localization::meanCornerSigma(*h.reference);
+  const geometry::PlanePoseResult best = geometry::estimatePlanePose(plane, pixels, A, sigma_px);
+  if (!best.ok()) return camera_;
+
+  // Each planar-pose solution as a fix of the mothership (T_G_V, its covariance with the lever arm of the
+  // camera's attitude error), weighed by how well it fits the corners and continues the track.
+  const auto candidateOf = [&](const geometry::PlanePoseResult& view) {
+    const Pose T_G_C = site_.T_G_Fstar * view.T_C_T.inverse();
+    const localization::Matrix6 covariance_G_C =
+        through(localization::cameraFromTargetJacobian(T_G_C, view.T_C_T), view.covariance);
+    localization::PoseCandidate c;
+    c.T_G_V = T_G_C * site_.T_V_C.inverse();
+    c.covariance = through(localization::composeJacobian(T_G_C, c.T_G_V), covariance_G_C);
+    c.cost = static_cast<double>(2 * pixels.size()) * view.rms_px * view.rms_px / (sigma_px * sigma_px);
+    c.cost += mothership_track_.distance2(h.stamp_ns, c.T_G_V, c.covariance).value_or(0);
+    return c;
+  };
+  std::vector<localization::PoseCandidate> candidates{candidateOf(best)};
+  if (const auto other = geometry::runnerUpPlanePose(plane, pixels, A, sigma_px, best))
+    candidates.push_back(candidateOf(*other));
+  // Where neither the corners nor the track tell the two apart, the fix spans both.
+  const localization::PoseMixture fix = localization::mixPoses(candidates);
+  if (fix.other_weight > kAmbiguousWeight) out.counters.emplace_back("mothership.ambiguous");
+  const localization::TrackCheck check = mothership_track_.update(h.stamp_ns, fix.T_G_V, fix.covariance);
+  out.counters.push_back(std::string("mothership.") + localization::toString(check.decision));
+  if (!localization::isTaken(check.decision)) return camera_;
+
+  const localization::CoastedPose filtered = *mothership_track_.filtered();
+  UavPose mothership;
+  mothership.vehicle_id = site_.mothership_id;
+  mothership.stamp_ns = h.stamp_ns;
+  mothership.estimate.T_G_V = filtered.T_G_V;
+  mothership.estimate.covariance = filtered.covariance;
+  mothership.estimate.sources.push_back({site_.reference_id, site_.camera_id, 0});
+  localization::VehicleEstimate camera;
+  camera.T_G_V = filtered.T_G_V * site_.T_V_C;
+  camera.covariance = through(localization::composeJacobian(filtered.T_G_V, camera.T_G_V), filtered.covariance);
+  out.poses.push_back(std::move(mothership));
+  camera_ = std::move(camera);
+  return camera_;
+}
 
 UavOutcome UavCore::onHomography(const UavHomographySample& h) {
   UavOutcome out;
@@ -79,32 +138,8 @@ UavOutcome UavCore::onHomography(const UavHomographySample& h) {
   const Eigen::Matrix3d flip = localization::paperFrameFlip();
   const Points2 plane = geometry::planeCorners(site_.target_width_m, site_.target_height_m);
   const bool reference_seen = h.reference && h.reference->target_id == site_.reference_id;
-
   // The camera in G from the reference object; every drone's pose hangs on it.
-  std::optional<geometry::PlanePoseResult> camera_from_ref;
-  Pose T_G_C = Pose::Identity();
-  localization::Matrix6 covariance_G_C = localization::Matrix6::Zero();
-  if (reference_seen) {
-    camera_from_ref = geometry::estimatePlanePose(plane, localization::pixelsOf(*h.reference), A,
-                                                  localization::meanCornerSigma(*h.reference));
-    if (camera_from_ref->ok()) {
-      T_G_C = site_.T_G_Fstar * camera_from_ref->T_C_T.inverse();
-      // The camera's pose from its view of the reference object, the lever arm included.
-      covariance_G_C =
-          through(localization::cameraFromTargetJacobian(T_G_C, camera_from_ref->T_C_T), camera_from_ref->covariance);
-      if (h.stamp_ns > mothership_stamp_ns_) {
-        mothership_stamp_ns_ = h.stamp_ns;
-        UavPose mothership;
-        mothership.vehicle_id = site_.mothership_id;
-        mothership.stamp_ns = h.stamp_ns;
-        mothership.estimate.T_G_V = T_G_C * site_.T_V_C.inverse();
-        mothership.estimate.covariance =
-            through(localization::composeJacobian(T_G_C, mothership.estimate.T_G_V), covariance_G_C);
-        mothership.estimate.sources.push_back({site_.reference_id, site_.camera_id, 0});
-        out.poses.push_back(std::move(mothership));
-      }
-    }
-  }
+  const std::optional<localization::VehicleEstimate> camera = cameraAt(h, out);
 
   UavErrorEstimate error;
   error.uav_id = drone->uav_id;
@@ -149,18 +184,19 @@ UavOutcome UavCore::onHomography(const UavHomographySample& h) {
     }
   }
 
-  if (error.status == UavTrack::kTracked && camera_from_ref && camera_from_ref->ok()) {
+  if (error.status == UavTrack::kTracked && camera) {
     const geometry::PlanePoseResult drone_pose = geometry::estimatePlanePose(
         plane, localization::pixelsOf(*h.drone), A, localization::meanCornerSigma(*h.drone));
     if (drone_pose.ok()) {
       UavPose pose;
       pose.vehicle_id = drone->uav_id;
       pose.stamp_ns = h.stamp_ns;
+      const Pose& T_G_C = camera->T_G_V;
       const Pose T_G_F = T_G_C * drone_pose.T_C_T;
       pose.estimate.T_G_V = T_G_F * drone->T_V_F.inverse();
       // The camera's uncertainty (its lever arm to the drone included) and the drone's view, independent.
       const localization::Matrix6 covariance_G_F =
-          through(localization::composeJacobian(T_G_C, T_G_F), covariance_G_C) +
+          through(localization::composeJacobian(T_G_C, T_G_F), camera->covariance) +
           through(localization::cameraToWorldJacobian(T_G_C), drone_pose.covariance);
       pose.estimate.covariance =
           through(localization::composeJacobian(T_G_F, pose.estimate.T_G_V), covariance_G_F);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "geometry/camera.hpp"
+#include "localization/pose_track.hpp"
 #include "localization/uav_error.hpp"
 #include "localization/uav_homography.hpp"
 #include "localization/uav_site.hpp"
@@ -28,6 +29,17 @@ struct UavOptions {
   bool covariance = true;
   /// The paper's level drones (π parallel to π*) imposed on the rotations too (regulationErrorFromImages).
   bool level = true;
+  /// The mothership's track. Its pose from one view of the reference object is noisy (a 50 px tag at
+  /// 7 m leaves its tilt good to about 1°, which is 13 cm at the camera) and two-fold ambiguous; the track
+  /// picks the planar-pose solution that continues it, gates what does not, and what goes out is the
+  /// filter's estimate. A mothership hovers or flies smoothly: accelerations of σ 0.5 m/s², 0.5 rad/s².
+  localization::TrackOptions mothership_track = [] {
+    localization::TrackOptions o;
+    o.planar = false;
+    o.acceleration_sigma_mps2 = 0.5;
+    o.angular_acceleration_sigma_radps2 = 0.5;
+    return o;
+  }();
 };
 
 /// A pose in G of a drone or of the mothership.
@@ -42,6 +54,10 @@ struct UavPose {
 struct UavOutcome {
   std::vector<localization::UavErrorEstimate> errors;
   std::vector<UavPose> poses;
+  /// Heartbeat counters to add 1 to, once per image: "mothership.<track decision>" and
+  /// "mothership.ambiguous" (neither the corners nor the track tell the reference object's two planar-pose
+  /// solutions apart: the fix spans both).
+  std::vector<std::string> counters;
 };
 
 class UavCore {
@@ -56,10 +72,18 @@ class UavCore {
   std::uint64_t sourceId() const { return source_id_; }
 
  private:
+  /// The mothership's camera in G at image `h`: the track's estimate after it took this image's view of
+  /// the reference object (nullopt: not seen, or an outlier). Estimated with the image's first
+  /// sample, which also carries the mothership's pose out.
+  const std::optional<localization::VehicleEstimate>& cameraAt(const localization::UavHomographySample& h,
+                                                               UavOutcome& out);
+
   UavSite site_;
   UavOptions options_;
   std::uint64_t source_id_ = 0;
-  std::int64_t mothership_stamp_ns_ = 0;  ///< the image whose mothership pose went out last
+  localization::PoseTrack mothership_track_;
+  std::int64_t camera_stamp_ns_ = 0;  ///< the image cameraAt estimated last
+  std::optional<localization::VehicleEstimate> camera_;  ///< T_G_C and its covariance at that image
 };
 
 }  // namespace daisy::services::fusion

@@ -29,6 +29,9 @@ int runUavFusion(runtime::Service& service, const UavNodeOptions& options) {
   service.startHeartbeat(participant);
   for (const char* name : {"processed.homographies", "dropped.stale"}) health.count(name, 0);
   for (const auto track : localization::kUavTracks) health.count(std::string("uav.") + localization::toString(track), 0);
+  for (const auto decision : localization::kTrackDecisions)
+    health.count(std::string("mothership.") + localization::toString(decision), 0);
+  health.count("mothership.ambiguous", 0);
   auto error_writer = participant.createWriter<msg::UavError>(transport::topics::kUavError);
   auto pose_writer = participant.createWriter<msg::VehiclePose>(transport::topics::kVehiclePose);
   std::mutex mutex;  // the core and the writers: callbacks come from DDS threads
@@ -52,6 +55,7 @@ int runUavFusion(runtime::Service& service, const UavNodeOptions& options) {
       health.count("latency_us.stamp_to_error_total",
                    static_cast<std::uint64_t>(std::max<std::int64_t>(0, runtime::nowNs() - e.stamp_ns) / 1000));
     }
+    for (const std::string& counter : outcome.counters) health.count(counter);
     for (const UavPose& pose : outcome.poses)
       if (!pose_writer.write(runtime::toMessage(pose.estimate, pose.vehicle_id, core.sourceId(), pose.stamp_ns)))
         health.drop("write_failed");

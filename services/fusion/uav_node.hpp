@@ -16,8 +16,9 @@ struct UavNodeOptions {
 };
 
 /// Runs until a stop is requested. Throws std::runtime_error naming the problem for a bad site.
-/// Counters: processed.homographies, uav.tracked, uav.lost, uav.ambiguous, dropped.stale,
-/// latency_us.stamp_to_error_total, time_us.uav_total.
+/// Counters: processed.homographies, uav.tracked, uav.lost, uav.ambiguous, mothership.<started, consistent,
+/// outlier, reinitialised, ambiguous>, dropped.stale, latency_us.stamp_to_error_total,
+/// time_us.uav_total.
 int runUavFusion(runtime::Service& service, const UavNodeOptions& options);
 
 }  // namespace daisy::services::fusion

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cstdio>
 #include <limits>
 #include <random>
 
+#include "geometry/rotation.hpp"
 #include "test_scenes.hpp"
 
 namespace daisy::geometry {
@@ -98,6 +100,41 @@ TEST(PlanePose, RejectsBadInput) {
   Points2 three(scene.pixels.begin(), scene.pixels.begin() + 3);
   EXPECT_EQ(estimatePlanePose(scene.corners_T, three, scene.K).status, PoseStatus::kTooFewPoints);
   EXPECT_EQ(estimatePlanePose(scene.corners_T, scene.pixels, scene.K, 0.0).status, PoseStatus::kNonFinite);
+}
+
+TEST(PlanePose, TheRunnerUpIsTheOtherSolutionOfASmallDistantTarget) {
+  // A 0.2 m target 4 m away (about 30 px), turned 0.3 rad from the line of sight: the corners fit two poses
+  // nearly alike, the true one and its normal mirrored about the line of sight (about 0.6 rad apart).
+  const Eigen::Matrix3d K = (Eigen::Matrix3d() << 600, 0, 320, 0, 600, 240, 0, 0, 1).finished();
+  Points2 corners_T;
+  for (const auto& c : testing::squareCorners(0.2)) corners_T.push_back(c.head<2>());
+  const auto pixelsAt = [&](const Pose& T_C_T) {
+    Points2 pixels;
+    for (const auto& c : corners_T) pixels.push_back(testing::projectPinhole(K, T_C_T * Eigen::Vector3d(c.x(), c.y(), 0)));
+    return pixels;
+  };
+  Pose turned = Pose::Identity();
+  turned.linear() = Eigen::AngleAxisd(M_PI + 0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  turned.translation() = Eigen::Vector3d(0.1, -0.05, 4.0);
+  const Points2 pixels = pixelsAt(turned);
+  const PlanePoseResult best = estimatePlanePose(corners_T, pixels, K, 0.1);
+  ASSERT_TRUE(best.ok());
+  const auto other = runnerUpPlanePose(corners_T, pixels, K, 0.1, best);
+  ASSERT_TRUE(other.has_value());
+  const double apart = rotationAngle(other->T_C_T.linear() * best.T_C_T.linear().transpose());
+  std::printf("runner-up %.3f rad from the best, rms %.4f px (best %.2e px)\n", apart, other->rms_px, best.rms_px);
+  EXPECT_GT(apart, 0.4);
+  EXPECT_LT(apart, 0.8);
+  EXPECT_LT(other->rms_px, 0.5);  // within the noise of a real detector: the corners alone do not decide
+  EXPECT_LT((other->T_C_T.translation() - best.T_C_T.translation()).norm(), 0.05);
+  // Seen face-on, the two solutions are one.
+  Pose facing = turned;
+  facing.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  facing.translation() = Eigen::Vector3d(0, 0, 4.0);
+  const Points2 frontal = pixelsAt(facing);
+  const PlanePoseResult face_on = estimatePlanePose(corners_T, frontal, K, 0.1);
+  ASSERT_TRUE(face_on.ok());
+  EXPECT_FALSE(runnerUpPlanePose(corners_T, frontal, K, 0.1, face_on).has_value());
 }
 
 }  // namespace

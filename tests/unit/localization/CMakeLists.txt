@@ -1,6 +1,7 @@
 daisy_test(localization_camera_intake_test SOURCES camera_intake_test.cpp LIBS daisy_localization LABELS unit)
 daisy_test(localization_gated_mean_test SOURCES gated_mean_test.cpp LIBS daisy_localization LABELS unit)
 daisy_test(localization_pose_jacobians_test SOURCES pose_jacobians_test.cpp LIBS daisy_localization LABELS unit)
+daisy_test(localization_pose_mixture_test SOURCES pose_mixture_test.cpp LIBS daisy_localization LABELS unit)
 daisy_test(localization_estimators_test SOURCES estimators_test.cpp LIBS daisy_localization LABELS unit)
 daisy_test(localization_paper_experiment_path_test SOURCES paper_experiment_path_test.cpp LIBS daisy_paper_experiment
   LABELS unit)

@@ -88,6 +88,24 @@ PoseTrack trackAfter(double seconds, std::int64_t* next_stamp) {
   return track;
 }
 
+TEST(PoseTrack, ItsFilteredPoseIsSurerThanOneFixAndItsDistanceIsTheGates) {
+  std::int64_t stamp = 0;
+  PoseTrack track = trackAfter(5.0, &stamp);
+  const auto filtered = track.filtered();
+  ASSERT_TRUE(filtered.has_value());
+  // Weighed over the fixes, x, y and yaw are surer than one fix says; the axes the track does not
+  // estimate keep the fix's covariance.
+  for (int axis : {0, 1, 5}) EXPECT_LT(filtered->covariance(axis, axis), kFixCovariance(axis, axis)) << axis;
+  EXPECT_EQ(filtered->covariance(2, 2), kFixCovariance(2, 2));
+  std::mt19937 rng(9);
+  const Pose fix = noisy(poseAt(aisleDay(), stamp * 1e-9), rng);
+  const auto d2 = track.distance2(stamp, fix, kFixCovariance);
+  ASSERT_TRUE(d2.has_value());
+  EXPECT_FALSE(track.distance2(stamp - kFrameNs, fix, kFixCovariance).has_value());  // not newer
+  EXPECT_DOUBLE_EQ(track.update(stamp, fix, kFixCovariance).mahalanobis2, *d2);
+  EXPECT_FALSE(PoseTrack().distance2(stamp, fix, kFixCovariance).has_value());  // no track
+}
+
 TEST(PoseTrack, RefusesAGrossWrongFixAndTakesTheNextRightOne) {
   const auto day = aisleDay();
   struct Wrong {

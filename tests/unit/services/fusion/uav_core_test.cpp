@@ -39,6 +39,7 @@ UavOutcome process(const UavHomographyCore& homographies, UavCore& fusion, const
     UavOutcome one = fusion.onHomography(h);
     out.errors.insert(out.errors.end(), one.errors.begin(), one.errors.end());
     out.poses.insert(out.poses.end(), one.poses.begin(), one.poses.end());
+    out.counters.insert(out.counters.end(), one.counters.begin(), one.counters.end());
   }
   if (samples != nullptr) *samples = hs;
   return out;
@@ -62,9 +63,10 @@ TEST(UavCore, ExactCornersGiveThePapersErrorsOfTheTrueGeometry) {
     UavOptions options;
     options.covariance = false;
     options.level = level;
-    UavCore core(*site.site, options);
     std::mt19937 rng(7);
     for (int trial = 0; trial < 50; ++trial) {
+      // Each frame on its own: a core whose mothership track starts at it.
+      UavCore core(*site.site, options);
       std::vector<Pose> T_G_V;
       const localization::FrameObservations f = s.randomFrame(40.0 * (trial + 0.5) / 50, 1'000'000'000 + trial, rng, T_G_V);
       std::vector<localization::UavHomographySample> samples;
@@ -92,7 +94,7 @@ TEST(UavCore, ExactCornersGiveThePapersErrorsOfTheTrueGeometry) {
         EXPECT_LT((e.e_omega - truth.e_w).norm(), 1e-6) << "trial " << trial << " drone " << i;
       }
       // Each drone's pose in G, from the reference object's, and the mothership's once.
-      EXPECT_EQ(out.poses.size(), 4u);
+      ASSERT_EQ(out.poses.size(), 4u) << ::testing::PrintToString(out.counters);
       for (const UavPose& p : out.poses) {
         for (std::size_t i = 0; i < 3; ++i) {
           if (p.vehicle_id != runtime::stableId(s.drone(i).id)) continue;
@@ -124,7 +126,8 @@ TEST(UavCore, PoseCovariancesAreHonestTheCamerasLeverArmIncluded) {
   const MothershipSite s;
   const UavGoal goal = s.goal();
   const UavHomographyCore homographies(*uavSiteFrom(s.site, "mothership", &goal).site, goal);
-  UavCore core(*uavSiteFrom(s.site, "mothership", nullptr).site);
+  // Every noisy copy on its own (a fresh track: its first fix is the view's pose): what is measured is the
+  // covariance of one view.
   std::mt19937 rng(11);
   std::vector<Pose> T_G_V;
   const double t = 20.0;
@@ -137,6 +140,7 @@ TEST(UavCore, PoseCovariancesAreHonestTheCamerasLeverArmIncluded) {
   for (int trial = 0; trial < kTrials; ++trial) {
     localization::FrameObservations f = withNoise(exact, 0.3, rng);
     f.stamp_ns = exact.stamp_ns + trial;
+    UavCore core(*uavSiteFrom(s.site, "mothership", nullptr).site);
     for (const UavPose& p : process(homographies, core, f).poses) {
       const mapping::Vector6 e = mapping::poseDifference(p.estimate.T_G_V, truth.at(p.vehicle_id));
       auto& [sum, count] = nees[p.vehicle_id];
@@ -153,6 +157,48 @@ TEST(UavCore, PoseCovariancesAreHonestTheCamerasLeverArmIncluded) {
     EXPECT_GT(mean, 4.0) << id;
     EXPECT_LT(mean, 25.0) << id;
   }
+}
+
+TEST(UavCore, TheMothershipsTrackWeighsItsViews) {
+  // The mothership on its path at 30 Hz, its camera's view of the reference object 9 m away with 0.05 px
+  // of noise: one view leaves its position uncertain by several cm (the attitude's lever arm). The track
+  // weighs the views: what goes out is more accurate than one view, and as honest (mean NEES over the run).
+  const MothershipSite s;
+  const UavGoal goal = s.goal();
+  const UavHomographyCore homographies(*uavSiteFrom(s.site, "mothership", &goal).site, goal);
+  UavCore tracked(*uavSiteFrom(s.site, "mothership", nullptr).site);
+  std::mt19937 rng(3);
+  const std::uint64_t mothership_id = runtime::stableId(s.mothership().id);
+  std::map<std::string, int> counters;
+  double sum2_tracked = 0, sum2_view = 0, sum_nees = 0;
+  int published = 0, frames = 0;
+  for (double t = 10.0; t < 20.0; t += 1.0 / 30, ++frames) {
+    std::vector<Pose> T_G_V;
+    const auto stamp = static_cast<std::int64_t>(t * 1e9);
+    const localization::FrameObservations f = withNoise(s.randomFrame(t, stamp, rng, T_G_V), 0.05, rng);
+    const Pose truth = scenario::vehiclePoseAt(s.mothership(), t);
+    const UavOutcome out = process(homographies, tracked, f);
+    for (const std::string& c : out.counters) ++counters[c];
+    UavCore single(*uavSiteFrom(s.site, "mothership", nullptr).site);
+    for (const UavPose& p : process(homographies, single, f).poses)
+      if (p.vehicle_id == mothership_id) sum2_view += (p.estimate.T_G_V.translation() - truth.translation()).squaredNorm();
+    for (const UavPose& p : out.poses) {
+      if (p.vehicle_id != mothership_id) continue;
+      const mapping::Vector6 e = mapping::poseDifference(p.estimate.T_G_V, truth);
+      sum_nees += e.dot(p.estimate.covariance.ldlt().solve(e));
+      sum2_tracked += e.head<3>().squaredNorm();
+      ++published;
+    }
+  }
+  const double rms_view = std::sqrt(sum2_view / frames), rms_tracked = std::sqrt(sum2_tracked / published);
+  std::printf("%d frames: %d mothership poses, position RMS %.1f mm (one view: %.1f mm), mean NEES %.2f, "
+              "%d outliers\n", frames, published, 1e3 * rms_tracked, 1e3 * rms_view, sum_nees / published,
+              counters["mothership.outlier"]);
+  EXPECT_EQ(counters["mothership.started"], 1);
+  EXPECT_GT(published, frames * 95 / 100);
+  EXPECT_LT(rms_tracked, 0.7 * rms_view);
+  EXPECT_GT(sum_nees / published, 3.0);
+  EXPECT_LT(sum_nees / published, 12.6);  // χ²₆ at 95% for one pose; the run's mean well inside it
 }
 
 TEST(UavCore, ADroneOutOfViewIsLostAndTheOthersAreTracked) {
