@@ -40,7 +40,7 @@ test-acceptance: build
 test-asan: deps
 	cmake -S . -B $(ASAN_BUILD_DIR) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=Debug -DDAISY_SANITIZE=ON \
 	  -DDAISY_BUILD_BENCHMARKS=OFF
-	cmake --build $(ASAN_BUILD_DIR) -j $(JOBS)
+	cmake --build $(ASAN_BUILD_DIR) -j $(JOBS) --target unit-tests
 	cd $(ASAN_BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -L unit
 
 bench: build
