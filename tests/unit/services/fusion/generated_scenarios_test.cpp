@@ -172,10 +172,10 @@ TEST(GeneratedScenarios, MothershipsSteerEveryDroneToItsDesiredPose) {
     int nees_count = m.count;
     for (const auto& d : figures.drones) {
       std::printf("  %s: %d tracked, %d lost, %d ambiguous; %d poses, worst %.2f mm %.3f deg, NEES %.1f; ends %.2f mm "
-                  "%.3f deg from its desired pose\n",
+                  "%.3f deg from its desired pose; NEES e_v %.2f (3 dof), e_w yaw %.2f (1 dof)\n",
                   d.id.c_str(), d.tracked, d.lost, d.ambiguous, d.poses.count, d.poses.max_position_m * 1e3,
                   d.poses.max_rotation_rad * kRadToDeg, d.poses.meanNees(), d.end_position_m * 1e3,
-                  d.end_rotation_rad * kRadToDeg);
+                  d.end_rotation_rad * kRadToDeg, d.errors.meanV(), d.errors.meanW());
       o.worst_position_m = std::max(o.worst_position_m, d.poses.max_position_m);
       o.worst_rotation_deg = std::max(o.worst_rotation_deg, d.poses.max_rotation_rad * kRadToDeg);
       o.worst_target_m = std::max(o.worst_target_m, d.end_position_m);  // here: the worst drone's end

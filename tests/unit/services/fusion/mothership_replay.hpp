@@ -4,7 +4,8 @@
 /// mothership's camera (vision::Renderer, the scenario's noise, each drone's tag where the drone is) ->
 /// detect (vision::AprilTagDetector) -> UAV homography core -> UAV fusion core -> servo (commandFor) ->
 /// the simulator's drones, as the services do over DDS. Records the error of every pose the fusion core
-/// publishes and where each drone ends against its desired pose.
+/// publishes, the NEES of each drone's regulation errors against the true ones, and where each drone ends
+/// against its desired pose.
 
 #include <cmath>
 #include <map>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "fusion/uav_core.hpp"
+#include "geometry/uav_regulation.hpp"
 #include "geometry/rotation.hpp"
 #include "homography/uav_goal.hpp"
 #include "homography/uav_homography_core.hpp"
@@ -24,6 +26,7 @@
 #include "sim/sim_core.hpp"
 #include "vision/apriltag_detector.hpp"
 #include "vision/renderer.hpp"
+#include "uav_test_support.hpp"
 
 namespace daisy::services::fusion::testing {
 
@@ -41,9 +44,26 @@ struct UavPoseErrors {
   double meanNees() const { return count ? sum_nees / count : 0; }
 };
 
+/// NEES of the regulation errors against the true ones: e_v (3 degrees of freedom) and the yaw part of e_ω
+/// (1; with level drones imposed, e_ω's roll and pitch parts are zero by construction).
+struct RegulationNees {
+  int count = 0;
+  double sum_v = 0, sum_w = 0;
+  void add(const localization::UavErrorEstimate& e, const geometry::uav::TrueRegulationError& truth) {
+    const Eigen::Vector3d dv = e.e_v - truth.e_v;
+    sum_v += dv.dot(e.covariance.topLeftCorner<3, 3>().ldlt().solve(dv));
+    const double dw = e.e_omega.z() - truth.e_w.z();
+    sum_w += dw * dw / e.covariance(5, 5);
+    ++count;
+  }
+  double meanV() const { return count ? sum_v / count : 0; }
+  double meanW() const { return count ? sum_w / count : 0; }
+};
+
 struct DroneFigures {
   std::string id;
   UavPoseErrors poses;
+  RegulationNees errors;
   int tracked = 0, lost = 0, ambiguous = 0;
   double end_position_m = 0, end_rotation_rad = 0;  ///< true pose at the end against the desired one
 };
@@ -79,10 +99,26 @@ inline MothershipFigures replayMothership(const scenario::Scenario& site) {
     vehicle_of[id] = v;
     if (!site.vehicles[v].commanded) continue;
     drone_index[id] = figures.drones.size();
-    figures.drones.push_back(DroneFigures{site.vehicles[v].id, {}, 0, 0, 0, 0, 0});
+    figures.drones.push_back(DroneFigures{site.vehicles[v].id, {}, {}, 0, 0, 0, 0, 0});
   }
+  std::map<std::uint64_t, const scenario::Target*> tag_of;  // uav_id -> the drone's target
   for (const auto& t : site.targets)
-    if (t.mounted()) s_11[runtime::stableId(t.mounted_on)] = scenario::targetCornersInTarget(t)[0];
+    if (t.mounted()) {
+      s_11[runtime::stableId(t.mounted_on)] = scenario::targetCornersInTarget(t)[0];
+      tag_of[runtime::stableId(t.mounted_on)] = &t;
+    }
+  // The true errors (the paper's frames, in the a-priori view I_R): uav_test_support's trueErrors.
+  const Pose T_IR_G = site.reference_camera_pose->inverse();
+  const Pose T_G_Fstar = uav_site.site->T_G_Fstar;
+  const auto trueErrors = [&](std::uint64_t uav_id, const Pose& T_G_V) {
+    const scenario::Target& tag = *tag_of.at(uav_id);
+    const Eigen::Vector3d& s = s_11.at(uav_id);
+    const Eigen::Vector3d s_1(s.x(), -s.y(), -s.z());  // Rx(π)ᵀ s
+    const Pose& desired = *site.vehicles[vehicle_of.at(uav_id)].desired_pose;
+    return geometry::uav::regulationErrorFromGeometry(T_IR_G * paperFrame(T_G_V * tag.T_V_T),
+                                                      T_IR_G * paperFrame(desired * tag.T_V_T),
+                                                      T_IR_G * paperFrame(T_G_Fstar), s_1, s_1);
+  };
 
   sim::TickSchedule schedule(site, sim::lastWaypointTime(site));
   std::uint64_t frame = 0;
@@ -114,6 +150,8 @@ inline MothershipFigures replayMothership(const scenario::Scenario& site) {
         drone.tracked += e.status == localization::UavTrack::kTracked;
         drone.lost += e.status == localization::UavTrack::kLost;
         drone.ambiguous += e.status == localization::UavTrack::kAmbiguous;
+        if (e.status == localization::UavTrack::kTracked && e.covariance(5, 5) > 0)
+          drone.errors.add(e, trueErrors(e.uav_id, vehicles[vehicle_of.at(e.uav_id)].T_G_V()));
         const msg::VelocityCommand command =
             servo::commandFor(runtime::toMessage(e, fusion.sourceId()), s_11.at(e.uav_id), gains, servo_id);
         sim.command(command, t);
