@@ -82,7 +82,10 @@ UavGoalResult goalFromImages(const std::vector<cv::Mat>& images, const geometry:
         covariance += v.covariances_px2[k];
       }
       mean.corners_px[k] = corner / n;
-      mean.covariances_px2[k] = covariance / (n * n);  // the mean of n independent corners
+      // Not shrunk by n: the images show one still scene, so the detector's error at that pose is the same
+      // in each (measured on generated motherships: averaged corners 0.02-0.07 px off, where σ/√30 claimed
+      // 0.005 px and left e_v's NEES at 21-26 for 3), and only the noise's part would average out.
+      mean.covariances_px2[k] = covariance / n;
     }
     goal.targets.push_back(std::move(mean));
   }
