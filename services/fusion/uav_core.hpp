@@ -4,7 +4,7 @@
 /// regulation errors e_v, e_ω of the drone against its desired pose, expressed in the a-priori view I_R
 /// (eqs. (11), (25)-(41), geometry::uav::regulationErrorFromHomographies), with their covariance from the
 /// corners' pixel noise, and the poses in G of the drone and of the mothership from the surveyed
-/// reference object. No DDS.
+/// reference object (the mothership's through its track, the drones' hanging on it). No DDS.
 
 #include <cstdint>
 #include <optional>
@@ -30,9 +30,9 @@ struct UavOptions {
   /// The paper's level drones (π parallel to π*) imposed on the rotations too (regulationErrorFromImages).
   bool level = true;
   /// The mothership's track. Its pose from one view of the reference object is noisy (a 50 px tag at
-  /// 7 m leaves its tilt good to about 1°, which is 13 cm at the camera) and two-fold ambiguous; the track
-  /// picks the planar-pose solution that continues it, gates what does not, and what goes out is the
-  /// filter's estimate. A mothership hovers or flies smoothly: accelerations of σ 0.5 m/s², 0.5 rad/s².
+  /// 7 m leaves its tilt good to about 1°, which is 13 cm at the camera) and two-fold ambiguous; the two
+  /// planar-pose solutions are weighed by their fit and by the track's prediction into one fix, the track
+  /// gates it, and what goes out is the filter's estimate. A mothership hovers or flies smoothly: accelerations of σ 0.5 m/s², 0.5 rad/s².
   localization::TrackOptions mothership_track = [] {
     localization::TrackOptions o;
     o.planar = false;
