@@ -66,8 +66,8 @@ PlanePoseResult refinePlanePose(const Points2& corners_T, const Points2& pixels_
 
 }  // namespace
 
-PlanePoseResult estimatePlanePose(const Points2& corners_T, const Points2& pixels_px, const Eigen::Matrix3d& K,
-                                  double sigma_px) {
+PlanePoseResult estimatePlanePose(const Points2& corners_T, const Points2& pixels_px,
+                                  const Eigen::Matrix3d& K, double sigma_px) {
   PlanePoseResult result;
   if (!K.allFinite() || !(K(0, 0) > 0) || !(K(1, 1) > 0) || !std::isfinite(sigma_px) || !(sigma_px > 0)) {
     result.status = PoseStatus::kNonFinite;

@@ -8,8 +8,9 @@
 namespace daisy::localization {
 
 PoseMixture mixPoses(const std::vector<PoseCandidate>& candidates, double min_weight) {
-  const auto best = std::min_element(candidates.begin(), candidates.end(),
-                                     [](const PoseCandidate& a, const PoseCandidate& b) { return a.cost < b.cost; });
+  const auto best =
+      std::min_element(candidates.begin(), candidates.end(),
+                       [](const PoseCandidate& a, const PoseCandidate& b) { return a.cost < b.cost; });
   std::vector<double> weights;
   std::vector<mapping::Vector6> deltas;
   double total = 0;

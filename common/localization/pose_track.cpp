@@ -77,7 +77,8 @@ std::optional<CoastedPose> PoseTrack::filtered() const {
   return out;
 }
 
-std::optional<double> PoseTrack::distance2(std::int64_t stamp_ns, const Pose& T_G_V, const Matrix6& covariance) const {
+std::optional<double> PoseTrack::distance2(std::int64_t stamp_ns, const Pose& T_G_V,
+                                           const Matrix6& covariance) const {
   if (!track_ || !continues(*track_, stamp_ns)) return std::nullopt;
   Filter f = *track_;
   return check(f, stamp_ns, T_G_V, covariance, false);

@@ -5,10 +5,10 @@
 #include <cmath>
 
 #include "geometry/plane_pose.hpp"
+#include "geometry/target_corners.hpp"
 #include "geometry/uav_regulation.hpp"
 #include "localization/pose_jacobians.hpp"
 #include "localization/pose_mixture.hpp"
-#include "geometry/target_corners.hpp"
 #include "runtime/ids.hpp"
 
 namespace daisy::services::fusion {
@@ -124,7 +124,8 @@ const std::optional<localization::VehicleEstimate>& UavCore::cameraAt(const UavH
   mothership.estimate.sources.push_back({site_.reference_id, site_.camera_id, 0});
   localization::VehicleEstimate camera;
   camera.T_G_V = filtered.T_G_V * site_.T_V_C;
-  camera.covariance = through(localization::composeJacobian(filtered.T_G_V, camera.T_G_V), filtered.covariance);
+  camera.covariance =
+      through(localization::composeJacobian(filtered.T_G_V, camera.T_G_V), filtered.covariance);
   out.poses.push_back(std::move(mothership));
   camera_ = std::move(camera);
   return camera_;

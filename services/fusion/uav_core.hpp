@@ -32,7 +32,8 @@ struct UavOptions {
   /// The mothership's track. Its pose from one view of the reference object is noisy (a 50 px tag at
   /// 7 m leaves its tilt good to about 1°, which is 13 cm at the camera) and two-fold ambiguous; the two
   /// planar-pose solutions are weighed by their fit and by the track's prediction into one fix, the track
-  /// gates it, and what goes out is the filter's estimate. A mothership hovers or flies smoothly: accelerations of σ 0.5 m/s², 0.5 rad/s².
+  /// gates it, and what goes out is the filter's estimate. A mothership hovers or flies smoothly:
+  /// accelerations of σ 0.5 m/s², 0.5 rad/s².
   localization::TrackOptions mothership_track = [] {
     localization::TrackOptions o;
     o.planar = false;
@@ -82,7 +83,7 @@ class UavCore {
   UavOptions options_;
   std::uint64_t source_id_ = 0;
   localization::PoseTrack mothership_track_;
-  std::int64_t camera_stamp_ns_ = 0;  ///< the image cameraAt estimated last
+  std::int64_t camera_stamp_ns_ = 0;                     ///< the image cameraAt estimated last
   std::optional<localization::VehicleEstimate> camera_;  ///< T_G_C and its covariance at that image
 };
 

@@ -38,9 +38,10 @@ struct UavGoalResult {
 
 /// Detects the AprilTags of 8-bit images taken by `camera` from the same pose of the same still scene (real
 /// goal images) and averages each target's corners over the images it was found in (the covariance is
-/// the images' mean, not shrunk by their count: see below). The errors are carried through the reference object's homography to every
-/// drone, so a goal's corner error is a bias of every drone's final pose: several images of the goal
-/// shrink its random part, not the detector's own bias (deploy/scenarios/README.md, the mothership).
+/// the images' mean, not shrunk by their count: see below). The errors are carried through the reference
+/// object's homography to every drone, so a goal's corner error is a bias of every drone's final pose:
+/// several images of the goal shrink its random part, not the detector's own bias
+/// (deploy/scenarios/README.md, the mothership).
 UavGoalResult goalFromImages(const std::vector<cv::Mat>& images, const geometry::CameraModel& camera,
                              const std::string& source);
 

@@ -110,7 +110,8 @@ TEST(PlanePose, TheRunnerUpIsTheOtherSolutionOfASmallDistantTarget) {
   for (const auto& c : testing::squareCorners(0.2)) corners_T.push_back(c.head<2>());
   const auto pixelsAt = [&](const Pose& T_C_T) {
     Points2 pixels;
-    for (const auto& c : corners_T) pixels.push_back(testing::projectPinhole(K, T_C_T * Eigen::Vector3d(c.x(), c.y(), 0)));
+    for (const auto& c : corners_T)
+      pixels.push_back(testing::projectPinhole(K, T_C_T * Eigen::Vector3d(c.x(), c.y(), 0)));
     return pixels;
   };
   Pose turned = Pose::Identity();
@@ -122,7 +123,8 @@ TEST(PlanePose, TheRunnerUpIsTheOtherSolutionOfASmallDistantTarget) {
   const auto other = runnerUpPlanePose(corners_T, pixels, K, 0.1, best);
   ASSERT_TRUE(other.has_value());
   const double apart = rotationAngle(other->T_C_T.linear() * best.T_C_T.linear().transpose());
-  std::printf("runner-up %.3f rad from the best, rms %.4f px (best %.2e px)\n", apart, other->rms_px, best.rms_px);
+  std::printf("runner-up %.3f rad from the best, rms %.4f px (best %.2e px)\n", apart, other->rms_px,
+              best.rms_px);
   EXPECT_GT(apart, 0.4);
   EXPECT_LT(apart, 0.8);
   EXPECT_LT(other->rms_px, 0.5);  // within the noise of a real detector: the corners alone do not decide

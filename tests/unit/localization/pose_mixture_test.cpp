@@ -16,7 +16,8 @@ Pose poseAt(const Eigen::Vector3d& t, double roll) {
 
 TEST(PoseMixture, TwoEquallyLikelyCandidatesGiveTheirMidpointAndACovarianceThatSpansBoth) {
   const Matrix6 sigma = 1e-4 * Matrix6::Identity();
-  const PoseMixture mix = mixPoses({{poseAt({0, 0, 5}, 0.0), sigma, 1.0}, {poseAt({0.2, 0, 5}, 0.04), sigma, 1.0}});
+  const PoseMixture mix =
+      mixPoses({{poseAt({0, 0, 5}, 0.0), sigma, 1.0}, {poseAt({0.2, 0, 5}, 0.04), sigma, 1.0}});
   EXPECT_NEAR(mix.other_weight, 0.5, 1e-12);
   EXPECT_NEAR(mix.T_G_V.translation().x(), 0.1, 1e-12);
   EXPECT_NEAR(Eigen::AngleAxisd(mix.T_G_V.linear()).angle(), 0.02, 1e-9);

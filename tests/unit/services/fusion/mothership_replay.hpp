@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "fusion/uav_core.hpp"
-#include "geometry/uav_regulation.hpp"
 #include "geometry/rotation.hpp"
+#include "geometry/uav_regulation.hpp"
 #include "homography/uav_goal.hpp"
 #include "homography/uav_homography_core.hpp"
 #include "runtime/detection_message.hpp"
@@ -24,9 +24,9 @@
 #include "scenario/truth.hpp"
 #include "servo/servo_core.hpp"
 #include "sim/sim_core.hpp"
+#include "uav_test_support.hpp"
 #include "vision/apriltag_detector.hpp"
 #include "vision/renderer.hpp"
-#include "uav_test_support.hpp"
 
 namespace daisy::services::fusion::testing {
 

@@ -181,7 +181,8 @@ TEST(UavCore, TheMothershipsTrackWeighsItsViews) {
     for (const std::string& c : out.counters) ++counters[c];
     UavCore single(*uavSiteFrom(s.site, "mothership", nullptr).site);
     for (const UavPose& p : process(homographies, single, f).poses)
-      if (p.vehicle_id == mothership_id) sum2_view += (p.estimate.T_G_V.translation() - truth.translation()).squaredNorm();
+      if (p.vehicle_id == mothership_id)
+        sum2_view += (p.estimate.T_G_V.translation() - truth.translation()).squaredNorm();
     for (const UavPose& p : out.poses) {
       if (p.vehicle_id != mothership_id) continue;
       const mapping::Vector6 e = mapping::poseDifference(p.estimate.T_G_V, truth);
@@ -191,9 +192,11 @@ TEST(UavCore, TheMothershipsTrackWeighsItsViews) {
     }
   }
   const double rms_view = std::sqrt(sum2_view / frames), rms_tracked = std::sqrt(sum2_tracked / published);
-  std::printf("%d frames: %d mothership poses, position RMS %.1f mm (one view: %.1f mm), mean NEES %.2f, "
-              "%d outliers\n", frames, published, 1e3 * rms_tracked, 1e3 * rms_view, sum_nees / published,
-              counters["mothership.outlier"]);
+  std::printf(
+      "%d frames: %d mothership poses, position RMS %.1f mm (one view: %.1f mm), mean NEES %.2f, "
+      "%d outliers\n",
+      frames, published, 1e3 * rms_tracked, 1e3 * rms_view, sum_nees / published,
+      counters["mothership.outlier"]);
   EXPECT_EQ(counters["mothership.started"], 1);
   EXPECT_GT(published, frames * 95 / 100);
   EXPECT_LT(rms_tracked, 0.7 * rms_view);
