@@ -107,17 +107,9 @@ inline MothershipFigures replayMothership(const scenario::Scenario& site) {
       s_11[runtime::stableId(t.mounted_on)] = scenario::targetCornersInTarget(t)[0];
       tag_of[runtime::stableId(t.mounted_on)] = &t;
     }
-  // The true errors (the paper's frames, in the a-priori view I_R): uav_test_support's trueErrors.
-  const Pose T_IR_G = site.reference_camera_pose->inverse();
-  const Pose T_G_Fstar = uav_site.site->T_G_Fstar;
   const auto trueErrors = [&](std::uint64_t uav_id, const Pose& T_G_V) {
-    const scenario::Target& tag = *tag_of.at(uav_id);
-    const Eigen::Vector3d& s = s_11.at(uav_id);
-    const Eigen::Vector3d s_1(s.x(), -s.y(), -s.z());  // Rx(π)ᵀ s
-    const Pose& desired = *site.vehicles[vehicle_of.at(uav_id)].desired_pose;
-    return geometry::uav::regulationErrorFromGeometry(T_IR_G * paperFrame(T_G_V * tag.T_V_T),
-                                                      T_IR_G * paperFrame(desired * tag.T_V_T),
-                                                      T_IR_G * paperFrame(T_G_Fstar), s_1, s_1);
+    return trueRegulationErrors(site, *tag_of.at(uav_id), T_G_V,
+                                *site.vehicles[vehicle_of.at(uav_id)].desired_pose, uav_site.site->T_G_Fstar);
   };
 
   sim::TickSchedule schedule(site, sim::lastWaypointTime(site));

@@ -24,6 +24,20 @@ inline Pose paperFrame(const Pose& T) {
   return T * flip;
 }
 
+/// e_v and e_ω, from the true geometry (the paper's definitions, eqs. (38)-(41)), of the drone carrying `tag`
+/// at T_G_V against its desired pose, with the reference object at T_G_Fstar and I_R taken at the
+/// scenario's reference_camera_pose.
+inline geometry::uav::TrueRegulationError trueRegulationErrors(const scenario::Scenario& scenario,
+                                                               const scenario::Target& tag, const Pose& T_G_V,
+                                                               const Pose& desired, const Pose& T_G_Fstar) {
+  const Pose T_IR_G = scenario.reference_camera_pose->inverse();
+  const Eigen::Vector3d s = scenario::targetCornersInTarget(tag)[0];
+  const Eigen::Vector3d s_1(s.x(), -s.y(), -s.z());  // Rx(π)ᵀ s
+  return geometry::uav::regulationErrorFromGeometry(T_IR_G * paperFrame(T_G_V * tag.T_V_T),
+                                                    T_IR_G * paperFrame(desired * tag.T_V_T),
+                                                    T_IR_G * paperFrame(T_G_Fstar), s_1, s_1);
+}
+
 inline bool inView(const scenario::Target& target, const Pose& T_G_T, const geometry::CameraModel& camera,
                    const Pose& T_G_C) {
   scenario::Target placed = target;
@@ -104,12 +118,7 @@ struct MothershipSite {
 
   /// e_v and e_ω of drone i at T_G_V from the true geometry (the paper's definitions, eqs. (38)-(41)).
   geometry::uav::TrueRegulationError trueErrors(std::size_t i, const Pose& T_G_V) const {
-    const Pose T_IR_G = site.reference_camera_pose->inverse();
-    const auto corners = scenario::targetCornersInTarget(droneTarget(i));
-    const Eigen::Vector3d s_1(corners[0].x(), -corners[0].y(), -corners[0].z());  // Rx(π)ᵀ s
-    return geometry::uav::regulationErrorFromGeometry(T_IR_G * paperFrame(T_G_V * droneTarget(i).T_V_T),
-                                                      T_IR_G * paperFrame(*drone(i).desired_pose * droneTarget(i).T_V_T),
-                                                      T_IR_G * paperFrame(reference().T_G_T), s_1, s_1);
+    return trueRegulationErrors(site, droneTarget(i), T_G_V, *drone(i).desired_pose, reference().T_G_T);
   }
 };
 
