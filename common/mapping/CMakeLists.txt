@@ -1,6 +1,8 @@
 # The target map: fusion of a target's observations, promotion rule, other sources, JSON persistence.
 find_package(nlohmann_json 3 REQUIRED)
 add_library(daisy_mapping
+  map_record.cpp
+  fused_map.cpp
   target_map.cpp
   map_file.cpp
 )

@@ -24,23 +24,6 @@ bool finitePose(const Pose& T) { return T.matrix().allFinite(); }
 
 }  // namespace
 
-const char* toString(TargetStatus status) {
-  switch (status) {
-    case TargetStatus::kUnknown: return "unknown";
-    case TargetStatus::kSurveyed: return "surveyed";
-    case TargetStatus::kChained: return "chained";
-    case TargetStatus::kCalibrated: return "calibrated";
-  }
-  return "unknown";
-}
-
-std::optional<TargetStatus> targetStatusFromString(const std::string& name) {
-  for (auto s : {TargetStatus::kUnknown, TargetStatus::kSurveyed, TargetStatus::kChained, TargetStatus::kCalibrated}) {
-    if (name == toString(s)) return s;
-  }
-  return std::nullopt;
-}
-
 const char* toString(ObserveResult result) {
   switch (result) {
     case ObserveResult::kFused: return "fused";
@@ -59,20 +42,6 @@ std::array<Eigen::Vector3d, 4> targetCorners(const TargetInfo& info) {
 
 double MapEntry::positionSigma() const { return std::sqrt(largestEigenvalue(covariance.topLeftCorner<3, 3>())); }
 double MapEntry::rotationSigma() const { return std::sqrt(largestEigenvalue(covariance.bottomRightCorner<3, 3>())); }
-
-Vector6 poseDifference(const Pose& z, const Pose& T) {
-  Vector6 d;
-  d.head<3>() = z.translation() - T.translation();
-  d.tail<3>() = geometry::logSO3(z.linear() * T.linear().transpose());
-  return d;
-}
-
-Pose applyPerturbation(const Vector6& delta, const Pose& T) {
-  Pose out = Pose::Identity();
-  out.linear() = geometry::nearestRotation(geometry::expSO3(delta.tail<3>()) * T.linear());
-  out.translation() = T.translation() + delta.head<3>();
-  return out;
-}
 
 void TargetMap::addTarget(const TargetInfo& info) {
   auto it = entries_.find(info.target_id);
@@ -162,40 +131,20 @@ ObserveResult TargetMap::observe(std::uint64_t target_id, const TargetObservatio
   return ObserveResult::kFused;
 }
 
-bool TargetMap::mergeExternal(std::uint64_t target_id, const ExternalEstimate& estimate) {
-  if (!find(target_id)) return false;
-  if (!finitePose(estimate.T_G_T) || !estimate.covariance.allFinite()) return false;
-  auto& by_source = externals_[target_id];
-  const auto it = by_source.find(estimate.source_id);
-  if (it != by_source.end() && it->second.revision > estimate.revision) return false;
-  by_source[estimate.source_id] = estimate;
-  return true;
-}
-
-const std::map<std::uint64_t, ExternalEstimate>* TargetMap::externals(std::uint64_t target_id) const {
-  const auto it = externals_.find(target_id);
-  return it == externals_.end() ? nullptr : &it->second;
+RecordResult TargetMap::mergeExternal(std::uint64_t target_id, const ExternalEstimate& estimate) {
+  if (!find(target_id)) return RecordResult::kInvalid;
+  return fleet_.insert(target_id, estimate);
 }
 
 std::optional<Localizer> TargetMap::localizer(std::uint64_t target_id) const {
   const MapEntry* entry = find(target_id);
   if (!entry) return std::nullopt;
-  if (entry->localizes()) return Localizer{entry->T_G_T, entry->covariance, entry->depth, 0};
-  const auto* others = externals(target_id);
-  if (!others) return std::nullopt;
-  std::optional<Localizer> best;
-  double best_variance = std::numeric_limits<double>::infinity();
-  for (const auto& [source, estimate] : *others) {
-    if (estimate.status != TargetStatus::kCalibrated && estimate.status != TargetStatus::kSurveyed) continue;
-    const double variance = estimate.covariance.topLeftCorner<3, 3>().trace();
-    if (variance < best_variance) {
-      best_variance = variance;
-      // Depth of another source's target is unknown here: deeper than anything of this vehicle's own
-      // chain, so none of this vehicle's own targets is re-estimated from it.
-      best = Localizer{estimate.T_G_T, estimate.covariance, MapEntry::kNoDepth / 2, source};
-    }
-  }
-  return best;
+  if (entry->localizes()) return Localizer{entry->T_G_T, entry->covariance, entry->depth, false};
+  const FusedTarget* fused = fleet_.find(target_id);
+  if (!fused || !fused->localizes()) return std::nullopt;
+  // The depth of the fleet's estimate is unknown here: deeper than anything of this vehicle's own chain,
+  // so none of this vehicle's own targets is re-estimated from it.
+  return Localizer{fused->T_G_T, fused->covariance, MapEntry::kNoDepth / 2, true};
 }
 
 void TargetMap::adoptEstimates(const TargetMap& other) {

@@ -24,10 +24,10 @@
 /// own, so a revisited calibrated target is re-estimated (loop closure toward the surveyed target)
 /// without feeding back on itself through its descendants.
 ///
-/// Other sources: their estimates are kept apart per source and never fused into this vehicle's own
+/// Other sources: every source's published estimate (this vehicle's own included, as published) is a
+/// record of the fleet's fused map (mapping/fused_map.hpp), never fused into this vehicle's own
 /// observations (which would count the same evidence twice). A target localizes with this vehicle's
-/// own estimate when that is surveyed or calibrated; otherwise with the calibrated or surveyed estimate
-/// of another source, the one of smallest position variance.
+/// own estimate when that is surveyed or calibrated; otherwise with the fused map's estimate when that is.
 
 #include <Eigen/Core>
 #include <array>
@@ -39,19 +39,10 @@
 #include <vector>
 
 #include "geometry/camera.hpp"
+#include "mapping/fused_map.hpp"
+#include "mapping/map_record.hpp"
 
 namespace daisy::mapping {
-
-using geometry::Pose;
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
-using Vector6 = Eigen::Matrix<double, 6, 1>;
-
-enum class TargetStatus { kUnknown, kSurveyed, kChained, kCalibrated };
-
-/// "unknown", "surveyed", "chained", "calibrated".
-const char* toString(TargetStatus status);
-/// Inverse of toString; nullopt for anything else.
-std::optional<TargetStatus> targetStatusFromString(const std::string& name);
 
 /// What the site says of a target: identity and size (never its pose unless surveyed).
 struct TargetInfo {
@@ -112,24 +103,13 @@ struct MapEntry {
   double rotationSigma() const;
 };
 
-/// Another source's estimate of a target (from daisy/map/targets).
-struct ExternalEstimate {
-  std::uint64_t source_id = 0;
-  TargetStatus status = TargetStatus::kUnknown;
-  Pose T_G_T = Pose::Identity();
-  Matrix6 covariance = Matrix6::Zero();
-  int observation_count = 0;
-  std::uint64_t revision = 0;
-  std::int64_t stamp_ns = 0;
-};
-
 /// The pose a target localizes a vehicle with.
 struct Localizer {
   Pose T_G_T = Pose::Identity();
   Matrix6 covariance = Matrix6::Zero();
   int depth = 0;
-  /// 0 when it is this vehicle's own estimate, else the other source's id.
-  std::uint64_t source_id = 0;
+  /// Whether it is the fleet's fused estimate rather than this vehicle's own.
+  bool from_fleet = false;
 };
 
 enum class ObserveResult {
@@ -161,10 +141,10 @@ class TargetMap {
   /// Fuses one observation; promotes by the rule. Bumps the entry's revision when fused.
   ObserveResult observe(std::uint64_t target_id, const TargetObservation& observation);
 
-  /// Records another source's estimate (replaces that source's older revision). False when the target
-  /// is not in the map, the values are not finite, or the revision is older than the one held.
-  bool mergeExternal(std::uint64_t target_id, const ExternalEstimate& estimate);
-  const std::map<std::uint64_t, ExternalEstimate>* externals(std::uint64_t target_id) const;
+  /// Records a source's published estimate in the fleet's fused map (replacing that source's older
+  /// record). kInvalid also when the target is not in the map.
+  RecordResult mergeExternal(std::uint64_t target_id, const ExternalEstimate& estimate);
+  const FusedMap& fleet() const { return fleet_; }
 
   /// The pose to localize with (see the rule in the file comment); nullopt when none.
   std::optional<Localizer> localizer(std::uint64_t target_id) const;
@@ -184,13 +164,8 @@ class TargetMap {
 
   PromotionRule rule_;
   std::map<std::uint64_t, MapEntry> entries_;
-  std::map<std::uint64_t, std::map<std::uint64_t, ExternalEstimate>> externals_;
+  FusedMap fleet_;
   std::uint64_t revision_ = 0;
 };
-
-/// z ⊖ T in the left perturbation: (t_z - t_T, log(R_z R_Tᵀ)).
-Vector6 poseDifference(const Pose& z, const Pose& T);
-/// exp(δ) T: (t + δt, exp([δθ]x) R).
-Pose applyPerturbation(const Vector6& delta, const Pose& T);
 
 }  // namespace daisy::mapping

@@ -123,8 +123,16 @@ InputDecision FusionCore::onHomography(localization::StampedHomography homograph
 InputDecision FusionCore::onMapTarget(std::uint64_t target_id, const mapping::ExternalEstimate& estimate) {
   if (estimate.source_id == options_.source_id) return InputDecision::kOwnEstimate;
   if (!map_.find(target_id)) return InputDecision::kTargetNotInSite;
-  if (!map_.mergeExternal(target_id, estimate)) return InputDecision::kNotNewer;
-  return InputDecision::kAccepted;
+  switch (map_.mergeExternal(target_id, estimate)) {
+    case mapping::RecordResult::kStored: return InputDecision::kAccepted;
+    case mapping::RecordResult::kNotNewer: return InputDecision::kNotNewer;
+    case mapping::RecordResult::kInvalid: break;
+  }
+  return InputDecision::kInvalidRecord;
+}
+
+void FusionCore::recordPublished(std::uint64_t target_id, const mapping::ExternalEstimate& estimate) {
+  map_.mergeExternal(target_id, estimate);
 }
 
 InputDecision FusionCore::onOdometry(std::uint64_t vehicle_id, const localization::OdometrySample& sample) {

@@ -149,8 +149,12 @@ class FusionCore {
   localization::CameraDecision onCameraInfo(const localization::CameraCalibration& calibration);
   InputDecision onFeatures(localization::FrameObservations features, std::int64_t now_ns);
   InputDecision onHomography(localization::StampedHomography homography, std::int64_t now_ns);
-  /// Another source's estimate of target `target_id` (daisy/map/targets); this core's own are ignored.
+  /// Another source's estimate of target `target_id` (daisy/map/targets), a record of the fleet's fused
+  /// map; this core's own come through recordPublished and are ignored here.
   InputDecision onMapTarget(std::uint64_t target_id, const mapping::ExternalEstimate& estimate);
+  /// This core's own estimate as it was published on daisy/map/targets: the fused map holds it as every
+  /// other robot does, so the same records give the same fused map everywhere.
+  void recordPublished(std::uint64_t target_id, const mapping::ExternalEstimate& estimate);
   /// A wheel odometry sample of vehicle `vehicle_id` (daisy/vehicle/odometry): the tracks predict and
   /// coast on it (localization/pose_track.hpp). kStale when not newer than the last one.
   InputDecision onOdometry(std::uint64_t vehicle_id, const localization::OdometrySample& sample);

@@ -2,8 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <atomic>
 #include <condition_variable>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -106,10 +108,38 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
         offer("homography", [&] { return core.onHomography(runtime::toStampedHomography(s.data), runtime::nowNs()); });
       });
   service.watchReader("homography", homography_reader);
+  // The fleet's fused map in the heartbeat: records held, records failing the consistency gate, digest
+  // (equal on every robot holding the same records). Copied out, as the last heartbeat outlives the core.
+  struct FleetFigures {
+    std::atomic<std::uint64_t> records{0}, conflicts{0}, digest{0};
+  };
+  const auto fleet_figures = std::make_shared<FleetFigures>();
+  auto noteFleet = [&] {  // with the core's lock held
+    const mapping::FusedMap& fleet = core.map().fleet();
+    fleet_figures->records = fleet.recordCount();
+    fleet_figures->conflicts = fleet.conflictCount();
+    fleet_figures->digest = fleet.digest();
+  };
+  health.addSource([fleet_figures] {
+    return std::vector<msg::Counter>{{"map.records", fleet_figures->records},
+                                     {"map.conflicts", fleet_figures->conflicts},
+                                     {"map.digest", fleet_figures->digest}};
+  });
+  RateLimitedLog conflict_log;
   auto map_reader = participant.createReader<msg::TargetEstimate>(
       transport::topics::kMapTargets, [&](transport::Sample<msg::TargetEstimate>&& s) {
         if (!s.info.valid_data) return;
-        offer("map_targets", [&] { return core.onMapTarget(s.data.target_id, runtime::toExternalEstimate(s.data)); });
+        int conflicts = 0;
+        offer("map_targets", [&] {
+          const auto decision = core.onMapTarget(s.data.target_id, runtime::toExternalEstimate(s.data));
+          const mapping::FusedTarget* fused = core.map().fleet().find(s.data.target_id);
+          if (decision == InputDecision::kAccepted && fused) conflicts = fused->conflicts();
+          noteFleet();
+          return decision;
+        });
+        if (conflicts > 0 && conflict_log.allow())
+          log.warn("map: target {} has {} estimates failing the consistency gate (latest from source {:016x})",
+                   s.data.target_name, conflicts, s.data.source_id);
       });
   service.watchReader("map_targets", map_reader);
   auto odometry_reader = participant.createReader<msg::Odometry>(
@@ -174,10 +204,12 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
           }
           if (entry && entry->status != mapping::TargetStatus::kUnknown) {
             estimates.push_back(runtime::toMessage(*entry, core.options().source_id, after));
+            core.recordPublished(*it, runtime::toExternalEstimate(estimates.back()));
             published[*it] = {after, entry->status};
           }
           it = dirty.erase(it);
         }
+        if (!estimates.empty()) noteFleet();
         if (!options.map_file.empty() && core.map().revision() != saved_revision && after - last_save_ns >= save_period_ns) {
           to_save = core.map();
           saved_revision = core.map().revision();

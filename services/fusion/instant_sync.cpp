@@ -19,6 +19,8 @@ const char* toString(InputDecision decision) {
       return "target_not_in_site";
     case InputDecision::kNotNewer:
       return "not_newer";
+    case InputDecision::kInvalidRecord:
+      return "invalid_record";
     case InputDecision::kUnknownCamera:
       return "unknown_camera";
     case InputDecision::kUnknownTarget:

@@ -38,6 +38,7 @@ enum class InputDecision {
   kOwnEstimate,      ///< a map record this service published (ignored)
   kTargetNotInSite,  ///< a map record of a target the site does not have (ignored)
   kNotNewer,         ///< a map record older than the one held (ignored)
+  kInvalidRecord,    ///< a map record with a non-finite pose or a covariance that is not positive definite
   kUnknownCamera,    ///< no usable calibration of the camera yet
   kUnknownTarget,    ///< a homography of a target the site does not have
   kNonFinite,        ///< NaN or infinity in the corners or their covariances

@@ -127,7 +127,7 @@ ExperimentResult runGreenhouseExperiment() {
     sighting.camera = &camera;
     sighting.view = paperView(p_cur);
     sighting.corners_T = corners_T;
-    sighting.localizer = mapping::Localizer{T_G_Fstar, mapping::Matrix6::Zero(), 0, 0};
+    sighting.localizer = mapping::Localizer{T_G_Fstar, mapping::Matrix6::Zero(), 0, false};
     sighting.reference = &reference;
     const localization::TargetHomography h =
         localization::estimateTargetHomography(sighting.view, camera, corners_T, T_G_Fstar, reference, false);

@@ -131,7 +131,7 @@ TEST(Estimators, SeedRigAndChainingRecoverTheTruth) {
   sightings[0].camera = &rig.reverse;
   sightings[0].view = fstar;
   sightings[0].corners_T = rig.corners;
-  sightings[0].localizer = mapping::Localizer{rig.T_G_Fstar, Matrix6::Zero(), 0, 0};
+  sightings[0].localizer = mapping::Localizer{rig.T_G_Fstar, Matrix6::Zero(), 0, false};
   sightings[0].homography = &h;
   sightings[1].camera = &rig.forward;
   sightings[1].view = f;
@@ -201,7 +201,7 @@ TEST(Estimators, TheRigCovarianceCountsATargetsPoseErrorOnceForAllItsCorners) {
     s.camera = &rig.reverse;
     s.view = v;
     s.corners_T = rig.corners;
-    s.localizer = mapping::Localizer{mapping::applyPerturbation(root.matrixL() * z, rig.T_G_Fstar), sigma_T, 0, 0};
+    s.localizer = mapping::Localizer{mapping::applyPerturbation(root.matrixL() * z, rig.T_G_Fstar), sigma_T, 0, false};
     const auto estimate = rigEstimate({&s}, rig.T_G_V, {true, 2.0});
     ASSERT_TRUE(estimate);
     const mapping::Vector6 e = mapping::poseDifference(estimate->T_G_V, rig.T_G_V);
@@ -225,7 +225,7 @@ TEST(Estimators, SeedUsesTheDefaultDistanceForAHomographyWithoutOne) {
   s.camera = &rig.reverse;
   s.view = rig.view(10, rig.reverse, rig.T_G_Fstar);
   s.corners_T = rig.corners;
-  s.localizer = mapping::Localizer{rig.T_G_Fstar, Matrix6::Zero(), 0, 0};
+  s.localizer = mapping::Localizer{rig.T_G_Fstar, Matrix6::Zero(), 0, false};
   TargetHomography h = estimateTargetHomography(s.view, rig.reverse, rig.corners, rig.T_G_Fstar, kDistance, true);
   h.reference_distance_m = 0;  // a sample that carries no d*: x_h is still t / d* of the default view
   s.homography = &h;

@@ -106,7 +106,7 @@ TEST(PaperExperimentPath, ServicesCodeGivesThePaperExperimentsNumbers) {
     sighting.camera = &camera;
     sighting.view = view;
     sighting.corners_T = d.s;
-    sighting.localizer = mapping::Localizer{d.T_G_Fstar, Matrix6::Zero(), 0, 0};
+    sighting.localizer = mapping::Localizer{d.T_G_Fstar, Matrix6::Zero(), 0, false};
     sighting.homography = &h;
     sighting.reference = &reference;
     const SeedResult seed = seedEstimate({&sighting}, false, d.d_star);

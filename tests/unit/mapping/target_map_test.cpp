@@ -143,16 +143,18 @@ TEST(TargetMap, LocalizesWithOwnCalibratedElseBestOtherSource) {
   chained.source_id = 13;
   chained.status = TargetStatus::kChained;
   chained.covariance = diagonalCovariance(0.0001, 0.0001);
-  EXPECT_TRUE(map.mergeExternal(tag(1).target_id, a));
-  EXPECT_TRUE(map.mergeExternal(tag(1).target_id, b));
-  EXPECT_TRUE(map.mergeExternal(tag(1).target_id, chained));
-  EXPECT_FALSE(map.mergeExternal(tag(9).target_id, a));
+  EXPECT_EQ(map.mergeExternal(tag(1).target_id, a), RecordResult::kStored);
+  EXPECT_EQ(map.mergeExternal(tag(1).target_id, b), RecordResult::kStored);
+  EXPECT_EQ(map.mergeExternal(tag(1).target_id, chained), RecordResult::kStored);
+  EXPECT_EQ(map.mergeExternal(tag(9).target_id, a), RecordResult::kInvalid);
   ExternalEstimate old = a;
   old.revision = 4;
-  EXPECT_FALSE(map.mergeExternal(tag(1).target_id, old));
+  EXPECT_EQ(map.mergeExternal(tag(1).target_id, old), RecordResult::kNotNewer);
+  // a and b disagree (10 cm at a few mm): the fleet's map takes b, of the smaller variance, and flags a.
   auto localizer = map.localizer(tag(1).target_id);
   ASSERT_TRUE(localizer);
-  EXPECT_EQ(localizer->source_id, 12u);
+  EXPECT_TRUE(localizer->from_fleet);
+  EXPECT_EQ(map.fleet().find(tag(1).target_id)->conflicts(), 2);
   EXPECT_NEAR(localizer->T_G_T.translation().x(), 1.1, 1e-12);
   // Own calibrated estimate wins.
   std::mt19937 rng(8);
@@ -161,7 +163,7 @@ TEST(TargetMap, LocalizesWithOwnCalibratedElseBestOtherSource) {
   ASSERT_EQ(map.find(tag(1).target_id)->status, TargetStatus::kCalibrated);
   localizer = map.localizer(tag(1).target_id);
   ASSERT_TRUE(localizer);
-  EXPECT_EQ(localizer->source_id, 0u);
+  EXPECT_FALSE(localizer->from_fleet);
   EXPECT_NEAR(localizer->T_G_T.translation().x(), 1.2, 0.01);
 }
 

@@ -50,6 +50,9 @@ struct SeedOutcome {
   double nees = 0;
   double target_nees = 0;     ///< mean NEES of the chained targets' estimates over their six axes (χ²₆: 6)
   double coasted_sigmas = 0;  ///< the worst coasted position error in units of its own σ
+  double fused_target_m = 0;  ///< the worst target of the fleet's fused map
+  double fused_nees = 0;      ///< mean NEES of the fused map's targets over their six axes
+  double fused_conflicts = 0;
 };
 
 void printDistribution(const char* what, std::vector<SeedOutcome> outcomes, double SeedOutcome::*field, double scale,
@@ -104,6 +107,21 @@ void playGroundSeeds(scenario::GeneratedKind kind) {
                 site.name.c_str(), figures.frames, chained, unchained, o.worst_target_m * 1e3, o.target_nees,
                 worst_target_nees, worst_target_nees_depth, o.worst_position_m * 1e3,
                 o.worst_rotation_deg, figures.worst_where.c_str());
+    // The fleet's fused map: the same on every vehicle (each holds every record), and as accurate as the
+    // chained targets.
+    for (std::size_t i = 1; i < figures.fleet_digests.size(); ++i)
+      EXPECT_EQ(figures.fleet_digests[i], figures.fleet_digests[0]) << site.name << ": vehicle " << figures.vehicles[i].id;
+    double fused_nees_sum = 0;
+    for (const auto& f : figures.fused) {
+      o.fused_target_m = std::max(o.fused_target_m, f.error_m);
+      fused_nees_sum += f.nees;
+      o.fused_conflicts += f.conflicts;
+      EXPECT_LE(f.error_m, 0.03) << site.name << ": fused " << f.id;
+    }
+    o.fused_nees = figures.fused.empty() ? 0 : fused_nees_sum / static_cast<double>(figures.fused.size());
+    std::printf("  fused map: %zu targets, worst %.2f mm, NEES mean %.2f, %.0f records in conflict, digest %s\n",
+                figures.fused.size(), o.fused_target_m * 1e3, o.fused_nees, o.fused_conflicts,
+                figures.fleet_digests.empty() ? "-" : mapping::digestToHex(figures.fleet_digests[0]).c_str());
     double nees_sum = 0;
     int nees_count = 0;
     for (const auto& v : figures.vehicles) {
@@ -146,6 +164,9 @@ void playGroundSeeds(scenario::GeneratedKind kind) {
   printDistribution("worst coasted pose in its sigma", outcomes, &SeedOutcome::coasted_sigmas, 1, "");
   printDistribution("mean NEES (x, y, yaw)", outcomes, &SeedOutcome::nees, 1, "");
   printDistribution("mean chained-target NEES (6)", outcomes, &SeedOutcome::target_nees, 1, "");
+  printDistribution("worst fused-map target", outcomes, &SeedOutcome::fused_target_m, 1e3, "mm");
+  printDistribution("mean fused-map NEES (6)", outcomes, &SeedOutcome::fused_nees, 1, "");
+  printDistribution("fused-map conflicts", outcomes, &SeedOutcome::fused_conflicts, 1, "");
 }
 
 TEST(GeneratedScenarios, AislesMeetTheBoundsOnEverySeed) { playGroundSeeds(scenario::GeneratedKind::kAisle); }

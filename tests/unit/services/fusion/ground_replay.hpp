@@ -98,9 +98,22 @@ struct VehicleFigures {
   double longest_unfixed_s = 0, worst_recovery_m = 0;
 };
 
+/// One target of the fleet's fused map (mapping/fused_map.hpp) at the end of a replay.
+struct FusedFigure {
+  std::string id;
+  mapping::TargetStatus status = mapping::TargetStatus::kUnknown;
+  double error_m = 0;
+  double nees = 0;  ///< over all six axes against the truth
+  int records = 0, conflicts = 0;
+};
+
 struct ReplayFigures {
   std::vector<VehicleFigures> vehicles;
   std::vector<TargetFigure> targets;
+  /// Each vehicle's fused-map digest at the end (equal when every record reached every vehicle).
+  std::vector<std::uint64_t> fleet_digests;
+  /// The first vehicle's fused map: every estimated target that is not surveyed.
+  std::vector<FusedFigure> fused;
   int frames = 0;
   /// The worst error of any measured pose any core published (primary or the other estimator's stream).
   double worst_position_m = 0, worst_rotation_rad = 0;
@@ -238,6 +251,7 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
                         vf.id.c_str(), t, target.id.c_str(), mapping::toString(entry->status), error * 1e3,
                         rotation * 180 / M_PI, entry->observation_count, entry->depth, entry->positionSigma() * 1e3);
         }
+        vehicle.fusion.recordPublished(id, external);
         for (auto& other : vehicles) {
           other.homography.setTarget(id, external);
           if (&other != &vehicle) other.fusion.onMapTarget(id, external);
@@ -271,6 +285,19 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
         }
       }
       figures.targets.push_back(tf);
+    }
+    figures.fleet_digests.push_back(vehicle.fusion.map().fleet().digest());
+  }
+  if (!vehicles.empty()) {
+    const mapping::FusedMap& fleet = vehicles.front().fusion.map().fleet();
+    for (const auto& target : site.targets) {
+      const mapping::FusedTarget* f = fleet.find(targetIdOf(target));
+      if (target.surveyed || !f || f->status == mapping::TargetStatus::kUnknown) continue;
+      FusedFigure ff{target.id, f->status, 0, 0, static_cast<int>(f->roles.size()), f->conflicts()};
+      const mapping::Vector6 d = mapping::poseDifference(f->T_G_T, target.T_G_T);
+      ff.error_m = d.head<3>().norm();
+      ff.nees = d.dot(f->covariance.ldlt().solve(d));
+      figures.fused.push_back(ff);
     }
   }
   return figures;
