@@ -111,7 +111,8 @@ void combine(const std::vector<const ExternalEstimate*>& set, const ExternalEsti
   if (llt.info() != Eigen::Success) return;
   Matrix6 covariance = llt.solve(Matrix6::Identity());
   covariance = 0.5 * (covariance + covariance.transpose());
-  if (covariance.trace() >= best->covariance.trace()) return;
+  // Equal covariances give the intersection that covariance (to rounding): then its mean, the average.
+  if (covariance.trace() > best->covariance.trace() * (1 + 1e-9)) return;
   out.T_G_T = applyPerturbation(covariance * weighted, reference.T_G_T);
   out.covariance = covariance;
 }

@@ -9,6 +9,7 @@ add_library(daisy_tool_core STATIC
   generate.cpp
   health_check.cpp
   launch_plan.cpp
+  map_view.cpp
   message_json.cpp
   metrics.cpp
   report.cpp

@@ -122,6 +122,18 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
   generate_cmd->add_option("-o,--output", line.generate.output_path, "The scenario file to write (- for standard output)")
       ->required();
 
+  CLI::App* map_cmd = app.add_subcommand("map", "The fleet's fused target map, from daisy/map/targets or a map file");
+  map_cmd->require_subcommand(1);
+  CLI::App* map_show_cmd = map_cmd->add_subcommand("show", "Every target of the fused map, and the records in conflict");
+  CLI::App* map_digest_cmd = map_cmd->add_subcommand("digest", "The fused map's digest: equal where the records are");
+  for (CLI::App* cmd : {map_show_cmd, map_digest_cmd}) {
+    cmd->add_option("file", line.map.file, "A vehicle's map file (default: join the domain)")->check(CLI::ExistingFile);
+    addInspect(cmd);
+    cmd->add_option("--seconds", line.map.seconds, "How long to collect the records")
+        ->check(runtime::finitePositive())
+        ->capture_default_str();
+  }
+
   ParseOutcome outcome;
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
@@ -134,6 +146,9 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
                             : health_cmd->parsed() ? health_cmd
                             : generate_cmd->parsed() ? generate_cmd
                             : scenario_cmd->parsed() ? scenario_cmd
+                            : map_show_cmd->parsed() ? map_show_cmd
+                            : map_digest_cmd->parsed() ? map_digest_cmd
+                            : map_cmd->parsed() ? map_cmd
                                                    : &app;
     outcome.stdout_text = which->help();
     return outcome;
@@ -158,6 +173,9 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
   } else if (watch_cmd->parsed()) {
     line.command = Command::kWatch;
     if (watch_duration_opt->count() > 0) line.watch.duration_s = watch_duration;
+  } else if (map_cmd->parsed()) {
+    line.command = Command::kMap;
+    line.map.digest_only = map_digest_cmd->parsed();
   } else if (topics_cmd->parsed()) {
     line.command = Command::kTopics;
   } else if (health_cmd->parsed()) {
@@ -178,6 +196,8 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
     const CLI::App* cmd = watch_cmd->parsed()    ? watch_cmd
                           : topics_cmd->parsed() ? topics_cmd
                           : health_cmd->parsed() ? health_cmd
+                          : map_show_cmd->parsed() ? map_show_cmd
+                          : map_digest_cmd->parsed() ? map_digest_cmd
                                                  : echo_cmd;
     if (std::string problem = runtime::mergeNetworkFile(network_file, *cmd, inspect.network); !problem.empty()) {
       outcome.exit_code = 2;

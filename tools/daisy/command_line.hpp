@@ -1,7 +1,7 @@
 #pragma once
 /// The `daisy` command line: `daisy demo greenhouse|mothership [...]`, `daisy topics [...]`,
 /// `daisy watch [...]`, `daisy echo TOPIC [...]`, `daisy health SERVICE [...]`,
-/// `daisy scenario generate --seed N [--kind K] -o FILE`. Parsing and validation only (no DDS, no processes), so that every
+/// `daisy scenario generate --seed N [--kind K] -o FILE`, `daisy map show|digest [FILE] [...]`. Parsing and validation only (no DDS, no processes), so that every
 /// message for a bad argument is tested.
 
 #include <cstdint>
@@ -59,7 +59,14 @@ struct GenerateOptions {
   std::string output_path;     ///< the scenario file; "-" for standard output
 };
 
-enum class Command { kDemo, kWatch, kTopics, kEcho, kHealth, kGenerate };
+/// Options of `daisy map show|digest`.
+struct MapOptions {
+  bool digest_only = false;  ///< digest: one line; show: every target
+  std::string file;          ///< a vehicle's map file; empty: the records on daisy/map/targets
+  double seconds = 2.0;      ///< how long to collect the records (late joiners get them at discovery)
+};
+
+enum class Command { kDemo, kWatch, kTopics, kEcho, kHealth, kGenerate, kMap };
 
 struct CommandLine {
   Command command = Command::kDemo;
@@ -67,6 +74,7 @@ struct CommandLine {
   InspectOptions inspect;
   WatchOptions watch;
   GenerateOptions generate;
+  MapOptions map;
 };
 
 /// The outcome of parsing: a command to run, or an exit code with text to print (help on stdout,

@@ -13,7 +13,9 @@
 #include <vector>
 
 #include "health_check.hpp"
+#include "map_view.hpp"
 #include "message_json.hpp"
+#include "runtime/localization_messages.hpp"
 #include "transport/participant.hpp"
 
 namespace daisy::tools {
@@ -158,6 +160,36 @@ int runHealth(const InspectOptions& options, runtime::StopSignal& stop) {
   }
   std::fprintf(verdict->healthy ? stdout : stderr, "%s\n", verdict->reason.c_str());
   return verdict->healthy ? 0 : 1;
+}
+
+int runMap(const MapOptions& map, const InspectOptions& options, runtime::StopSignal& stop) {
+  NamedFusedMap fused;
+  if (!map.file.empty()) {
+    MapFileView view = fusedMapFromFile(map.file);
+    if (!view.ok) {
+      std::fprintf(stderr, "daisy map: %s\n", view.error.c_str());
+      return 1;
+    }
+    fused = std::move(view.fused);
+  } else {
+    transport::Participant participant(participantOptions(options, "daisy-map"));
+    std::mutex mutex;
+    auto reader = participant.createReader<msg::TargetEstimate>(
+        transport::topics::kMapTargets, [&](transport::Sample<msg::TargetEstimate>&& s) {
+          if (!s.info.valid_data) return;
+          std::lock_guard<std::mutex> lock(mutex);
+          fused.names[s.data.target_id] = s.data.target_name;
+          if (fused.map.insert(s.data.target_id, runtime::toExternalEstimate(s.data)) == mapping::RecordResult::kInvalid)
+            ++fused.refused;
+        });
+    const auto end = Clock::now() + std::chrono::duration<double>(map.seconds);
+    while (!stop.requested() && Clock::now() < end) stop.waitFor(std::chrono::milliseconds(50));
+    const auto stats = reader.stats();
+    if (stats.dropped > 0)
+      std::fprintf(stderr, "daisy map: %llu invalid samples dropped\n", static_cast<unsigned long long>(stats.dropped));
+  }  // the reader is gone: no callback touches `fused` any more
+  std::fputs((map.digest_only ? formatDigest(fused.map) : formatFusedMap(fused)).c_str(), stdout);
+  return 0;
 }
 
 int runEcho(const InspectOptions& options, runtime::StopSignal& stop) {

@@ -17,4 +17,8 @@ int runEcho(const InspectOptions& options, runtime::StopSignal& stop);
 /// options.timeout_s) and prints judgeHealth's verdict (health_check.hpp). 0 healthy, 1 not.
 int runHealth(const InspectOptions& options, runtime::StopSignal& stop);
 
+/// `daisy map show|digest`: the fused map of a map file, or of every record on daisy/map/targets within
+/// `map.seconds`, printed on stdout. Exit 1 when the file does not load.
+int runMap(const MapOptions& map, const InspectOptions& options, runtime::StopSignal& stop);
+
 }  // namespace daisy::tools

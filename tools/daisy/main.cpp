@@ -1,5 +1,5 @@
 // daisy: `daisy demo greenhouse|mothership`, `daisy watch`, `daisy topics`, `daisy echo TOPIC`, `daisy health SERVICE`,
-// `daisy scenario generate`
+// `daisy scenario generate`, `daisy map show|digest`
 // (tools/daisy/*.hpp).
 #include <cstdio>
 #include <exception>
@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
       case daisy::tools::Command::kTopics: return daisy::tools::runTopics(parsed.command_line->inspect, stop);
       case daisy::tools::Command::kEcho: return daisy::tools::runEcho(parsed.command_line->inspect, stop);
       case daisy::tools::Command::kHealth: return daisy::tools::runHealth(parsed.command_line->inspect, stop);
+      case daisy::tools::Command::kMap:
+        return daisy::tools::runMap(parsed.command_line->map, parsed.command_line->inspect, stop);
       case daisy::tools::Command::kGenerate:
         return daisy::tools::runGenerate(parsed.command_line->generate, std::cout, std::cerr);
     }

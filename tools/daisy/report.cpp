@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "localization/site.hpp"
+#include "mapping/fused_map.hpp"
 #include "metrics.hpp"
 #include "runtime/ids.hpp"
 #include "runtime/pose_message.hpp"
@@ -644,6 +645,21 @@ std::string summaryText(const json& report) {
           << count("chain.ambiguous") << "\n";
   }
   if (!gated.str().empty()) out << "poses checked against each vehicle's track (last heartbeat):\n" << gated.str();
+  // The fleet's fused map as each fusion service holds it: equal digests, equal maps.
+  std::ostringstream fleet;
+  std::set<std::uint64_t> digests;
+  for (const json& s : summary.at("services")) {
+    const json& c = s.at("counters");
+    if (!c.contains("map.digest")) continue;
+    const auto digest = c.value("map.digest", std::uint64_t{0});
+    digests.insert(digest);
+    fleet << "  " << s.value("name", "?") << ": digest " << mapping::digestToHex(digest) << ", "
+          << c.value("map.records", std::uint64_t{0}) << " records, " << c.value("map.conflicts", std::uint64_t{0})
+          << " in conflict\n";
+  }
+  if (!fleet.str().empty())
+    out << "fused target map (last heartbeat; " << (digests.size() == 1 ? "the same on every fusion service" : "differing")
+        << "):\n" << fleet.str();
   const json& died = summary.at("services_died");
   out << "services: " << summary.at("services").size() << ", ";
   if (died.empty()) {

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <unistd.h>
 
 namespace daisy::tools {
 namespace {
@@ -166,6 +167,32 @@ TEST(CommandLine, TopicTypes) {
   EXPECT_EQ(messageTypeOfTopic("daisy/camera//image"), "");
   EXPECT_EQ(messageTypeOfTopic("daisy/camera/a/b/image"), "");
   EXPECT_EQ(messageTypeOfTopic("daisy/camera/info"), "CameraInfo");
+}
+
+TEST(CommandLine, MapShowAndDigest) {
+  ParseOutcome out = parse({"map", "digest", "--domain", "7", "--seconds", "0.5"});
+  ASSERT_TRUE(out.command_line) << out.stderr_text;
+  EXPECT_EQ(out.command_line->command, Command::kMap);
+  EXPECT_TRUE(out.command_line->map.digest_only);
+  EXPECT_TRUE(out.command_line->map.file.empty());
+  EXPECT_DOUBLE_EQ(out.command_line->map.seconds, 0.5);
+  EXPECT_EQ(out.command_line->inspect.domain, 7u);
+  char path[] = "/tmp/daisy-map-cli-XXXXXX";
+  const int fd = mkstemp(path);
+  ASSERT_GE(fd, 0);
+  out = parse({"map", "show", path});
+  ::remove(path);
+  ASSERT_TRUE(out.command_line) << out.stderr_text;
+  EXPECT_FALSE(out.command_line->map.digest_only);
+  EXPECT_EQ(out.command_line->map.file, path);
+  out = parse({"map"});
+  EXPECT_EQ(out.exit_code, 2);
+  EXPECT_NE(out.stderr_text.find("daisy: "), std::string::npos);
+  out = parse({"map", "show", "/nonexistent/map.json"});
+  EXPECT_EQ(out.exit_code, 2);
+  EXPECT_NE(out.stderr_text.find("/nonexistent/map.json"), std::string::npos);
+  out = parse({"map", "digest", "--seconds", "0"});
+  EXPECT_EQ(out.exit_code, 2);
 }
 
 }  // namespace
