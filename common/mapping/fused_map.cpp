@@ -89,22 +89,21 @@ int rank(TargetStatus s) {
 
 /// Covariance intersection of `set` (fast weights ∝ 1/tr P), linearised at `reference`; or the single
 /// record of smallest covariance trace when that is smaller than the intersection's.
-void combine(const std::vector<const ExternalEstimate*>& set, const ExternalEstimate& reference, FusedTarget& out) {
-  const ExternalEstimate* best = set.front();
-  for (const auto* e : set)
-    if (e->covariance.trace() < best->covariance.trace()) best = e;
+void combine(const std::vector<const HeldRecord*>& set, const ExternalEstimate& reference, FusedTarget& out) {
+  const ExternalEstimate* best = &set.front()->estimate;
+  for (const auto* r : set)
+    if (r->estimate.covariance.trace() < best->covariance.trace()) best = &r->estimate;
   out.T_G_T = best->T_G_T;
   out.covariance = best->covariance;
   if (set.size() < 2) return;
   double weight_sum = 0;
-  for (const auto* e : set) weight_sum += 1.0 / e->covariance.trace();
+  for (const auto* r : set) weight_sum += 1.0 / r->estimate.covariance.trace();
   Matrix6 information = Matrix6::Zero();
   Vector6 weighted = Vector6::Zero();
-  for (const auto* e : set) {
-    const double w = (1.0 / e->covariance.trace()) / weight_sum;
-    const Matrix6 I = e->covariance.llt().solve(Matrix6::Identity());
-    information += w * I;
-    weighted += w * I * poseDifference(e->T_G_T, reference.T_G_T);
+  for (const auto* r : set) {
+    const double w = (1.0 / r->estimate.covariance.trace()) / weight_sum;
+    information += w * r->information;
+    weighted += w * r->information * poseDifference(r->estimate.T_G_T, reference.T_G_T);
   }
   information = 0.5 * (information + information.transpose());
   const Eigen::LLT<Matrix6> llt(information);
@@ -156,9 +155,13 @@ RecordResult FusedMap::insert(std::uint64_t target_id, const ExternalEstimate& r
   if (record.status != TargetStatus::kSurveyed && !positiveDefinite(record.covariance)) return RecordResult::kInvalid;
   auto& by_source = records_[target_id];
   const auto it = by_source.find(record.source_id);
-  if (it != by_source.end() && !newer(record, it->second)) return RecordResult::kNotNewer;
+  if (it != by_source.end() && !newer(record, it->second.estimate)) return RecordResult::kNotNewer;
   if (it == by_source.end()) ++record_count_;
-  by_source[record.source_id] = record;
+  HeldRecord& held = by_source[record.source_id];
+  held.estimate = record;
+  held.information = record.status == TargetStatus::kSurveyed
+                         ? Matrix6::Zero()
+                         : Matrix6(record.covariance.llt().solve(Matrix6::Identity()));
   fuse(target_id);
   return RecordResult::kStored;
 }
@@ -168,7 +171,7 @@ const FusedTarget* FusedMap::find(std::uint64_t target_id) const {
   return it == fused_.end() ? nullptr : &it->second;
 }
 
-const std::map<std::uint64_t, ExternalEstimate>* FusedMap::records(std::uint64_t target_id) const {
+const std::map<std::uint64_t, HeldRecord>* FusedMap::records(std::uint64_t target_id) const {
   const auto it = records_.find(target_id);
   return it == records_.end() ? nullptr : &it->second;
 }
@@ -179,42 +182,47 @@ void FusedMap::fuse(std::uint64_t target_id) {
   std::map<std::uint64_t, RecordRole> roles;
 
   int best_rank = 0;
-  for (const auto& [source, e] : by_source) best_rank = std::max(best_rank, rank(e.status));
-  std::vector<const ExternalEstimate*> candidates;
-  for (const auto& [source, e] : by_source)
-    if (rank(e.status) == best_rank) candidates.push_back(&e);
+  for (const auto& [source, r] : by_source) best_rank = std::max(best_rank, rank(r.estimate.status));
+  std::vector<const HeldRecord*> candidates;
+  for (const auto& [source, r] : by_source)
+    if (rank(r.estimate.status) == best_rank) candidates.push_back(&r);
 
   if (best_rank == rank(TargetStatus::kSurveyed)) {
-    const ExternalEstimate& survey = *candidates.front();  // smallest source id
+    const ExternalEstimate& survey = candidates.front()->estimate;  // smallest source id
     out.status = TargetStatus::kSurveyed;
     out.T_G_T = survey.T_G_T;
-    for (const auto* e : candidates)
-      roles[e->source_id] = sameSurvey(e->T_G_T, survey.T_G_T) ? RecordRole::kFused : RecordRole::kConflict;
+    for (const auto* r : candidates)
+      roles[r->estimate.source_id] = sameSurvey(r->estimate.T_G_T, survey.T_G_T) ? RecordRole::kFused : RecordRole::kConflict;
   } else {
     // The reference: the first by (position variance, source id) whose consistent set is a majority.
-    std::vector<const ExternalEstimate*> order = candidates;
+    std::vector<const HeldRecord*> order = candidates;
     std::stable_sort(order.begin(), order.end(), [](const auto* a, const auto* b) {
-      return std::make_tuple(positionVariance(*a), a->source_id) < std::make_tuple(positionVariance(*b), b->source_id);
+      return std::make_tuple(positionVariance(a->estimate), a->estimate.source_id) <
+             std::make_tuple(positionVariance(b->estimate), b->estimate.source_id);
     });
-    const ExternalEstimate* reference = nullptr;
-    std::vector<const ExternalEstimate*> consistent;
-    for (const auto* r : order) {
-      std::vector<const ExternalEstimate*> set;
-      for (const auto* e : candidates)
-        if (e == r || distance2(e->T_G_T, e->covariance, r->T_G_T, r->covariance) <= gate_chi2_) set.push_back(e);
-      if (set.size() > consistent.size()) reference = r, consistent = std::move(set);
+    const HeldRecord* reference = nullptr;
+    std::vector<const HeldRecord*> consistent;
+    for (const auto* ref : order) {
+      const ExternalEstimate& r = ref->estimate;
+      std::vector<const HeldRecord*> set;
+      for (const auto* c : candidates) {
+        const ExternalEstimate& e = c->estimate;
+        if (c == ref || distance2(e.T_G_T, e.covariance, r.T_G_T, r.covariance) <= gate_chi2_) set.push_back(c);
+      }
+      if (set.size() > consistent.size()) reference = ref, consistent = std::move(set);
       if (2 * consistent.size() > candidates.size()) break;
     }
-    out.status = reference->status;
-    combine(consistent, *reference, out);
-    for (const auto* e : candidates) roles[e->source_id] = RecordRole::kConflict;
-    for (const auto* e : consistent) roles[e->source_id] = RecordRole::kFused;
+    out.status = reference->estimate.status;
+    combine(consistent, reference->estimate, out);
+    for (const auto* c : candidates) roles[c->estimate.source_id] = RecordRole::kConflict;
+    for (const auto* c : consistent) roles[c->estimate.source_id] = RecordRole::kFused;
   }
-  for (const auto& [source, e] : by_source) {
+  for (const auto& [source, r] : by_source) {
     if (roles.count(source)) continue;
     const Matrix6 fused_covariance = out.status == TargetStatus::kSurveyed ? Matrix6::Zero() : out.covariance;
-    roles[source] = distance2(e.T_G_T, e.covariance, out.T_G_T, fused_covariance) <= gate_chi2_ ? RecordRole::kHeld
-                                                                                                 : RecordRole::kConflict;
+    roles[source] = distance2(r.estimate.T_G_T, r.estimate.covariance, out.T_G_T, fused_covariance) <= gate_chi2_
+                        ? RecordRole::kHeld
+                        : RecordRole::kConflict;
   }
   out.roles.assign(roles.begin(), roles.end());
 

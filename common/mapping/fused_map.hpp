@@ -69,6 +69,12 @@ enum class RecordResult {
 };
 const char* toString(RecordResult result);
 
+/// A record as the fused map holds it: with its information (P⁻¹), computed once when it arrives.
+struct HeldRecord {
+  ExternalEstimate estimate;
+  Matrix6 information = Matrix6::Zero();  ///< zero for surveyed records
+};
+
 class FusedMap {
  public:
   explicit FusedMap(double gate_chi2 = kMapGateChi2) : gate_chi2_(gate_chi2) {}
@@ -80,7 +86,7 @@ class FusedMap {
   const FusedTarget* find(std::uint64_t target_id) const;
   const std::map<std::uint64_t, FusedTarget>& targets() const { return fused_; }
   /// The records of `target_id` by source id; nullptr when none.
-  const std::map<std::uint64_t, ExternalEstimate>* records(std::uint64_t target_id) const;
+  const std::map<std::uint64_t, HeldRecord>* records(std::uint64_t target_id) const;
 
   /// XOR over the targets of FNV-1a 64 of (id, target digest): independent of order, and kept up to date
   /// on every insert, so reading it costs nothing however large the map.
@@ -94,7 +100,7 @@ class FusedMap {
   void fuse(std::uint64_t target_id);
 
   double gate_chi2_;
-  std::map<std::uint64_t, std::map<std::uint64_t, ExternalEstimate>> records_;
+  std::map<std::uint64_t, std::map<std::uint64_t, HeldRecord>> records_;
   std::map<std::uint64_t, FusedTarget> fused_;
   std::size_t record_count_ = 0;
   std::size_t conflict_count_ = 0;

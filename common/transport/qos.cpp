@@ -13,6 +13,9 @@ Qos qosProfile(QosProfile profile) {
       break;
     case QosProfile::kMap:
       qos.durability = Durability::kTransientLocal;
+      // 10,000 targets estimated by 100 sources each: a bound, not an allocation (Fast DDS allocates as
+      // instances come).
+      qos.max_instances = 1'000'000;
       break;
     case QosProfile::kControl:
       qos.depth = 32;

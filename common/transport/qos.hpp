@@ -20,12 +20,15 @@ struct Qos {
   std::int32_t depth = 1;  ///< samples kept per instance with kKeepLast
   /// Writers: how long write() may block on a full reliable history before it fails (ms).
   std::int32_t max_blocking_ms = 100;
+  /// Instances a writer or reader holds at most (Fast DDS; Cyclone's are unlimited). A fleet map holds one
+  /// instance per target and source.
+  std::int32_t max_instances = 1000;
 };
 
 enum class QosProfile : std::uint8_t {
   kSensorData,  ///< images: best effort, volatile, keep last 4 (a late frame is worth less than a new one)
   kState,       ///< per-frame results and latest state: reliable, volatile, keep last 1 by default
-  kMap,         ///< camera info, map targets: reliable, transient local, keep last 1 per instance
+  kMap,         ///< camera info, map targets: reliable, transient local, keep last 1 per instance, 10^6 instances
   kControl,     ///< regulation errors, commands: reliable, volatile, keep last 32
 };
 

@@ -77,7 +77,7 @@ std::string formatFusedMap(const NamedFusedMap& fused) {
     const auto* records = fused.map.records(id);
     for (const auto& [source, role] : target.roles) {
       if (role != mapping::RecordRole::kConflict) continue;
-      const mapping::ExternalEstimate& r = records->at(source);
+      const mapping::ExternalEstimate& r = records->at(source).estimate;
       const mapping::Vector6 d = mapping::poseDifference(r.T_G_T, target.T_G_T);
       conflicts += format("  %s: source %016llx (%s, %d observations, revision %llu) is %.1f mm and %.2f deg off\n",
                           nameOf(fused, id).c_str(), static_cast<unsigned long long>(source), mapping::toString(r.status),

@@ -4,6 +4,10 @@
 #include <sstream>
 
 namespace daisy::transport::cyclonedds {
+namespace {
+constexpr int kMaxQueuedRexmitMessages = 20000;
+constexpr long kMaxQueuedRexmitBytes = 16L << 20;
+}  // namespace
 
 /// The Cyclone XML configuration daisy's options stand for (large-sample profile included).
 std::string configXml(const ParticipantOptions& options) {
@@ -36,6 +40,10 @@ std::string configXml(const ParticipantOptions& options) {
       << "<SocketReceiveBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
       << "<SocketSendBufferSize min=\"default\" max=\"" << options.large.socket_buffer_bytes << "B\"/>"
       << "<Watermarks><WhcHigh>16MB</WhcHigh></Watermarks>"
+      // A late joiner of the fleet map asks for every record at once; the default retransmit queue (200
+      // samples, 512 kB per NACK) served 50,000 records in 22 s on loopback (tests/bench/map).
+      << "<MaxQueuedRexmitMessages>" << kMaxQueuedRexmitMessages << "</MaxQueuedRexmitMessages>"
+      << "<MaxQueuedRexmitBytes>" << kMaxQueuedRexmitBytes << "B</MaxQueuedRexmitBytes>"
       // Samples of writers with transport priority >= 1 (daisy's reliable ones) are delivered on the
       // receive thread; the rest (best effort: images) through the delivery queue, so that converting a
       // 2.7 MB frame never stalls the thread that drains the socket (a stall of two frame periods

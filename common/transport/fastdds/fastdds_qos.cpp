@@ -17,6 +17,7 @@ using eprosima::fastrtps::rtps::IPLocator;
 
 namespace {
 constexpr std::uint32_t kHeartbeatPeriodNs = 100000000u;
+constexpr std::uint32_t kShmPortQueueMessages = 16384;
 }  // namespace
 
 dds::DomainParticipantQos participantQos(const ParticipantOptions& options) {
@@ -36,6 +37,10 @@ dds::DomainParticipantQos participantQos(const ParticipantOptions& options) {
   if (options.shared_memory) {
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
     shm->segment_size(options.large.shm_segment_bytes);
+    // A late joiner of the fleet map gets every record at once: with the vendor's port of 512 messages
+    // the rest were dropped and repaired one heartbeat at a time (50,000 records in 23 s on one host,
+    // 1.3 s over UDP; tests/bench/map).
+    shm->port_queue_capacity(kShmPortQueueMessages);
     pqos.transport().user_transports.push_back(shm);
   }
   auto& builtin = pqos.wire_protocol().builtin;
@@ -87,9 +92,9 @@ dds::DataWriterQos writerQos(const Qos& qos) {
   q.history().kind = qos.history == History::kKeepAll ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = qos.depth;
   // The vendor default allows 10 instances; a map holds one instance per target and source.
-  q.resource_limits().max_instances = 1000;
+  q.resource_limits().max_instances = qos.max_instances;
   q.resource_limits().max_samples_per_instance = qos.history == History::kKeepAll ? 400 : std::max(qos.depth, 1);
-  q.resource_limits().max_samples = 1000 * q.resource_limits().max_samples_per_instance;
+  q.resource_limits().max_samples = qos.max_instances * q.resource_limits().max_samples_per_instance;
   q.resource_limits().allocated_samples = std::min(q.resource_limits().max_samples, 16);
   // An unregister is an unregister; disposing is a separate, explicit act.
   q.writer_data_lifecycle().autodispose_unregistered_instances = false;
@@ -111,9 +116,9 @@ dds::DataReaderQos readerQos(const Qos& qos) {
                                                                       : dds::VOLATILE_DURABILITY_QOS;
   q.history().kind = qos.history == History::kKeepAll ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = qos.depth;
-  q.resource_limits().max_instances = 1000;
+  q.resource_limits().max_instances = qos.max_instances;
   q.resource_limits().max_samples_per_instance = qos.history == History::kKeepAll ? 400 : std::max(qos.depth, 1);
-  q.resource_limits().max_samples = 1000 * q.resource_limits().max_samples_per_instance;
+  q.resource_limits().max_samples = qos.max_instances * q.resource_limits().max_samples_per_instance;
   q.resource_limits().allocated_samples = std::min(q.resource_limits().max_samples, 16);
   q.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   return q;
