@@ -1,5 +1,8 @@
 #include "mapping/map_file.hpp"
 
+#include <signal.h>
+
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -158,8 +161,34 @@ std::string saveMapFile(const TargetMap& map, const std::string& path) {
   return runtime::writeFileAtomically(path, mapToJson(map), previousSnapshotOf(path));
 }
 
+namespace {
+
+/// A process killed while it wrote `path` left `<path>.tmp.<pid>` (runtime/atomic_file.hpp); the next
+/// start removes those whose process is gone, so that repeated crashes do not fill the folder.
+void removeStaleTemporaries(const std::string& path, std::vector<std::string>& removed) {
+  const std::filesystem::path file(path);
+  const std::filesystem::path folder = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+  const std::string prefix = file.filename().string() + ".tmp.";
+  std::error_code ec;
+  for (const auto& item : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = item.path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string pid_text = name.substr(prefix.size());
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+    if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // its writer may still be at it
+    std::error_code remove_ec;
+    std::filesystem::remove(item.path(), remove_ec);
+    removed.push_back(item.path().string() + ": left by a writer that died mid-write (pid " + pid_text + "), " +
+                    (remove_ec ? "could not be removed: " + remove_ec.message() : "removed"));
+  }
+}
+
+}  // namespace
+
 MapStart loadMapForStart(const std::string& path, const PromotionRule& rule, std::int64_t now_s) {
-  MapStart start{TargetMap(rule), {}, {}};
+  MapStart start{TargetMap(rule), {}, {}, {}};
+  removeStaleTemporaries(path, start.removed);
   for (const std::string& candidate : {path, previousSnapshotOf(path)}) {
     std::error_code ec;
     if (!std::filesystem::exists(candidate, ec)) continue;

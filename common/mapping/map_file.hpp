@@ -51,11 +51,13 @@ struct MapStart {
   /// One line per file that could not be loaded: why, and where it was set aside
   /// (`<file>.damaged-<now_s>`).
   std::vector<std::string> notes;
+  /// One line per temporary file a writer killed mid-write left (`<file>.tmp.<pid>`), removed.
+  std::vector<std::string> removed;
 };
 
 /// The newest valid snapshot of `path`: the file itself, else its previous snapshot. A file that does not
 /// load (truncated, damaged, another format) is renamed aside, so the service starts and the next save
-/// does not overwrite it.
+/// does not overwrite it. Temporary files of writers that died mid-write are removed.
 MapStart loadMapForStart(const std::string& path, const PromotionRule& rule, std::int64_t now_s);
 
 }  // namespace daisy::mapping

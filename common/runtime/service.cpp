@@ -187,8 +187,10 @@ const scenario::Scenario& Service::requireScenario() const {
 
 transport::ParticipantOptions Service::participantOptions() const {
   const auto backend = transport::parseBackend(options_.dds).value_or(transport::Backend::kFastDds);
+  NetworkOptions network = options_.network;
+  if (shared_memory_left_out_) network.no_shared_memory = true;
   return participantOptionsFor(backend, options_.domain, "daisy-" + (options_.instance.empty() ? name_ : options_.instance),
-                               options_.network);
+                               network);
 }
 
 void Service::startHeartbeat(transport::Participant& participant) {

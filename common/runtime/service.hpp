@@ -87,6 +87,12 @@ class Service {
   spdlog::logger& log() { return *logger_; }
   Health& health() { return health_; }
 
+  /// For a service whose samples are small (everything but images): its participant leaves Fast DDS's
+  /// shared-memory transport out and talks UDP on the host too. With Debian's Fast DDS 2.9.1, a process
+  /// restarted after a kill -9 stayed deaf over shared memory for 20 s in 7 of 14 restarts of the fusion
+  /// (tests/integration/pipeline/map_crash.py); over UDP every restart talked at once.
+  void leaveSharedMemoryOut() { shared_memory_left_out_ = true; }
+
   transport::ParticipantOptions participantOptions() const;
   transport::Participant makeParticipant() const { return transport::Participant(participantOptions()); }
   /// Publishes a heartbeat every heartbeat_period_s (and one at once) until the service ends.
@@ -115,6 +121,7 @@ class Service {
   Health health_;
   StopSignal stop_;
   std::unique_ptr<HeartbeatPublisher> heartbeat_;
+  bool shared_memory_left_out_ = false;
 };
 
 /// Adds the transport's dropped_by_reason counts of `reader` to the heartbeat.

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -36,6 +37,7 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
       log.error("map file not loaded: {}", note);
       health.count("map.load_failed");
     }
+    for (const std::string& line : start.removed) log.info("map file: {}", line);
     loaded = std::move(start.map);
     if (!start.loaded_from.empty()) {
       log.info("map {}: {} targets loaded", start.loaded_from, loaded.entries().size());
@@ -149,29 +151,46 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
       });
   service.watchReader("odometry", odometry_reader);
 
-  // Map publication: every target with an estimate at start, then changed ones, at most map_publish_hz
-  // per target (a status change goes at once).
+  // Map publication: every target with an estimate at start, then changed ones. Without a map file at
+  // most map_publish_hz per target (a status change goes at once). With one, a record goes out only once
+  // the snapshot holding it is durable (renamed and the folder fsynced): what a peer holds of this robot
+  // survives a kill -9 here. Each saved snapshot publishes its entries whose revision went out before.
   std::set<std::uint64_t> dirty;
   std::map<std::uint64_t, std::pair<std::int64_t, mapping::TargetStatus>> published;  // last publish time, status
-  std::uint64_t saved_revision = 0;
+  std::map<std::uint64_t, std::uint64_t> published_revision;  // with a map file: revision last published
+  std::optional<std::uint64_t> saved_revision;  // of the last snapshot written; none: write one
+  bool save_failing = false;
   std::int64_t last_save_ns = 0;
   {
     std::lock_guard<std::mutex> lock(mutex);
-    for (const auto& [id, entry] : core.map().entries())
-      if (entry.status != mapping::TargetStatus::kUnknown) dirty.insert(id);
-    saved_revision = options.map_file.empty() ? core.map().revision() : 0;
+    if (options.map_file.empty()) {
+      for (const auto& [id, entry] : core.map().entries())
+        if (entry.status != mapping::TargetStatus::kUnknown) dirty.insert(id);
+      saved_revision = core.map().revision();
+    }
   }
   const std::int64_t publish_period_ns = static_cast<std::int64_t>(1e9 / options.map_publish_hz);
   const std::int64_t save_period_ns = static_cast<std::int64_t>(1e9 / options.map_save_hz);
 
+  // False while the disk refuses (full, read-only): the service keeps localizing on the map it holds, says
+  // so in its state and log, and saves at the next change once the disk takes it again.
+  RateLimitedLog save_log;
   auto saveMap = [&](const mapping::TargetMap& map) {
     const std::string error = mapping::saveMapFile(map, options.map_file);
     if (error.empty()) {
       health.count("map.saves");
-    } else {
-      health.count("map.save_failed");
-      if (drop_log.allow()) log.error("map file: {}", error);
+      if (save_failing) {
+        save_failing = false;
+        log.info("map file {} saved again", options.map_file);
+        health.setState(msg::ServiceState::kRunning);
+      }
+      return true;
     }
+    health.count("map.save_failed");
+    if (!save_failing || save_log.allow()) log.error("map not saved (the robot keeps localizing; estimates wait): {}", error);
+    if (!save_failing) health.setState(msg::ServiceState::kDegraded, "map not saved: " + error);
+    save_failing = true;
+    return false;
   };
 
   std::thread worker([&] {
@@ -186,14 +205,15 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
         const std::int64_t now = runtime::nowNs();
         std::int64_t wait_ns = 100'000'000;
         if (deadline) wait_ns = std::clamp<std::int64_t>(*deadline - now, 0, wait_ns);
-        if (!dirty.empty()) wait_ns = std::min<std::int64_t>(wait_ns, publish_period_ns / 2);
+        if (!dirty.empty() && options.map_file.empty()) wait_ns = std::min<std::int64_t>(wait_ns, publish_period_ns / 2);
         if (wait_ns > 0 && !input_arrived) wake.wait_for(lock, std::chrono::nanoseconds(wait_ns), [&] { return input_arrived; });
         input_arrived = false;
         const auto t0 = std::chrono::steady_clock::now();
         results = core.poll(runtime::nowNs());
         fusion_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
         const std::int64_t after = runtime::nowNs();
-        for (const auto& r : results) dirty.insert(r.changed_targets.begin(), r.changed_targets.end());
+        if (options.map_file.empty())
+          for (const auto& r : results) dirty.insert(r.changed_targets.begin(), r.changed_targets.end());
         for (auto it = dirty.begin(); it != dirty.end();) {
           const mapping::MapEntry* entry = core.map().find(*it);
           const auto last = published.find(*it);
@@ -246,7 +266,25 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
         log.debug("target {} {}: {} observations, revision {}", e.target_name, static_cast<int>(e.status),
                   e.observation_count, e.revision);
       }
-      if (to_save) saveMap(*to_save);
+      if (to_save && !saveMap(*to_save)) saved_revision.reset();  // try again at the next period
+      if (to_save && !save_failing) {
+        std::vector<msg::TargetEstimate> durable;
+        const std::int64_t now = runtime::nowNs();
+        for (const auto& [id, entry] : to_save->entries()) {
+          if (entry.status == mapping::TargetStatus::kUnknown) continue;
+          const auto it = published_revision.find(id);
+          if (it != published_revision.end() && it->second == entry.revision) continue;
+          durable.push_back(runtime::toMessage(entry, core_options.source_id, now));
+          published_revision[id] = entry.revision;
+        }
+        if (!durable.empty()) {
+          std::lock_guard<std::mutex> lock(mutex);
+          for (const auto& e : durable) core.recordPublished(e.target_id, runtime::toExternalEstimate(e));
+          noteFleet();
+        }
+        for (const auto& e : durable)
+          if (!map_writer.write(e)) health.drop("write_failed");
+      }
     }
   });
 

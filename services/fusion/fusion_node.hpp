@@ -15,8 +15,8 @@ struct FusionNodeOptions {
   std::string map_file;            ///< the vehicle's map (JSON); loaded at start, written on change
   double reference_distance_m = 2.0;
   double wait_ms = 20.0;           ///< longest wait for an instant's pieces after the first arrived
-  double map_publish_hz = 5.0;     ///< most daisy/map/targets samples per target and second (status changes go at once)
-  double map_save_hz = 4.0;        ///< most map file writes per second
+  double map_publish_hz = 5.0;     ///< without map_file: most daisy/map/targets samples per target and second (status changes go at once)
+  double map_save_hz = 4.0;        ///< most map file writes per second; with map_file each write publishes what it stored
   double max_position_sigma_m = 0.03;  ///< FusionOptions::max_position_sigma_m
 };
 

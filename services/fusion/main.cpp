@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
       "fusion",
       "Localizes one vehicle (daisy/vehicle/pose) and daisy-chains its targets (daisy/map/targets); for a "
       "mothership, the regulation errors of its drones (daisy/uav/error).");
+  service.leaveSharedMemoryOut();  // small samples only (runtime/service.hpp)
   FusionNodeOptions options;
   UavNodeOptions uav;
   auto& cli = service.cli();
@@ -31,7 +32,12 @@ int main(int argc, char** argv) {
                  "a pose whose own position sigma exceeds it is not published (m)")
       ->check(daisy::runtime::finitePositive())
       ->capture_default_str();
-  cli.add_option("--map-publish-hz", options.map_publish_hz, "most map samples per target and second")
+  cli.add_option("--map-publish-hz", options.map_publish_hz,
+                 "most map samples per target and second (without --map-file)")
+      ->check(daisy::runtime::finitePositive())
+      ->capture_default_str();
+  cli.add_option("--map-save-hz", options.map_save_hz,
+                 "most map file writes per second; with --map-file a record goes out once it is written")
       ->check(daisy::runtime::finitePositive())
       ->capture_default_str();
   cli.add_option("--max-sigma", uav.max_sigma, "mothership: a drone whose errors' sigma exceeds it is ambiguous")

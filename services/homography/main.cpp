@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
                            "Homographies of every target seen by one vehicle's cameras against the target's "
                            "reference view, every decomposition candidate and the chosen one; for a mothership, per "
                            "drone the UAV paper's homographies against the reference object and the goal.");
+  service.leaveSharedMemoryOut();  // small samples only (runtime/service.hpp)
   std::string vehicle;
   double reference_distance_m = 2.0;
   service.cli().add_option("--vehicle", vehicle, "Vehicle name (its id in the scenario)")->required();

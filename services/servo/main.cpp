@@ -6,6 +6,7 @@
 int main(int argc, char** argv) {
   daisy::runtime::Service service("servo",
                                   "Turns each drone's errors (daisy/uav/error) into velocity commands (daisy/uav/command).");
+  service.leaveSharedMemoryOut();  // small samples only (runtime/service.hpp)
   daisy::services::servo::ServoNodeOptions options;
   auto& cli = service.cli();
   cli.add_option("--lambda-v", options.gains.lambda_v, "translation gain (1/s)")->check(daisy::runtime::finitePositive())->capture_default_str();

@@ -7,6 +7,7 @@
 
 int main(int argc, char** argv) {
   daisy::runtime::Service service("sim", "Plays a scenario and publishes its ground truth (daisy/sim/truth).");
+  service.leaveSharedMemoryOut();  // small samples only (runtime/service.hpp)
   daisy::sim::SimOptions options;
   auto& cli = service.cli();
   cli.add_option("--rate", options.rate, "simulated seconds per wall-clock second")

@@ -4,7 +4,7 @@
 #   pipeline_fault_publisher  malformed images, unknown targets/cameras, NaNs, stale stamps
 #   pipeline_evaluate         a report against the scenario's truth
 # DDS domains 126-129: generated layouts; 180-230: aisle 180-182, aisle in a 64 MB /dev/shm 183, aisle with a gap 184, restart 185-189 (190-194 on Cyclone DDS, 225-229 mixed), bad input
-# 195-197, the benchmark (tests/bench/pipeline) 200-219, hand runs 220-224.
+# 195-197, map crash 198-199 (the full disk 167, across hosts 168-169), the benchmark (tests/bench/pipeline) 200-219, hand runs 220-224.
 # Every test is RUN_SERIAL: a whole pipeline fills the 2 cores, so latency, drops and the restart
 # time would measure the other tests.
 find_package(nlohmann_json 3 REQUIRED)
@@ -117,4 +117,35 @@ if(DAISY_WITH_CYCLONEDDS)
   pipeline_test(pipeline_bad_input_cyclonedds 200 "integration;heavy"
     ${dir}/bad_input.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --dds cyclonedds --domain 197
     --kinds image_wrong_step,image_wrong_size,image_unknown_encoding,image_truncated,homography_unknown_target,homography_nan,features_unknown_camera,features_stale)
+endif()
+
+# 4. Nothing lost on a crash: kill -9 the fusion service again and again while it chains and writes its map
+# file, restart it each time; every record it published is in the snapshot a restart loads (domain 198;
+# 40 kills in CI, the 200 of the `long` label on domain 199).
+if(DAISY_WITH_FASTDDS)
+  pipeline_test(pipeline_map_crash_fastdds 200 "integration;heavy"
+    ${dir}/map_crash.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --dds fastdds --domain 198 --kills 40)
+  pipeline_test(pipeline_map_crash_long_fastdds 900 long
+    ${dir}/map_crash.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --dds fastdds --domain 199 --kills 200
+    --rate 0.2)
+endif()
+# A full disk under the map file (a 2 MB tmpfs the test mounts; domain 167): the fusion keeps localizing,
+# says the map is not saved, publishes nothing it could not store, and saves once space returns.
+if(DAISY_WITH_FASTDDS)
+  pipeline_test(pipeline_map_full_disk_fastdds 150 integration
+    ${dir}/full_disk.py --build ${CMAKE_BINARY_DIR} --scenario ${aisle} --dds fastdds --domain 167)
+  set_tests_properties(pipeline_map_full_disk_fastdds PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
+# 5. Across hosts: three robots, each in a network namespace of its own on a bridge the test makes and
+# removes, share the fleet map on greenhouse-fleet.json (a late joiner, a kill -9, a link cut for 10 s).
+# In CI robot 3 runs on Cyclone DDS and the others on Fast DDS (domain 168); all on Fast DDS under `long`
+# (domain 169).
+if(DAISY_WITH_FASTDDS AND DAISY_WITH_CYCLONEDDS)
+  set(fleet ${PROJECT_SOURCE_DIR}/deploy/scenarios/greenhouse-fleet.json)
+  pipeline_test(pipeline_fleet_hosts_mixed 240 "integration;heavy;netns"
+    ${dir}/fleet_hosts.py --build ${CMAKE_BINARY_DIR} --scenario ${fleet} --domain 168 --robot3-dds cyclonedds)
+  pipeline_test(pipeline_fleet_hosts_fastdds 240 "long;netns"
+    ${dir}/fleet_hosts.py --build ${CMAKE_BINARY_DIR} --scenario ${fleet} --domain 169)
+  set_tests_properties(pipeline_fleet_hosts_mixed pipeline_fleet_hosts_fastdds PROPERTIES SKIP_RETURN_CODE 77)
 endif()

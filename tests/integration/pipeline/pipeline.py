@@ -231,9 +231,10 @@ class Pipeline:
     SERVICES = ("sim", "camera", "feature", "homography", "fusion")
 
     def __init__(self, build, scenario_path, dds, domain, workdir, rate=1.0, epoch_ns=None, extra=None,
-                 vehicles=None, log_level="info", estimator="rig"):
+                 vehicles=None, log_level="info", estimator="rig", map_dir=None):
         self.build, self.scenario_path, self.dds, self.domain = build, scenario_path, dds, domain
         self.workdir = workdir
+        self.map_dir = map_dir or os.path.join(workdir, "maps")  # the fusion services' map files
         self.scenario = load_scenario(scenario_path)
         self.epoch_ns = epoch_ns
         self.estimator = estimator
@@ -273,9 +274,9 @@ class Pipeline:
         elif service == "homography":
             argv += ["--vehicle", vehicle]
         else:
-            os.makedirs(os.path.join(self.workdir, "maps"), exist_ok=True)
+            os.makedirs(self.map_dir, exist_ok=True)
             argv += ["--vehicle", vehicle, "--estimator", self.estimator, "--map-file",
-                     os.path.join(self.workdir, "maps", vehicle + ".json")]
+                     os.path.join(self.map_dir, vehicle + ".json")]
         argv += self.extra.get(service, [])
         return Proc(instance.replace("/", "-"), argv, self.workdir)
 

@@ -1,12 +1,14 @@
 // pipeline_probe: a passive observer of a running daisy pipeline for the integration tests and the
-// pipeline benchmark. Subscribes to poses, heartbeats, features, homographies and map targets on one
+// pipeline benchmark. Subscribes to poses, heartbeats, features, homographies, map targets and the
+// simulator's truth (topic `truth`, not in the default set) on one
 // domain and prints one JSON object per received sample on stdout (flushed per line), each with
 // recv_ns, the CLOCK_REALTIME receive time (the clock stamps are in), so a driver can measure
 // latency (recv_ns - stamp_ns) and gaps. First line: {"e":"ready"} once every reader exists.
 //
-//   pipeline_probe --dds fastdds --domain 181 [--topics pose,heartbeat,features,homography,map]
-//                  [--duration-s S]
-// Ends after --duration-s (0: until SIGINT/SIGTERM).
+//   pipeline_probe --dds fastdds --domain 181 [--topics pose,heartbeat,features,homography,map,truth]
+//                  [--duration-s S] [--interface ADDRESS]
+// On loopback, unless --interface names the address to use (a network namespace's bridge: multicast
+// discovery, no shared memory). Ends after --duration-s (0: until SIGINT/SIGTERM).
 
 #include <signal.h>
 #include <time.h>
@@ -64,6 +66,7 @@ int main(int argc, char** argv) {
   std::string dds = "fastdds";
   long domain = -1;
   double duration_s = 0.0;
+  std::string interface;
   std::set<std::string> wanted = {"pose", "heartbeat", "features", "homography", "map"};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -73,6 +76,8 @@ int main(int argc, char** argv) {
       dds = value;
     } else if (arg == "--domain") {
       domain = std::strtol(value.c_str(), nullptr, 10);
+    } else if (arg == "--interface") {
+      interface = value;
     } else if (arg == "--duration-s") {
       duration_s = std::strtod(value.c_str(), nullptr);
     } else if (arg == "--topics") {
@@ -93,7 +98,14 @@ int main(int argc, char** argv) {
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  Participant participant(ParticipantOptions::loopback(*backend, static_cast<std::uint32_t>(domain)));
+  ParticipantOptions options = ParticipantOptions::loopback(*backend, static_cast<std::uint32_t>(domain));
+  if (!interface.empty()) {
+    options.interfaces = {interface};
+    options.peers.clear();
+    options.multicast = true;
+    options.shared_memory = false;
+  }
+  Participant participant(options);
   auto has = [&](const char* t) { return wanted.count(t) > 0; };
 
   std::optional<daisy::transport::Reader<msg::VehiclePose>> poses;
@@ -101,6 +113,7 @@ int main(int argc, char** argv) {
   std::optional<daisy::transport::Reader<msg::FrameFeatures>> features;
   std::optional<daisy::transport::Reader<msg::HomographyEstimate>> homographies;
   std::optional<daisy::transport::Reader<msg::TargetEstimate>> targets;
+  std::optional<daisy::transport::Reader<msg::SimTruth>> truth;
   if (has("pose")) {
     // Keep every pose (the default keep-last 1 per instance could merge two before the callback).
     auto qos = daisy::transport::defaultQos<msg::VehiclePose>();
@@ -168,6 +181,20 @@ int main(int argc, char** argv) {
         },
         qos));
   }
+  if (has("truth")) {
+    auto qos = daisy::transport::defaultQos<msg::SimTruth>();
+    qos.depth = 64;
+    truth.emplace(participant.createReader<msg::SimTruth>(
+        topics::kSimTruth,
+        [](Sample<msg::SimTruth>&& s) {
+          const auto recv = realtimeNs();
+          if (!s.info.valid_data || s.data.kind != msg::EntityKind::kVehicle) return;
+          const auto& t = s.data;
+          emit({{"e", "truth"}, {"recv_ns", recv}, {"stamp_ns", t.stamp_ns}, {"name", t.name},
+                {"position", t.T_G_E.position_m}, {"quaternion_wxyz", t.T_G_E.quaternion_wxyz}});
+        },
+        qos));
+  }
   if (has("map")) {
     targets.emplace(participant.createReader<msg::TargetEstimate>(
         topics::kMapTargets,
@@ -205,6 +232,7 @@ int main(int argc, char** argv) {
   add("features", features);
   add("homography", homographies);
   add("map", targets);
+  add("truth", truth);
   emit({{"e", "end"}, {"recv_ns", realtimeNs()}, {"stats", stats}});
   return 0;
 }

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "../../geometry/test_scenes.hpp"
 #include "ground_replay.hpp"
 #include "mothership_replay.hpp"
 #include "scenario/generator.hpp"
@@ -119,6 +120,12 @@ void playGroundSeeds(scenario::GeneratedKind kind) {
       EXPECT_LE(f.error_m, 0.03) << site.name << ": fused " << f.id;
     }
     o.fused_nees = figures.fused.empty() ? 0 : fused_nees_sum / static_cast<double>(figures.fused.size());
+    // The fused covariance claims no more than the truth supports: the mean NEES is not above the 95% band
+    // of χ²₆ means (below it is conservative, which the merge's covariance intersection is by design).
+    if (!figures.fused.empty()) {
+      const double upper = geometry::testing::neesBounds95(static_cast<int>(figures.fused.size()), 6).second;
+      EXPECT_LE(o.fused_nees, upper) << site.name << ": the fused map's mean NEES";
+    }
     std::printf("  fused map: %zu targets, worst %.2f mm, NEES mean %.2f, %.0f records in conflict, digest %s\n",
                 figures.fused.size(), o.fused_target_m * 1e3, o.fused_nees, o.fused_conflicts,
                 figures.fleet_digests.empty() ? "-" : mapping::digestToHex(figures.fleet_digests[0]).c_str());
