@@ -154,6 +154,10 @@ void TargetMap::adoptEstimates(const TargetMap& other) {
     if (loaded.status == TargetStatus::kSurveyed) continue;
     MapEntry entry = loaded;
     entry.info = it->second.info;
+    // A new revision: the pose came back through the file (a quaternion, in decimal), so its bits may
+    // differ from the record published before. At the same revision the fleet's maps would tell the two
+    // apart by content, and this robot, never seeing its old record again, would hold another one.
+    ++entry.revision;
     it->second = entry;
     ++revision_;
   }

@@ -152,8 +152,8 @@ class TargetMap {
   /// Sum of every entry's revision: changes whenever any estimate or status changes.
   std::uint64_t revision() const { return revision_; }
 
-  /// Replaces own estimates by those of `other` for targets known here (used on load); surveyed
-  /// targets of this map keep their surveyed pose.
+  /// Replaces own estimates by those of `other` for targets known here (used on load), each at the next
+  /// revision; surveyed targets of this map keep their surveyed pose.
   void adoptEstimates(const TargetMap& other);
   /// Inserts an entry as is (loading a file).
   void restoreEntry(const MapEntry& entry);

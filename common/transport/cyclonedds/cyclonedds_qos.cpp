@@ -29,7 +29,11 @@ std::string configXml(const ParticipantOptions& options) {
   // the reliable protocol for good (the default is 1456 B).
   xml << "<MaxRexmitMessageSize>" << options.large.max_message_bytes << "B</MaxRexmitMessageSize>";
   xml << "</General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-      << "<MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>";
+      << "<MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>"
+      // A participant announces itself every second (default 30 s, capped by the 10 s lease): a peer that
+      // dropped it during a cut link of a few seconds finds it again at once, not up to 8 s later (the
+      // fleet map's digests agreed 6-7 s after a 10 s cut, tests/integration/pipeline/fleet_hosts.py).
+      << "<SPDPInterval>1s</SPDPInterval>";
   if (!options.peers.empty()) {
     xml << "<Peers>";
     for (const auto& address : options.peers) xml << "<Peer address=\"" << address << "\"/>";

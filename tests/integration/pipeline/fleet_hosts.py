@@ -13,8 +13,11 @@ makes them and deletes them). On deploy/scenarios/greenhouse-fleet.json:
 - robot 2's link is cut for 10 s while both sides keep working (robot 2 keeps publishing poses, counted by its
   heartbeat; robots 1 and 3 by the probe), then restored; with the cameras paused so that the records stop
   changing, the three fusion services' fused-map digests (heartbeat map.digest) are equal within 5 s.
-Fast DDS shared memory is off everywhere, so that every sample crosses the bridge. Needs root (ip netns);
-exits 77 (skipped) without it.
+Fast DDS shared memory is off everywhere, so that every sample crosses the bridge. The simulator stands in
+for the robots' own sensors: one in the fourth namespace and one in robot 2's, on the same epoch (a camera
+renders a tick once, the second copy of its truth is stale), so robot 2's cameras still see while its link is
+cut. The fusion services send a heartbeat every 0.25 s, the resolution of the times measured. Needs root
+(ip netns); exits 77 (skipped) without it.
 """
 import argparse
 import math
@@ -123,6 +126,8 @@ def main():
             argv[i:i + 1] = ["--no-shared-memory", "--interface", hosts.address(host)]
             if host == "wmr3" and args.robot3_dds != "fastdds":
                 argv[argv.index("--dds") + 1] = args.robot3_dds
+            if key.startswith("fusion:"):
+                argv += ["--heartbeat-period", "0.25"]
             proc.argv = hosts.wrap(host, argv)
         probe = pl.Probe(args.build, "fastdds", args.domain, work, topics="pose,heartbeat,map,truth")
         probe.argv = hosts.wrap("world", probe.argv + ["--interface", hosts.address("world")])
@@ -151,8 +156,13 @@ def main():
         sim = pipe.proc("sim")
         sim_epoch_ns = pl.now_ns() + 2_000_000_000
         sim.argv += ["--epoch-ns", str(sim_epoch_ns)]
+        # Robot 2's own copy of the world (its sensors while its link is cut).
+        inner = ["sim/wmr2" if a == "sim" else a for a in sim.argv[len(hosts.wrap("world", [])):]]
+        inner[inner.index("--interface") + 1] = hosts.address("wmr2")
+        sim2 = pipe.procs["sim2"] = pl.Proc("sim2", hosts.wrap("wmr2", inner), work)
         time.sleep(2.0)  # the robots' services discover each other before the clock starts
         sim.start()
+        sim2.start()
 
         # Robot 3 starts later, in aisle A.
         while sim_time_s() < args.robot3_start_s and sim.alive():
@@ -210,6 +220,10 @@ def main():
                          e["recv_ns"] > cut_ns + 1e9) for s in ("wmr1", "wmr3", "wmr2")}
         pl.check(hosts.link("wmr2", True), "robot 2's link is restored", failures)
         restored_ns = pl.now_ns()
+        # The cameras pause, so the records stop changing; the digests must agree within 5 s.
+        cameras = [p for k, p in pipe.procs.items() if k.startswith("camera:")]
+        for p in cameras:
+            os.kill(p.pid, signal.SIGSTOP)
         mark = probe.count()
         hb2 = heartbeat("wmr2", mark, 10)
         poses2 = (hb2["counters"].get("processed.poses", 0) if hb2 else 0) - poses2_before
@@ -218,13 +232,9 @@ def main():
                  failures)
         pl.check(others["wmr1"] > 50 and others["wmr3"] > 50, "robots 1 and 3 kept localizing (%d, %d poses)" %
                  (others["wmr1"], others["wmr3"]), failures)
-        # The cameras pause, so the records stop changing; the digests must agree within 5 s.
-        cameras = [p for k, p in pipe.procs.items() if k.startswith("camera:")]
-        for p in cameras:
-            os.kill(p.pid, signal.SIGSTOP)
         equal_at = None
+        latest, digests = {}, {}
         while pl.now_ns() < restored_ns + 8e9:
-            latest = {}
             for robot in robots:
                 pid = pipe.proc("fusion:" + robot).pid
                 for e in reversed(probe.snapshot("heartbeat")):
@@ -237,11 +247,23 @@ def main():
                 equal_at = max(e["recv_ns"] for e in latest.values())
                 break
             time.sleep(0.1)
+        # When each robot first showed the digest the others came to (where it lagged).
+        final = digests.get("wmr2")
+        reached = {}
+        for robot in robots:
+            pid = pipe.proc("fusion:" + robot).pid
+            hit = next((e for e in probe.snapshot("heartbeat") if e["pid"] == pid and e["recv_ns"] > restored_ns and
+                        e["counters"].get("map.digest") == final), None)
+            reached[robot] = (hit["recv_ns"] - restored_ns) / 1e9 if hit else float("inf")
         for p in cameras:
             os.kill(p.pid, signal.SIGCONT)
         took = (equal_at - restored_ns) / 1e9 if equal_at else float("inf")
         pl.check(took <= 5.0, "the three fused-map digests are equal %.2f s after the link returned (%s)" %
-                 (took, " ".join("%s %016x" % (r, d or 0) for r, d in sorted(digests.items()))), failures)
+                 (took, ", ".join("%s %016x: %d records, %d in conflict" % (
+                     r, digests[r] or 0, latest[r]["counters"].get("map.records", 0),
+                     latest[r]["counters"].get("map.conflicts", 0)) for r in sorted(latest))), failures)
+        print("robot 2's digest reached after the link returned: " +
+              ", ".join("%s %.2f s" % (r, t) for r, t in sorted(reached.items())))
 
         # Who calibrated what.
         for robot, aisle in (("wmr1", "a"), ("wmr2", "b")):

@@ -82,6 +82,8 @@ TEST_F(MapFile, AdoptKeepsTheSurveyedPoseOfTheSite) {
   site.adoptEstimates(saved);
   EXPECT_EQ(site.find((1ULL << 32) | 0)->T_G_T.translation().x(), 0.5);
   EXPECT_EQ(site.find((1ULL << 32) | 1)->observation_count, 7);
+  // Republished after a restart at the next revision: the fleet takes it over the record from before.
+  EXPECT_EQ(site.find((1ULL << 32) | 1)->revision, saved.find((1ULL << 32) | 1)->revision + 1);
   EXPECT_EQ(site.find((2ULL << 32) | 0), nullptr);  // not on this site
 }
 
