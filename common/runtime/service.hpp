@@ -89,8 +89,8 @@ class Service {
 
   /// For a service whose samples are small (everything but images): its participant leaves Fast DDS's
   /// shared-memory transport out and talks UDP on the host too. With Debian's Fast DDS 2.9.1, a process
-  /// restarted after a kill -9 stayed deaf over shared memory for 20 s in 7 of 14 restarts of the fusion
-  /// (tests/integration/pipeline/map_crash.py); over UDP every restart talked at once.
+  /// restarted after a kill -9 could stay deaf over shared memory for 20 s (common/transport/README.md);
+  /// over UDP every restart talked at once.
   void leaveSharedMemoryOut() { shared_memory_left_out_ = true; }
 
   transport::ParticipantOptions participantOptions() const;

@@ -1,8 +1,8 @@
 #include "fusion/fusion_node.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <atomic>
 #include <condition_variable>
 #include <filesystem>
 #include <memory>
