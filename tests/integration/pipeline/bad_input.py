@@ -121,12 +121,7 @@ def main():
     print("kind, sent, counters that rose:")
     for kind, sent, counted in table:
         print("  %-26s %3s %s" % (kind, sent, json.dumps(counted)))
-    if failures:
-        for p in pipe.procs.values():
-            print("-- stderr of %s:\n%s" % (p.name, p.stderr_tail()))
-        print("%d check(s) failed" % len(failures))
-        return 1
-    return 0
+    return pl.verdict(failures, pipe.procs.values())
 
 
 if __name__ == "__main__":

@@ -112,12 +112,7 @@ def main():
     slow = {n: r for n, r in result.items() if r[2] or (r[0] not in (0, None))}
     if slow:
         print("note: processes that did not end cleanly on SIGTERM within 3 s:", slow)
-    if failures:
-        for p in pipe.procs.values():
-            print("-- stderr of %s:\n%s" % (p.name, p.stderr_tail()))
-        print("%d check(s) failed" % len(failures))
-        return 1
-    return 0
+    return pl.verdict(failures, pipe.procs.values())
 
 
 if __name__ == "__main__":

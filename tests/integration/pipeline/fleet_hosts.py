@@ -278,12 +278,7 @@ def main():
         if probe and probe.popen:
             probe.stop()
         hosts.close()
-    if failures:
-        for p in pipe.procs.values() if pipe else []:
-            print("-- stderr of %s:\n%s" % (p.name, p.stderr_tail()))
-        print("%d check(s) failed" % len(failures))
-        return 1
-    return 0
+    return pl.verdict(failures, pipe.procs.values() if pipe else [])
 
 
 if __name__ == "__main__":

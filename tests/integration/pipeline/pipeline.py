@@ -320,3 +320,13 @@ def check(condition, message, failures):
     print(("ok   " if condition else "FAIL ") + message, flush=True)
     if not condition:
         failures.append(message)
+
+
+def verdict(failures, procs):
+    """The exit code of a test: 0, or 1 after the stderr tail of every process and the count of failures."""
+    if not failures:
+        return 0
+    for p in procs:
+        print("-- stderr of %s:\n%s" % (p.name, p.stderr_tail()))
+    print("%d check(s) failed" % len(failures))
+    return 1

@@ -7,21 +7,13 @@
 #include <cstring>
 #include <random>
 
+#include "map_test_support.hpp"
+
 namespace daisy::mapping {
 namespace {
 
-Pose faceDown(const Eigen::Vector3d& position) {
-  Pose T = Pose::Identity();
-  T.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  T.translation() = position;
-  return T;
-}
-
-Matrix6 diagonalCovariance(double sigma_t, double sigma_r) {
-  Vector6 d;
-  d << sigma_t * sigma_t, sigma_t * sigma_t, sigma_t * sigma_t, sigma_r * sigma_r, sigma_r * sigma_r, sigma_r * sigma_r;
-  return d.asDiagonal();
-}
+using testing::diagonalCovariance;
+using testing::faceDown;
 
 /// A random symmetric positive-definite covariance with position sigmas about `sigma_t` m and rotation
 /// sigmas about `sigma_r` rad, correlated.

@@ -7,6 +7,8 @@
 
 #include "geometry/rotation.hpp"
 
+#include "map_test_support.hpp"
+
 namespace daisy::mapping {
 namespace {
 
@@ -14,18 +16,8 @@ TargetInfo tag(std::uint32_t code) {
   return TargetInfo{(1ULL << 32) | code, "t" + std::to_string(code), "apriltag36h11", code, 0.3, 0.3};
 }
 
-Pose faceDown(const Eigen::Vector3d& position) {
-  Pose T = Pose::Identity();
-  T.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  T.translation() = position;
-  return T;
-}
-
-Matrix6 diagonalCovariance(double sigma_t, double sigma_r) {
-  Vector6 d;
-  d << sigma_t * sigma_t, sigma_t * sigma_t, sigma_t * sigma_t, sigma_r * sigma_r, sigma_r * sigma_r, sigma_r * sigma_r;
-  return d.asDiagonal();
-}
+using testing::diagonalCovariance;
+using testing::faceDown;
 
 TargetObservation noisyObservation(const Pose& truth, double sigma_t, double sigma_r, std::mt19937& rng, int depth = 0) {
   std::normal_distribution<double> n(0.0, 1.0);
