@@ -57,11 +57,6 @@ bool newer(const ExternalEstimate& a, const ExternalEstimate& b) {
   return contentOf(a) > contentOf(b);
 }
 
-bool positiveDefinite(const Matrix6& M) {
-  if (!M.allFinite()) return false;
-  return Eigen::LLT<Matrix6>(M).info() == Eigen::Success && M.isApprox(M.transpose(), 1e-9);
-}
-
 double positionVariance(const ExternalEstimate& e) { return e.covariance.topLeftCorner<3, 3>().trace(); }
 
 /// Mahalanobis d² between two estimates, covariances summed.
@@ -152,16 +147,20 @@ int FusedTarget::conflicts() const {
 RecordResult FusedMap::insert(std::uint64_t target_id, const ExternalEstimate& record) {
   if (!record.T_G_T.matrix().allFinite() || !record.covariance.allFinite()) return RecordResult::kInvalid;
   if (record.status == TargetStatus::kUnknown) return RecordResult::kInvalid;
-  if (record.status != TargetStatus::kSurveyed && !positiveDefinite(record.covariance)) return RecordResult::kInvalid;
+  Matrix6 information = Matrix6::Zero();
+  if (record.status != TargetStatus::kSurveyed) {
+    // A covariance as sent: symmetric (a record is never symmetrised here) and positive definite.
+    if (!positiveDefinite(record.covariance) || !record.covariance.isApprox(record.covariance.transpose(), 1e-9))
+      return RecordResult::kInvalid;
+    information = record.covariance.llt().solve(Matrix6::Identity());
+  }
   auto& by_source = records_[target_id];
   const auto it = by_source.find(record.source_id);
   if (it != by_source.end() && !newer(record, it->second.estimate)) return RecordResult::kNotNewer;
   if (it == by_source.end()) ++record_count_;
   HeldRecord& held = by_source[record.source_id];
   held.estimate = record;
-  held.information = record.status == TargetStatus::kSurveyed
-                         ? Matrix6::Zero()
-                         : Matrix6(record.covariance.llt().solve(Matrix6::Identity()));
+  held.information = information;
   fuse(target_id);
   return RecordResult::kStored;
 }
@@ -217,9 +216,9 @@ void FusedMap::fuse(std::uint64_t target_id) {
     for (const auto* c : candidates) roles[c->estimate.source_id] = RecordRole::kConflict;
     for (const auto* c : consistent) roles[c->estimate.source_id] = RecordRole::kFused;
   }
+  const Matrix6 fused_covariance = out.status == TargetStatus::kSurveyed ? Matrix6::Zero() : out.covariance;
   for (const auto& [source, r] : by_source) {
     if (roles.count(source)) continue;
-    const Matrix6 fused_covariance = out.status == TargetStatus::kSurveyed ? Matrix6::Zero() : out.covariance;
     roles[source] = distance2(r.estimate.T_G_T, r.estimate.covariance, out.T_G_T, fused_covariance) <= gate_chi2_
                         ? RecordRole::kHeld
                         : RecordRole::kConflict;

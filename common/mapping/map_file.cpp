@@ -21,11 +21,7 @@ constexpr const char* kFormat = "daisy-target-map/2";
 constexpr const char* kFormatWithoutChecksum = "daisy-target-map/1";
 
 /// FNV-1a 64 of the targets' compact JSON, as 16 hex digits: finds a torn or damaged file (not tampering).
-std::string checksumOf(const json& targets) {
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(runtime::stableId(targets.dump())));
-  return hex;
-}
+std::string checksumOf(const json& targets) { return digestToHex(runtime::stableId(targets.dump())); }
 
 json matrixToJson(const Matrix6& M) {
   json a = json::array();

@@ -1,5 +1,10 @@
 #include "mapping/map_record.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
 #include "geometry/rotation.hpp"
 
 namespace daisy::mapping {
@@ -19,6 +24,17 @@ std::optional<TargetStatus> targetStatusFromString(const std::string& name) {
     if (name == toString(s)) return s;
   }
   return std::nullopt;
+}
+
+bool positiveDefinite(const Matrix6& M) {
+  if (!M.allFinite()) return false;
+  const Eigen::LLT<Matrix6> llt(0.5 * (M + M.transpose()));
+  return llt.info() == Eigen::Success;
+}
+
+double largestSigma(const Eigen::Matrix3d& M) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, solver.eigenvalues().maxCoeff()));
 }
 
 Vector6 poseDifference(const Pose& z, const Pose& T) {

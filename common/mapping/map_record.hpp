@@ -33,6 +33,11 @@ struct ExternalEstimate {
   std::int64_t stamp_ns = 0;
 };
 
+/// Finite, and positive definite once symmetrised.
+bool positiveDefinite(const Matrix6& M);
+/// sqrt of the largest eigenvalue of the symmetrised M (0 if none is positive): the σ along its worst axis.
+double largestSigma(const Eigen::Matrix3d& M);
+
 /// z ⊖ T in the left perturbation: (t_z - t_T, log(R_z R_Tᵀ)).
 Vector6 poseDifference(const Pose& z, const Pose& T);
 /// exp(δ) T: (t + δt, exp([δθ]x) R).

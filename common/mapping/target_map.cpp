@@ -9,17 +9,6 @@
 namespace daisy::mapping {
 namespace {
 
-bool positiveDefinite(const Matrix6& M) {
-  if (!M.allFinite()) return false;
-  const Eigen::LLT<Matrix6> llt(0.5 * (M + M.transpose()));
-  return llt.info() == Eigen::Success;
-}
-
-double largestEigenvalue(const Eigen::Matrix3d& M) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
-  return std::max(0.0, solver.eigenvalues().maxCoeff());
-}
-
 bool finitePose(const Pose& T) { return T.matrix().allFinite(); }
 
 }  // namespace
@@ -40,8 +29,8 @@ std::array<Eigen::Vector3d, 4> targetCorners(const TargetInfo& info) {
   return geometry::targetCorners(info.width_m, info.height_m);
 }
 
-double MapEntry::positionSigma() const { return std::sqrt(largestEigenvalue(covariance.topLeftCorner<3, 3>())); }
-double MapEntry::rotationSigma() const { return std::sqrt(largestEigenvalue(covariance.bottomRightCorner<3, 3>())); }
+double MapEntry::positionSigma() const { return largestSigma(covariance.topLeftCorner<3, 3>()); }
+double MapEntry::rotationSigma() const { return largestSigma(covariance.bottomRightCorner<3, 3>()); }
 
 void TargetMap::addTarget(const TargetInfo& info) {
   auto it = entries_.find(info.target_id);

@@ -1,6 +1,5 @@
 #include "map_view.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
 
@@ -14,11 +13,6 @@ std::string format(const char* pattern, Values... values) {
   char line[256];
   std::snprintf(line, sizeof line, pattern, values...);
   return line;
-}
-
-double largestSigma(const Eigen::Matrix3d& M) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
-  return std::sqrt(std::max(0.0, solver.eigenvalues().maxCoeff()));
 }
 
 std::string nameOf(const NamedFusedMap& fused, std::uint64_t id) {
@@ -72,8 +66,8 @@ std::string formatFusedMap(const NamedFusedMap& fused) {
     if (counts[2]) roles += format(", %d in conflict", counts[2]);
     out += format("%-20s %-10s %9.4f %9.4f %9.4f %8.2f %8.3f  %s\n", nameOf(fused, id).c_str(),
                   mapping::toString(target.status), p.x(), p.y(), p.z(),
-                  largestSigma(target.covariance.topLeftCorner<3, 3>()) * 1e3,
-                  largestSigma(target.covariance.bottomRightCorner<3, 3>()) * 180 / M_PI, roles.c_str());
+                  mapping::largestSigma(target.covariance.topLeftCorner<3, 3>()) * 1e3,
+                  mapping::largestSigma(target.covariance.bottomRightCorner<3, 3>()) * 180 / M_PI, roles.c_str());
     const auto* records = fused.map.records(id);
     for (const auto& [source, role] : target.roles) {
       if (role != mapping::RecordRole::kConflict) continue;

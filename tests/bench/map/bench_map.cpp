@@ -50,6 +50,7 @@ struct Options {
 
 struct Record {
   std::uint64_t target_id;
+  int source;  ///< index of the source (sourceId(source) is the estimate's source_id)
   mapping::ExternalEstimate estimate;
 };
 
@@ -84,7 +85,7 @@ std::vector<Record> recordsOf(const Options& o) {
   for (int t = 1; t <= o.targets; ++t)
     for (int j = 0; j < o.per_target; ++j) {
       const int source = (t * 7 + j * (o.sources / o.per_target)) % o.sources;
-      out.push_back({targetId(t), estimateOf(t, source, o.sources, 1, rng)});
+      out.push_back({targetId(t), source, estimateOf(t, source, o.sources, 1, rng)});
     }
   return out;
 }
@@ -129,9 +130,7 @@ int runMerge(const Options& o) {
   for (int k = 0; k < inserts; ++k) {
     const Record& r = records[pick(rng)];
     const int target = static_cast<int>(r.target_id & 0xffffffffULL);
-    int source = 0;
-    while (sourceId(source) != r.estimate.source_id) ++source;
-    const mapping::ExternalEstimate e = estimateOf(target, source, o.sources, 2 + static_cast<std::uint64_t>(k), rng);
+    const mapping::ExternalEstimate e = estimateOf(target, r.source, o.sources, 2 + static_cast<std::uint64_t>(k), rng);
     const auto a = Clock::now();
     map->insert(r.target_id, e);
     insert_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
@@ -188,9 +187,7 @@ int runServe(const Options& o) {
   for (const auto& r : records) {
     const msg::TargetEstimate m = messageOf(r);
     map.insert(m.target_id, runtime::toExternalEstimate(m));
-    int source = 0;
-    while (sourceId(source) != r.estimate.source_id) ++source;
-    if (!writers[static_cast<std::size_t>(source)].write(m)) {
+    if (!writers[static_cast<std::size_t>(r.source)].write(m)) {
       std::fprintf(stderr, "bench_map serve: write failed\n");
       return 1;
     }

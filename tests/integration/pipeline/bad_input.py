@@ -10,7 +10,6 @@ service's heartbeat (matched by pid) some dropped.* counter rose by at least hal
 its natural rate (measured in a quiet window before the faults: superseded frames and the like) explains. Features kinds count if the fusion or the homography service (both may
 read daisy/features) dropped them.
 """
-import argparse
 import json
 import os
 import subprocess
@@ -34,11 +33,7 @@ def rises(before, after):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--scenario", required=True)
-    ap.add_argument("--domain", type=int, required=True)
-    ap.add_argument("--dds", default="fastdds")
+    ap = pl.test_arguments()
     ap.add_argument("--count", type=int, default=20)
     ap.add_argument("--kinds", default=",".join(IMAGE_KINDS + FUSION_KINDS))
     args = ap.parse_args()

@@ -13,7 +13,6 @@ What "poses again" means per service (a pose that could not exist without the re
 The time is measured from the restart (the new process's spawn) to that pose's arrival at the probe.
 The longest interval between poses around the fault is printed too.
 """
-import argparse
 import os
 import sys
 import time
@@ -23,12 +22,8 @@ import pipeline as pl  # noqa: E402
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--scenario", required=True)
+    ap = pl.test_arguments()
     ap.add_argument("--service", required=True, choices=pl.Pipeline.SERVICES)
-    ap.add_argument("--domain", type=int, required=True)
-    ap.add_argument("--dds", default="fastdds")
     ap.add_argument("--limit-s", type=float, default=2.0, help="fail beyond this (the goal)")
     ap.add_argument("--run-before-s", type=float, default=4.0)
     ap.add_argument("--down-s", type=float, default=1.0)

@@ -9,8 +9,6 @@ state degraded with the reason, map.save_failed counting, one log line) and publ
 store. Once space returns it saves (map.saves counts again, state running), and the file holds every record
 it published. Needs root (mount); exits 77 (skipped) without it. The tmpfs is unmounted at the end.
 """
-import argparse
-import json
 import os
 import subprocess
 import sys
@@ -23,11 +21,7 @@ DEGRADED = 2  # msg::ServiceState::kDegraded
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--scenario", required=True)
-    ap.add_argument("--domain", type=int, required=True)
-    ap.add_argument("--dds", default="fastdds")
+    ap = pl.test_arguments()
     ap.add_argument("--full-s", type=float, default=5.0, help="how long the disk stays full")
     args = ap.parse_args()
     if os.geteuid() != 0:
@@ -94,12 +88,8 @@ def main():
         fusion_pid = fusion.pid
         os.kill(fusion_pid, 19)  # SIGSTOP: nothing more is written or published while the file is read
         time.sleep(0.3)
-        published = {}
-        for e in probe.snapshot("map"):
-            if e["source_id"] == source:
-                published[e["target_id"]] = max(published.get(e["target_id"], 0), e["revision"])
-        held = {t["id"]: t["revision"] for t in json.load(open(map_file))["targets"]}
-        lost = [t for t, r in published.items() if held.get(t, -1) < r]
+        published = pl.published_revisions(probe, source)
+        lost = pl.records_missing(published, map_file)
         pl.check(not lost, "the map file holds every record published (%d targets; missing or older: %d)" %
                  (len(published), len(lost)), failures)
         os.kill(fusion_pid, 18)  # SIGCONT

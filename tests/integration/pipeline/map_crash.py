@@ -15,8 +15,6 @@ Each restarted fusion runs until it has published a record again; then half the 
 moment of the next 0.3 s (the saves' period is 0.25 s), the other half as soon as a save's temporary file
 appears (a kill mid-write). How many kills caught a write in progress is printed.
 """
-import argparse
-import json
 import os
 import random
 import subprocess
@@ -49,11 +47,7 @@ def check_quietly(condition, message, failures):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--scenario", required=True)
-    ap.add_argument("--domain", type=int, required=True)
-    ap.add_argument("--dds", default="fastdds")
+    ap = pl.test_arguments()
     ap.add_argument("--kills", type=int, default=200)
     ap.add_argument("--rate", type=float, default=0.5, help="simulated seconds per wall second")
     ap.add_argument("--seed", type=int, default=1)
@@ -98,18 +92,14 @@ def main():
             temporaries = [n for n in os.listdir(maps_dir) if ".tmp." in n]
             mid_write += bool(temporaries)
             time.sleep(0.1)  # records in flight reach the probe
-            published = {}
-            for e in probe.snapshot("map"):
-                if e["source_id"] == source:
-                    published[e["target_id"]] = max(published.get(e["target_id"], 0), e["revision"])
+            published = pl.published_revisions(probe, source)
             path = snapshot_path(map_file)
             if path is None:
                 check_quietly(not published, "kill %d: no map file, and nothing was published" % kills, failures)
             else:
                 ok, text = loads(args.build, path)
                 check_quietly(ok, "kill %d: %s loads (%s)" % (kills, os.path.basename(path), text), failures)
-                held = {t["id"]: t["revision"] for t in json.load(open(path))["targets"]} if ok else {}
-                lost = [(t, r, held.get(t)) for t, r in published.items() if held.get(t, -1) < r]
+                lost = pl.records_missing(published, path) if ok else [(t, r, None) for t, r in published.items()]
                 checked_records += len(published)
                 check_quietly(not lost, "kill %d: every published record is in %s (%d targets; missing or older: %s)" %
                          (kills, os.path.basename(path), len(published), lost[:3]), failures)

@@ -6,6 +6,7 @@ starts them; watches the pipeline through pipeline_probe (a passive DDS reader t
 prints one JSON line per sample); kills, restarts and stops processes. Every process started here is in
 its own process group and is killed at exit, on SIGTERM/SIGINT (ctest's timeout) and on failure.
 """
+import argparse
 import atexit
 import json
 import os
@@ -320,6 +321,32 @@ def check(condition, message, failures):
     print(("ok   " if condition else "FAIL ") + message, flush=True)
     if not condition:
         failures.append(message)
+
+
+def test_arguments(description=None):
+    """The options every pipeline test takes: --build, --scenario, --domain, --dds (default fastdds)."""
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--scenario", required=True)
+    ap.add_argument("--domain", type=int, required=True)
+    ap.add_argument("--dds", default="fastdds")
+    return ap
+
+
+def published_revisions(probe, source_id):
+    """{target id: the highest revision the probe saw source_id publish on daisy/map/targets}."""
+    out = {}
+    for e in probe.snapshot("map"):
+        if e["source_id"] == source_id:
+            out[e["target_id"]] = max(out.get(e["target_id"], 0), e["revision"])
+    return out
+
+
+def records_missing(published, map_path):
+    """(target, published revision, revision in the map file or None) of every published record the file
+    at map_path does not hold at that revision or later."""
+    held = {t["id"]: t["revision"] for t in json.load(open(map_path))["targets"]}
+    return [(t, r, held.get(t)) for t, r in published.items() if held.get(t, -1) < r]
 
 
 def verdict(failures, procs):
