@@ -35,7 +35,11 @@ daisy_test(services_dropout_replay_test SOURCES dropout_replay_test.cpp
   LABELS integration TIMEOUT 900)
 target_compile_definitions(services_dropout_replay_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME services_generated_fleets COMMAND services_generated_scenarios_test --gtest_color=no)
-set_tests_properties(services_generated_fleets PROPERTIES TIMEOUT 3600 LABELS integration ENVIRONMENT GTEST_FILTER=*Fleets*)
+set_tests_properties(services_generated_fleets PROPERTIES TIMEOUT 3600 LABELS integration
+  ENVIRONMENT "DAISY_GENERATED_SEEDS=1-6;GTEST_FILTER=*Fleets*")
+add_test(NAME services_generated_fleets_long COMMAND services_generated_scenarios_test --gtest_color=no)
+set_tests_properties(services_generated_fleets_long PROPERTIES TIMEOUT 36000 LABELS long
+  ENVIRONMENT "DAISY_GENERATED_SEEDS=1-50;GTEST_FILTER=*Fleets*")
 add_test(NAME services_generated_motherships COMMAND services_generated_scenarios_test --gtest_color=no)
 set_tests_properties(services_generated_motherships PROPERTIES TIMEOUT 3600 LABELS acceptance
   ENVIRONMENT GTEST_FILTER=*Motherships*)

@@ -5,7 +5,8 @@
 /// odometry a few cm) as far off as their covariance says: at most 5% beyond three times their position
 /// σ, none beyond five; each vehicle's position RMSE <= 2 cm, every target that is not surveyed and
 /// was seen at least 5 times chained within 3 cm. DAISY_GENERATED_SEEDS=FIRST-LAST picks the seeds
-/// (default 1-10; the `long` test runs 1-200); the distribution over the seeds is printed at the end.
+/// (default 1-10; services_generated_fleets runs fleets 1-6, the `long` tests aisles 1-200 and fleets 1-50); the
+/// distribution over the seeds is printed at the end.
 /// DAISY_SCENARIO_FILE=FILE plays that file instead.
 
 #include <gtest/gtest.h>
