@@ -4,6 +4,7 @@
 add_library(daisy_localization
   camera_intake.cpp
   gated_mean.cpp
+  loop_closure.cpp
   odometry.cpp
   pose_jacobians.cpp
   pose_mixture.cpp

@@ -136,6 +136,23 @@ std::optional<Localizer> TargetMap::localizer(std::uint64_t target_id) const {
   return Localizer{fused->T_G_T, fused->covariance, MapEntry::kNoDepth / 2, true};
 }
 
+bool TargetMap::adoptOptimised(std::uint64_t target_id, const Pose& T_G_T, const Matrix6& covariance) {
+  auto it = entries_.find(target_id);
+  if (it == entries_.end() || it->second.status == TargetStatus::kSurveyed || it->second.observation_count == 0 ||
+      !finitePose(T_G_T) || !positiveDefinite(covariance))
+    return false;
+  MapEntry& entry = it->second;
+  const Matrix6 half = 0.25 * (covariance + covariance.transpose());
+  entry.T_G_T = T_G_T;
+  entry.information = half.inverse();
+  entry.common_covariance = half;
+  updateReportedCovariance(entry);
+  promote(entry);
+  ++entry.revision;
+  ++revision_;
+  return true;
+}
+
 void TargetMap::adoptEstimates(const TargetMap& other) {
   for (const auto& [id, loaded] : other.entries_) {
     auto it = entries_.find(id);

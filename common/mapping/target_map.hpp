@@ -152,6 +152,12 @@ class TargetMap {
   /// Sum of every entry's revision: changes whenever any estimate or status changes.
   std::uint64_t revision() const { return revision_; }
 
+  /// Takes a pose graph's optimum for a target this vehicle observed (loop closure,
+  /// localization/loop_closure.hpp): its pose and covariance, the filter going on from there with the
+  /// covariance split evenly between information and common part (so that later observations can halve
+  /// it at most before the next optimisation). Promotes by the rule; bumps the revision. False, and nothing
+  /// changed, for a surveyed or never observed target or a covariance that is not positive definite.
+  bool adoptOptimised(std::uint64_t target_id, const Pose& T_G_T, const Matrix6& covariance);
   /// Replaces own estimates by those of `other` for targets known here (used on load), each at the next
   /// revision; surveyed targets of this map keep their surveyed pose.
   void adoptEstimates(const TargetMap& other);

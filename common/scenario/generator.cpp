@@ -114,8 +114,9 @@ struct Aisle {
 };
 
 /// Tags along the aisle at y = lane_y from x = 0 (the surveyed first tag) on, codes from *next_code.
+/// `fixed_count`: that many tags and no gap (one surveyed tag), instead of 7-12 drawn with a gap half the time.
 Aisle drawAisle(Draw& d, const std::string& prefix, double lane_y, const std::vector<DrawnCamera>& cameras,
-                int* next_code) {
+                int* next_code, std::optional<int> fixed_count = std::nullopt) {
   Aisle aisle;
   const double size = rounded(d.uniform(0.15, 0.4), 0.005);
   double f_min = 1e9, f_max = 0, cam_z = 0, tilt_max = 0, image_min = 1e9, spacing_limit = 1e9;
@@ -134,9 +135,9 @@ Aisle drawAisle(Draw& d, const std::string& prefix, double lane_y, const std::ve
   aisle.ceiling_distance_m = distance;
   for (const auto& c : cameras) spacing_limit = std::min(spacing_limit, footprint(c, distance));
   const double spacing = std::max(1.6 * size, d.uniform(0.3, 0.5) * spacing_limit);
-  const int count = d.integer(7, 12);
-  int gap_at = d.chance(0.5) ? d.integer(3, count - 3) : -1;
-  const int gap_length = d.integer(2, 3);
+  const int count = fixed_count ? *fixed_count : d.integer(7, 12);
+  const int gap_at = fixed_count ? -1 : d.chance(0.5) ? d.integer(3, count - 3) : -1;
+  const int gap_length = fixed_count ? 0 : d.integer(2, 3);
   double x = 0;
   for (int i = 0; i < count; ++i) {
     if (i == gap_at) x += gap_length * spacing;
@@ -244,6 +245,17 @@ Json aisleScenario(Draw& d, std::uint64_t seed) {
   vehicle["trajectory"] = aisleTrajectory(d, 0.0, x0, aisle.x_end + 0.3, 0.0, true);
   return Json{{"name", "aisle-" + std::to_string(seed)}, {"targets", aisle.targets}, {"vehicles", Json::array({vehicle})},
               {"noise", noise(d, seed)}};
+}
+
+Json longAisleScenario(Draw& d, std::uint64_t seed) {
+  int code = 0;
+  std::vector<DrawnCamera> cameras;
+  Json vehicle = groundVehicle(d, "wmr1", &cameras);
+  const Aisle aisle = drawAisle(d, "a", 0.0, cameras, &code, kLongAisleTargets);
+  const double x0 = startX(cameras[0].json, cameras[0], aisle.ceiling_distance_m);
+  vehicle["trajectory"] = aisleTrajectory(d, 0.0, x0, aisle.x_end + 0.3, 0.0, true);
+  return Json{{"name", "long-aisle-" + std::to_string(seed)}, {"targets", aisle.targets},
+              {"vehicles", Json::array({vehicle})}, {"noise", noise(d, seed)}};
 }
 
 Json fleetScenario(Draw& d, std::uint64_t seed) {
@@ -454,6 +466,7 @@ bool feasible(const Scenario& s, GeneratedKind kind) {
 const char* toString(GeneratedKind kind) {
   switch (kind) {
     case GeneratedKind::kAisle: return "aisle";
+    case GeneratedKind::kLongAisle: return "long-aisle";
     case GeneratedKind::kFleet: return "fleet";
     case GeneratedKind::kMothership: return "mothership";
   }
@@ -461,7 +474,7 @@ const char* toString(GeneratedKind kind) {
 }
 
 std::optional<GeneratedKind> generatedKindFromName(const std::string& name) {
-  for (auto kind : {GeneratedKind::kAisle, GeneratedKind::kFleet, GeneratedKind::kMothership})
+  for (auto kind : {GeneratedKind::kAisle, GeneratedKind::kLongAisle, GeneratedKind::kFleet, GeneratedKind::kMothership})
     if (name == toString(kind)) return kind;
   return std::nullopt;
 }
@@ -469,9 +482,10 @@ std::optional<GeneratedKind> generatedKindFromName(const std::string& name) {
 std::string generateScenarioJson(GeneratedKind kind, std::uint64_t seed) {
   Draw d(seed);
   for (int attempt = 0; attempt < kMaxDraws; ++attempt) {
-    Json j = kind == GeneratedKind::kAisle   ? aisleScenario(d, seed)
-             : kind == GeneratedKind::kFleet ? fleetScenario(d, seed)
-                                             : mothershipScenario(d, seed);
+    Json j = kind == GeneratedKind::kAisle       ? aisleScenario(d, seed)
+             : kind == GeneratedKind::kLongAisle ? longAisleScenario(d, seed)
+             : kind == GeneratedKind::kFleet     ? fleetScenario(d, seed)
+                                                 : mothershipScenario(d, seed);
     const auto loaded = parseScenario(j.dump(1), j["name"].get<std::string>());
     if (!loaded.ok()) throw std::logic_error("generated scenario does not load: " + loaded.message());
     if (!feasible(*loaded.scenario, kind)) continue;

@@ -15,6 +15,9 @@ enum class GeneratedKind {
   /// One robot, a forward and a reverse camera, one aisle of overhead tags from one surveyed tag; it
   /// drives to the end and comes back by reversing or by a U-turn.
   kAisle,
+  /// One robot as kAisle, under an aisle of kLongAisleTargets tags with one surveyed tag (the first) and no
+  /// gap: the chain at its longest, driven there and back (loop closure).
+  kLongAisle,
   /// Two or three robots in two aisles, each aisle with its own surveyed tag; a later robot drives an
   /// aisle an earlier one calibrated.
   kFleet,
@@ -22,8 +25,10 @@ enum class GeneratedKind {
   kMothership,
 };
 
+constexpr int kLongAisleTargets = 30;
+
 const char* toString(GeneratedKind kind);
-/// "aisle", "fleet", "mothership"; nullopt otherwise.
+/// "aisle", "long-aisle", "fleet", "mothership"; nullopt otherwise.
 std::optional<GeneratedKind> generatedKindFromName(const std::string& name);
 
 /// What is drawn (uniformly unless said):

@@ -1,5 +1,7 @@
 #include "fusion/fusion_core.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -84,7 +86,8 @@ FusionCore::FusionCore(FusionOptions options, const std::vector<localization::Si
       map_(options_.promotion),
       sync_(options_.sync),
       track_(trackOptionsOf(options_)),
-      other_track_(trackOptionsOf(options_)) {
+      other_track_(trackOptionsOf(options_)),
+      loop_(options_.loop_closure, !options_.air_vehicle, options_.source_id) {
   for (const auto& target : site) {
     if (target.surveyed_T_G_T) {
       map_.addSurveyed(target.info, *target.surveyed_T_G_T);
@@ -124,7 +127,9 @@ InputDecision FusionCore::onMapTarget(std::uint64_t target_id, const mapping::Ex
   if (estimate.source_id == options_.source_id) return InputDecision::kOwnEstimate;
   if (!map_.find(target_id)) return InputDecision::kTargetNotInSite;
   switch (map_.mergeExternal(target_id, estimate)) {
-    case mapping::RecordResult::kStored: return InputDecision::kAccepted;
+    case mapping::RecordResult::kStored:
+      loop_.noteFleetRecord(map_, target_id, estimate.source_id);
+      return InputDecision::kAccepted;
     case mapping::RecordResult::kNotNewer: return InputDecision::kNotNewer;
     case mapping::RecordResult::kInvalid: break;
   }
@@ -158,7 +163,22 @@ std::vector<InstantResult> FusionCore::poll(std::int64_t now_ns) {
 std::vector<InstantResult> FusionCore::flush() {
   std::vector<InstantResult> results;
   for (const PendingInstant& pending : sync_.takeAll()) results.push_back(estimate(pending));
+  if (auto closure = loop_.closeNow(map_)) {
+    InstantResult result;
+    result.stamp_ns = last_stamp_ns_;
+    addLoopClosure(result, std::move(*closure));
+    results.push_back(std::move(result));
+  }
   return results;
+}
+
+void FusionCore::addLoopClosure(InstantResult& result, localization::LoopClosure closure) {
+  result.counters.push_back(closure.rejected ? "loop.rejected" : "loop.closed");
+  result.counters.push_back("loop." + closure.trigger);
+  for (const std::uint64_t id : closure.changed_targets)
+    if (std::find(result.changed_targets.begin(), result.changed_targets.end(), id) == result.changed_targets.end())
+      result.changed_targets.push_back(id);
+  result.loop_closure = std::move(closure);
 }
 
 std::optional<VehicleEstimate> FusionCore::estimateWith(Estimator estimator,
@@ -207,6 +227,7 @@ InstantResult FusionCore::estimate(const PendingInstant& pending) {
 InstantResult FusionCore::estimateMeasured(const PendingInstant& pending) {
   InstantResult result;
   result.stamp_ns = pending.stamp_ns;
+  last_stamp_ns_ = std::max(last_stamp_ns_, pending.stamp_ns);
   result.counters.push_back(toString(InstantEvent::kProcessedInstant));
   result.cameras = static_cast<int>(pending.features.size());
   result.homographies = static_cast<int>(pending.homographies.size());
@@ -319,6 +340,8 @@ InstantResult FusionCore::estimateMeasured(const PendingInstant& pending) {
                                   : std::string("chain.") + mapping::toString(outcome));
   for (const auto event : chained.events)
     result.counters.push_back(std::string("chain.") + localization::toString(event));
+  loop_.addInstant(map_, sightings, *primary, pending.stamp_ns);
+  if (auto closure = loop_.closeIfDue(map_, pending.stamp_ns)) addLoopClosure(result, std::move(*closure));
   return result;
 }
 

@@ -32,6 +32,7 @@
 
 #include "fusion/instant_sync.hpp"
 #include "localization/camera_intake.hpp"
+#include "localization/loop_closure.hpp"
 #include "localization/pose_track.hpp"
 #include "localization/site.hpp"
 #include "localization/target_chaining.hpp"
@@ -73,6 +74,8 @@ struct FusionOptions {
   mapping::PromotionRule promotion;
   /// The track the primary pose is checked against (its `planar` follows air_vehicle).
   localization::TrackOptions track;
+  /// The pose graph optimised when the chain closes a loop (localization/loop_closure.hpp).
+  localization::LoopClosureOptions loop_closure;
 };
 
 /// The options for vehicle `vehicle_name` of `site`. Throws std::invalid_argument naming the vehicle
@@ -132,6 +135,8 @@ struct InstantResult {
   std::optional<localization::TrackCheck> recovery;
   /// Targets whose map entry changed.
   std::vector<std::uint64_t> changed_targets;
+  /// A loop closed at this instant: what the pose graph did (its targets are in changed_targets).
+  std::optional<localization::LoopClosure> loop_closure;
   /// Heartbeat counters to add 1 to, each derived from an event enum (InstantEvent, SeedEvent,
   /// ChainEvent, TrackDecision, mapping::ObserveResult).
   std::vector<std::string> counters;
@@ -161,7 +166,8 @@ class FusionCore {
 
   /// Estimates every instant that is ready at `now_ns` (complete, timed out, or older than a ready one).
   std::vector<InstantResult> poll(std::int64_t now_ns);
-  /// Estimates every pending instant now (end of a run).
+  /// Estimates every pending instant now, then closes a pending loop whatever the interval (end of a
+  /// run; the closure comes in a result of its own, at the last instant's stamp).
   std::vector<InstantResult> flush();
   /// When poll() next has something to do without new input (ns), or nullopt when nothing is pending.
   std::optional<std::int64_t> nextDeadline() const { return sync_.nextDeadline(); }
@@ -175,6 +181,8 @@ class FusionCore {
   InstantResult estimateMeasured(const PendingInstant& pending);
   /// Publishes the track's coasted pose in `result` when there is one.
   void coast(InstantResult& result) const;
+  /// Records a loop closure in `result` (changed targets, counters).
+  static void addLoopClosure(InstantResult& result, localization::LoopClosure closure);
   std::optional<VehicleEstimate> estimateWith(Estimator estimator,
                                               const std::vector<const localization::Sighting*>& use,
                                               const std::optional<Pose>& start, InstantResult* result) const;
@@ -189,6 +197,8 @@ class FusionCore {
   localization::PoseTrack other_track_;
   /// Coasted poses went out since the last measured one.
   bool coasting_ = false;
+  localization::LoopCloser loop_;
+  std::int64_t last_stamp_ns_ = 0;
 };
 
 }  // namespace daisy::services::fusion

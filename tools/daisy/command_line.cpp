@@ -116,8 +116,8 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
   generate_cmd->add_option("--seed", line.generate.seed, "The same seed gives the same file")
       ->required()
       ->check(CLI::NonNegativeNumber);
-  generate_cmd->add_option("--kind", line.generate.kind, "aisle, fleet or mothership")
-      ->check(CLI::IsMember({"aisle", "fleet", "mothership"}))
+  generate_cmd->add_option("--kind", line.generate.kind, "aisle, long-aisle (30 tags, one surveyed), fleet or mothership")
+      ->check(CLI::IsMember({"aisle", "long-aisle", "fleet", "mothership"}))
       ->capture_default_str();
   generate_cmd->add_option("-o,--output", line.generate.output_path, "The scenario file to write (- for standard output)")
       ->required();

@@ -13,7 +13,8 @@ namespace daisy::scenario {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-constexpr GeneratedKind kKinds[] = {GeneratedKind::kAisle, GeneratedKind::kFleet, GeneratedKind::kMothership};
+constexpr GeneratedKind kKinds[] = {GeneratedKind::kAisle, GeneratedKind::kLongAisle, GeneratedKind::kFleet,
+                                    GeneratedKind::kMothership};
 
 TEST(ScenarioGenerator, TheSameSeedGivesTheSameFileAndOtherSeedsOthers) {
   for (auto kind : kKinds) {

@@ -29,6 +29,11 @@ daisy_test(services_generated_scenarios_test SOURCES generated_scenarios_test.cp
        daisy_detection_message daisy_localization_messages LABELS integration TIMEOUT 1800)
 target_compile_definitions(services_generated_scenarios_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_tests_properties(services_generated_scenarios_test PROPERTIES ENVIRONMENT GTEST_FILTER=*Aisles*)
+# Loop closure on generated long aisles (30 tags, one surveyed), each played without and with it.
+daisy_test(services_loop_closure_replay_test SOURCES loop_closure_replay_test.cpp
+  LIBS daisy_fusion_core daisy_homography_core daisy_sim_core daisy_detection_message daisy_localization_messages
+  LABELS integration TIMEOUT 1800)
+target_compile_definitions(services_loop_closure_replay_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # A stretch of aisle without targets, with and without wheel odometry (about 2 minutes).
 daisy_test(services_dropout_replay_test SOURCES dropout_replay_test.cpp
   LIBS daisy_fusion_core daisy_homography_core daisy_sim_core daisy_detection_message daisy_localization_messages

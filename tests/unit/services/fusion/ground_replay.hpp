@@ -96,6 +96,9 @@ struct VehicleFigures {
   /// The longest time without a measured pose that ended in one (coasted or not), and the worst
   /// correction of a measured pose after coasted ones (m).
   double longest_unfixed_s = 0, worst_recovery_m = 0;
+  /// Loop closures taken, and the longest optimisation (s).
+  int loop_closures = 0;
+  double longest_loop_closure_s = 0;
 };
 
 /// One target of the fleet's fused map (mapping/fused_map.hpp) at the end of a replay.
@@ -121,8 +124,9 @@ struct ReplayFigures {
 };
 
 /// Plays the ground vehicles of `site` with `primary` as each fusion core's primary estimator, every
-/// `stride`-th frame.
-inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator primary, int stride = 1) {
+/// `stride`-th frame, with `loop_closure` (the default options when not given); flushes every core at the end.
+inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator primary, int stride = 1,
+                                  std::optional<localization::LoopClosureOptions> loop_closure = std::nullopt) {
   struct Vehicle {
     const scenario::Vehicle* scenario;
     FusionCore fusion;
@@ -132,7 +136,9 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
   std::vector<Vehicle> vehicles;
   for (const auto& v : site.vehicles) {
     if (v.kind != scenario::VehicleKind::kGround) continue;
-    vehicles.push_back(Vehicle{&v, FusionCore(fusionOptionsFor(site, v.id, primary), localization::siteTargets(site)),
+    FusionOptions options = fusionOptionsFor(site, v.id, primary);
+    if (loop_closure) options.loop_closure = *loop_closure;
+    vehicles.push_back(Vehicle{&v, FusionCore(options, localization::siteTargets(site)),
                                homography::HomographyCore(homography::coreOptionsFor(site, v.id, 2.0),
                                                           localization::siteTargets(site)),
                                std::nullopt});
@@ -176,43 +182,16 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
     }
     figures.worst_rotation_rad = std::max(figures.worst_rotation_rad, e_r);
   };
-  for (const auto& [t, index] : events) {
-    Vehicle& vehicle = vehicles[index];
-    VehicleFigures& vf = figures.vehicles[index];
-    vf.id = vehicle.scenario->id;
-    vf.odometry = vehicle.odometry.has_value();
-    const std::int64_t stamp = kReplayEpoch + static_cast<std::int64_t>(std::llround(t * 1e9));
-    if (vehicle.odometry) {
-      const msg::Odometry sample = vehicle.odometry->sampleAt(stamp, scenario::vehiclePoseAt(*vehicle.scenario, t));
-      vehicle.fusion.onOdometry(sample.vehicle_id, runtime::toOdometrySample(sample));
-    }
-    std::vector<localization::FrameObservations> frames;
-    for (const auto& camera : vehicle.scenario->cameras) {
-      const auto frame = renderer.render(*vehicle.scenario, camera, t);
-      const auto detections = detector.detect(frame.image, camera.intrinsics);
-      if (!detections.ok()) throw std::runtime_error(detections.reason);
-      ++figures.frames;
-      msg::FrameFeatures f;
-      f.camera_id = runtime::stableId(camera.id);
-      f.vehicle_id = runtime::stableId(vehicle.scenario->id);
-      f.stamp_ns = stamp;
-      f.sequence_number = static_cast<std::uint64_t>(std::llround(t * camera.rate_hz));
-      for (const auto& d : detections.detections) {
-        const auto o = runtime::observationOf(d);  // as the feature service publishes it
-        if (!o) continue;
-        f.targets.push_back(*o);
-        ++sightings[index][o->target_id];
-      }
-      frames.push_back(runtime::toFrameObservations(f));
-    }
-    std::vector<localization::StampedHomography> homographies;
-    for (const auto& f : frames)
-      for (auto& e : vehicle.homography.processFrame(f).estimates) homographies.push_back(std::move(e));
-    for (const auto& f : frames) vehicle.fusion.onFeatures(f, stamp);
-    for (const auto& e : homographies) vehicle.fusion.onHomography(e, stamp);
-    for (const auto& r : vehicle.fusion.poll(stamp)) {
+  // What a core produced: figures, and its changed targets published to every core.
+  const auto handle = [&](Vehicle& vehicle, VehicleFigures& vf, std::int64_t stamp,
+                          const std::vector<InstantResult>& results) {
+    for (const auto& r : results) {
       ++vf.instants;
       for (const auto& c : r.counters) ++vf.counters[c];
+      if (r.loop_closure && !r.loop_closure->rejected) {
+        ++vf.loop_closures;
+        vf.longest_loop_closure_s = std::max(vf.longest_loop_closure_s, r.loop_closure->graph.seconds);
+      }
       if (r.recovery) {
         vf.longest_unfixed_s = std::max(vf.longest_unfixed_s, static_cast<double>(r.recovery->since_fix_ns) * 1e-9);
         vf.worst_recovery_m = std::max(vf.worst_recovery_m, r.recovery->correction_m);
@@ -248,7 +227,7 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
           const double rotation = geometry::rotationAngle(entry->T_G_T.linear() * target.T_G_T.linear().transpose());
           if (error > 0.01)
             std::printf("trace %s map t=%.3f %s %s error %.1f mm %.2f deg, %d observations, depth %d, sigma %.1f mm\n",
-                        vf.id.c_str(), t, target.id.c_str(), mapping::toString(entry->status), error * 1e3,
+                        vf.id.c_str(), static_cast<double>(stamp - kReplayEpoch) * 1e-9, target.id.c_str(), mapping::toString(entry->status), error * 1e3,
                         rotation * 180 / M_PI, entry->observation_count, entry->depth, entry->positionSigma() * 1e3);
         }
         vehicle.fusion.recordPublished(id, external);
@@ -258,6 +237,46 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
         }
       }
     }
+  };
+  for (const auto& [t, index] : events) {
+    Vehicle& vehicle = vehicles[index];
+    VehicleFigures& vf = figures.vehicles[index];
+    vf.id = vehicle.scenario->id;
+    vf.odometry = vehicle.odometry.has_value();
+    const std::int64_t stamp = kReplayEpoch + static_cast<std::int64_t>(std::llround(t * 1e9));
+    if (vehicle.odometry) {
+      const msg::Odometry sample = vehicle.odometry->sampleAt(stamp, scenario::vehiclePoseAt(*vehicle.scenario, t));
+      vehicle.fusion.onOdometry(sample.vehicle_id, runtime::toOdometrySample(sample));
+    }
+    std::vector<localization::FrameObservations> frames;
+    for (const auto& camera : vehicle.scenario->cameras) {
+      const auto frame = renderer.render(*vehicle.scenario, camera, t);
+      const auto detections = detector.detect(frame.image, camera.intrinsics);
+      if (!detections.ok()) throw std::runtime_error(detections.reason);
+      ++figures.frames;
+      msg::FrameFeatures f;
+      f.camera_id = runtime::stableId(camera.id);
+      f.vehicle_id = runtime::stableId(vehicle.scenario->id);
+      f.stamp_ns = stamp;
+      f.sequence_number = static_cast<std::uint64_t>(std::llround(t * camera.rate_hz));
+      for (const auto& d : detections.detections) {
+        const auto o = runtime::observationOf(d);  // as the feature service publishes it
+        if (!o) continue;
+        f.targets.push_back(*o);
+        ++sightings[index][o->target_id];
+      }
+      frames.push_back(runtime::toFrameObservations(f));
+    }
+    std::vector<localization::StampedHomography> homographies;
+    for (const auto& f : frames)
+      for (auto& e : vehicle.homography.processFrame(f).estimates) homographies.push_back(std::move(e));
+    for (const auto& f : frames) vehicle.fusion.onFeatures(f, stamp);
+    for (const auto& e : homographies) vehicle.fusion.onHomography(e, stamp);
+    handle(vehicle, vf, stamp, vehicle.fusion.poll(stamp));
+  }
+  for (std::size_t i = 0; i < vehicles.size(); ++i) {
+    const auto results = vehicles[i].fusion.flush();
+    handle(vehicles[i], figures.vehicles[i], results.empty() ? 0 : results.back().stamp_ns, results);
   }
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     const Vehicle& vehicle = vehicles[i];
