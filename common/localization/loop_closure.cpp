@@ -34,7 +34,11 @@ std::optional<mapping::GraphTarget::Prior> fleetPrior(const mapping::TargetMap& 
 }  // namespace
 
 LoopCloser::LoopCloser(LoopClosureOptions options, bool planar, std::uint64_t own_source_id)
-    : options_(options), own_source_id_(own_source_id), graph_(mapping::GraphOptions{planar, 50, 4.0}) {}
+    : options_(options), own_source_id_(own_source_id), graph_([planar] {
+        mapping::GraphOptions graph;
+        graph.planar = planar;
+        return graph;
+      }()) {}
 
 void LoopCloser::addInstant(const mapping::TargetMap& map, const std::vector<Sighting>& sightings,
                             const VehicleEstimate& vehicle, std::int64_t stamp_ns) {
@@ -123,7 +127,7 @@ LoopClosure LoopCloser::close(mapping::TargetMap& map) {
     targets.emplace(id, target);
   }
   closure.graph = graph_.optimise(targets);
-  if (!closure.graph.ok || closure.graph.chi2_per_residual > options_.max_chi2_per_residual) {
+  if (!closure.graph.ok) {
     closure.rejected = true;
     return closure;
   }

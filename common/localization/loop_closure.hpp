@@ -13,9 +13,9 @@
 ///   other sources' calibrated records of a target as priors (the best by trace, outside conflicts).
 ///   Targets this vehicle localizes with the fleet's fused estimate only are in the graph with that prior
 ///   and are not written back. At most one optimisation per min_interval_ns of stamp time.
-/// - Written back (mapping::TargetMap::adoptOptimised): every own target's pose and covariance, unless the
-///   optimum fits the corners far worse than they can be (χ² per residual above max_chi2_per_residual:
-///   a wrong association or a divergent solve), when nothing changes.
+/// - Written back (mapping::TargetMap::adoptOptimised): every own target's pose and covariance, unless
+///   Ceres found no usable solution, when nothing changes. A wrong detection is the Cauchy loss's
+///   (mapping/pose_graph.hpp).
 
 #include <cstdint>
 #include <map>
@@ -36,7 +36,6 @@ struct LoopClosureOptions {
   double keyframe_angle_rad = 5.0 * 3.14159265358979323846 / 180.0;
   int loop_min_new_targets = 3;
   std::int64_t min_interval_ns = 2'000'000'000;
-  double max_chi2_per_residual = 10.0;
   /// Beyond this many keyframes every other one of the older half is dropped.
   std::size_t max_keyframes = 3000;
 };
@@ -47,7 +46,7 @@ struct LoopClosure {
   mapping::GraphResult graph;
   /// Own targets written back.
   std::vector<std::uint64_t> changed_targets;
-  /// The optimum was not taken (graph.ok false, or χ² per residual beyond the limit).
+  /// The optimum was not taken (graph.ok false).
   bool rejected = false;
 };
 

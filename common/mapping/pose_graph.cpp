@@ -304,9 +304,10 @@ GraphResult PoseGraph::optimise(const std::map<std::uint64_t, GraphTarget>& targ
     out.T_G_T = poseFromParameters(x.data());
     Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
     covariance.GetCovarianceBlockInTangentSpace(x.data(), x.data(), C.data());
-    out.covariance = scale * 0.5 * (C + C.transpose());
     const auto count = sighting_counts.find(id);
     out.sightings = count == sighting_counts.end() ? 0 : count->second;
+    const double correlation = options_.correlated_sightings ? std::max(1, out.sightings) : 1;
+    out.covariance = scale * correlation * 0.5 * (C + C.transpose());
     result.targets.emplace(id, out);
   }
   result.ok = true;

@@ -19,7 +19,9 @@
 /// - Prior factors: a target pose with covariance from outside the graph (another robot's estimate).
 /// - Covariance: the targets' marginal covariance at the optimum (ceres::Covariance, in the left
 ///   perturbation), times the sightings' mean whitened χ² per residual when that exceeds 1 (the corner
-///   covariances are then too small for what the image did).
+///   covariances are then too small for what the image did), times the target's number of sightings
+///   (GraphOptions::correlated_sightings). Treated as independent, the sightings gave the chained targets
+///   of a generated long aisle a mean NEES of 46 over six axes (loop_closure_replay_test, seed 1).
 
 #include <Eigen/Core>
 #include <array>
@@ -70,6 +72,10 @@ struct GraphOptions {
   /// Keyframes are planar (x, y, yaw) rather than 6-DOF.
   bool planar = true;
   int max_iterations = 50;
+  /// A target's sightings share their corner errors (the detector's bias for that target's views, which
+  /// repeats from keyframe to keyframe), so they do not average down: its marginal covariance is scaled
+  /// by its number of sightings, as the target map counts an observation's pixel part as common.
+  bool correlated_sightings = true;
   /// Scale of the Cauchy loss on a sighting's whitened residual norm (√ of its χ² over 8 residuals).
   double robust_scale = 4.0;
 };

@@ -226,6 +226,21 @@ Json noise(Draw& d, std::uint64_t seed) {
               {"seed", seed}};
 }
 
+/// A real robot camera's image (vision/camera_effects.hpp): lens blur, defocus of a fixed-focus lens,
+/// vignetting and uneven light, shot noise at an analog gain that puts a few thousand electrons at
+/// white, read noise, MJPEG compression, and motion blur over the exposure.
+Json realisticNoise(Draw& d, std::uint64_t seed) {
+  return Json{{"blur_sigma_px", rounded(d.uniform(0.3, 0.8), 0.01)},
+              {"exposure_s", rounded(d.uniform(0.004, 0.012), 1e-4)},
+              {"defocus_radius_px", rounded(d.uniform(0.5, 1.5), 0.01)},
+              {"vignetting", rounded(d.uniform(0.2, 0.5), 0.01)},
+              {"illumination_gradient", rounded(d.uniform(0.1, 0.3), 0.01)},
+              {"full_well_electrons", rounded(d.uniform(1500, 5000), 1.0)},
+              {"read_noise", rounded(d.uniform(1, 3), 0.01)},
+              {"jpeg_quality", d.integer(70, 92)},
+              {"seed", seed}};
+}
+
 /// Wheel odometry of a few per cent of the distance driven (idl/scenario.proto, WheelOdometry).
 Json odometry(Draw& d, std::uint64_t seed) {
   return Json{{"linear_sigma_mps", rounded(d.uniform(0.005, 0.02), 1e-4)},
@@ -255,7 +270,7 @@ Json longAisleScenario(Draw& d, std::uint64_t seed) {
   const double x0 = startX(cameras[0].json, cameras[0], aisle.ceiling_distance_m);
   vehicle["trajectory"] = aisleTrajectory(d, 0.0, x0, aisle.x_end + 0.3, 0.0, true);
   return Json{{"name", "long-aisle-" + std::to_string(seed)}, {"targets", aisle.targets},
-              {"vehicles", Json::array({vehicle})}, {"noise", noise(d, seed)}};
+              {"vehicles", Json::array({vehicle})}, {"noise", realisticNoise(d, seed)}};
 }
 
 Json fleetScenario(Draw& d, std::uint64_t seed) {

@@ -42,7 +42,10 @@ std::optional<GeneratedKind> generatedKindFromName(const std::string& name);
 ///   yawed up to 10 deg; rate 10, 15, 20 or 30 Hz;
 /// - motion: 0.2-1.0 m/s per leg with a few cm of lateral and 1.5 deg of heading wobble; at the end of
 ///   the aisle a U-turn (in place or on a radius up to 0.3 m, 0.3-1.0 rad/s) or reversing;
-/// - images: intensity noise 1-8 grey levels, blur 0-1.2 px;
+/// - images: intensity noise 1-8 grey levels, blur 0-1.2 px; long aisles instead a real camera's
+///   (vision/camera_effects.hpp): lens blur 0.3-0.8 px, defocus radius 0.5-1.5 px, vignetting 20-50 %,
+///   uneven light ±10-30 %, shot noise at 1500-5000 electrons at white (an analog gain), read noise 1-3
+///   grey levels, JPEG quality 70-92, motion blur over a 4-12 ms exposure;
 /// - wheel odometry on half of the ground robots (drawn after the layout, which does not depend on it):
 ///   velocity σ 5-20 mm/s + 2-10 % of the speed, yaw rate σ 2-10 mrad/s + 2-10 % of the rate + 10-40
 ///   mrad per metre driven;

@@ -1,5 +1,7 @@
 #include "scenario/loader.hpp"
 
+#include <cstdio>
+
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/util/json_util.h>
 
@@ -97,6 +99,13 @@ void checkObject(const Json& object, const pb::Descriptor& descriptor, const std
 }
 
 // ---- Meaning: ranges, presence, uniqueness. ----
+
+/// 0.9, 1e+07: a range bound as a reader writes it.
+std::string shortNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
 
 void requireFinite(double value, const std::string& path) {
   if (!std::isfinite(value)) fail(path, "must be finite");
@@ -334,6 +343,25 @@ Noise toNoise(const proto::Noise& in, const std::string& path) {
     requireFinite(in.blur_sigma_px(), join(path, "blur_sigma_px"));
     if (in.blur_sigma_px() < 0) fail(join(path, "blur_sigma_px"), "must be >= 0");
     out.blur_sigma_px = in.blur_sigma_px();
+  }
+  const auto ranged = [&](bool has, double value, double low, double high, const char* field, double& into) {
+    if (!has) return;
+    requireFinite(value, join(path, field));
+    if (value < low || value > high)
+      fail(join(path, field), "must be in " + shortNumber(low) + ".." + shortNumber(high));
+    into = value;
+  };
+  ranged(in.has_exposure_s(), in.exposure_s(), 0, 1, "exposure_s", out.exposure_s);
+  ranged(in.has_defocus_radius_px(), in.defocus_radius_px(), 0, 20, "defocus_radius_px", out.defocus_radius_px);
+  ranged(in.has_vignetting(), in.vignetting(), 0, 0.9, "vignetting", out.vignetting);
+  ranged(in.has_illumination_gradient(), in.illumination_gradient(), 0, 0.9, "illumination_gradient",
+         out.illumination_gradient);
+  ranged(in.has_full_well_electrons(), in.full_well_electrons(), 0, 1e7, "full_well_electrons",
+         out.full_well_electrons);
+  ranged(in.has_read_noise(), in.read_noise(), 0, 100, "read_noise", out.read_noise);
+  if (in.has_jpeg_quality()) {
+    if (in.jpeg_quality() < 0 || in.jpeg_quality() > 100) fail(join(path, "jpeg_quality"), "must be in 0..100");
+    out.jpeg_quality = in.jpeg_quality();
   }
   out.seed = in.seed();
   return out;

@@ -110,6 +110,15 @@ struct Noise {
   double intensity_sigma = 0;
   /// Gaussian blur sigma in pixels; 0 for none.
   double blur_sigma_px = 0;
+  /// What a real camera adds (vision/camera_effects.hpp, idl/scenario.proto): exposure time (motion
+  /// blur), defocus radius, vignetting, uneven illumination, shot noise (full well), read noise, JPEG.
+  double exposure_s = 0;
+  double defocus_radius_px = 0;
+  double vignetting = 0;
+  double illumination_gradient = 0;
+  double full_well_electrons = 0;
+  double read_noise = 0;
+  int jpeg_quality = 0;
   std::uint64_t seed = 0;
 };
 

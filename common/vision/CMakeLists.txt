@@ -1,5 +1,5 @@
 # OpenCV: target detection, corner refinement, undistortion, the synthetic renderer.
-find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d aruco)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco)
 find_package(apriltag REQUIRED)
 add_library(daisy_vision
   detector.cpp
@@ -10,6 +10,7 @@ add_library(daisy_vision
   renderer.cpp
   render_background.cpp
   render_noise.cpp
+  camera_effects.cpp
 )
 target_include_directories(daisy_vision PUBLIC ${PROJECT_SOURCE_DIR}/common ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(daisy_vision

@@ -133,6 +133,7 @@ void checkOptions(const RenderOptions& o) {
   const auto& b = o.occlusion;
   if (b.left_px < 0 || b.top_px < 0 || b.right_px < 0 || b.bottom_px < 0)
     throw std::invalid_argument("RenderOptions.occlusion bands must be >= 0");
+  checkEffects(o.effects);
 }
 
 void checkTarget(const Target& t) {
@@ -167,6 +168,13 @@ RenderOptions renderOptionsFrom(const scenario::Noise& noise) {
   RenderOptions options;
   options.intensity_sigma = noise.intensity_sigma;
   options.blur_sigma_px = noise.blur_sigma_px;
+  options.effects.exposure_s = noise.exposure_s;
+  options.effects.defocus_radius_px = noise.defocus_radius_px;
+  options.effects.vignetting = noise.vignetting;
+  options.effects.illumination_gradient = noise.illumination_gradient;
+  options.effects.full_well_electrons = noise.full_well_electrons;
+  options.effects.read_noise = noise.read_noise;
+  options.effects.jpeg_quality = noise.jpeg_quality;
   options.seed = noise.seed;
   return options;
 }
@@ -225,7 +233,18 @@ struct Renderer::Impl {
   void drawTarget(cv::Mat& image, const CameraModel& camera, const Pattern& p, const Eigen::Matrix3d& H_T_n,
                   const cv::Rect& box, bool compare_values);
 
-  RenderedFrame render(const CameraModel& camera, const Pose& T_G_C, std::uint64_t frame_seed);
+  /// The optical image (background, targets, occluder bands) and its truth, before optics and sensor.
+  RenderedFrame drawScene(const CameraModel& camera, const Pose& T_G_C);
+  /// Optics, blur, exposure, noise and compression, in place.
+  void finish(cv::Mat& image, std::uint64_t frame_seed) const;
+  RenderedFrame render(const CameraModel& camera, const Pose& T_G_C, std::uint64_t frame_seed) {
+    RenderedFrame frame = drawScene(camera, T_G_C);
+    finish(frame.image, frame_seed);
+    return frame;
+  }
+  /// A scenario camera over its exposure (motion blur), Renderer::render's contract.
+  RenderedFrame renderExposure(const scenario::Vehicle& vehicle, const scenario::Camera& camera, double t_s,
+                               std::uint64_t frame_seed);
 };
 
 /// Area-samples one target over `box`: pixel corners are mapped to the target plane; a pixel whose
@@ -332,7 +351,7 @@ void Renderer::Impl::drawTarget(cv::Mat& image, const CameraModel& camera, const
   }
 }
 
-RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_C, std::uint64_t frame_seed) {
+RenderedFrame Renderer::Impl::drawScene(const CameraModel& camera, const Pose& T_G_C) {
   if (!camera.isValid()) throw std::invalid_argument("Renderer::render: invalid camera model");
   const bool grey = options.format == PixelFormat::kGrey8;
   const int width = camera.width_px, height = camera.height_px;
@@ -475,15 +494,56 @@ RenderedFrame Renderer::Impl::render(const CameraModel& camera, const Pose& T_G_
     const int h = std::min(bands.bottom_px, height);
     frame.image(cv::Rect(0, height - h, width, h)).setTo(band_level);
   }
-  if (options.blur_sigma_px > 0)
-    cv::GaussianBlur(frame.image, frame.image, cv::Size(0, 0), options.blur_sigma_px, options.blur_sigma_px,
-                     cv::BORDER_REFLECT_101);
-  if (noise)
-    noise->apply(frame.image, options.exposure_gain, options.exposure_offset,
-                 mixSeed(options.seed, frame_seed));
-  else
-    applyExposure(frame.image, options.exposure_gain, options.exposure_offset);
   return frame;
+}
+
+void Renderer::Impl::finish(cv::Mat& image, std::uint64_t frame_seed) const {
+  const CameraEffects& effects = options.effects;
+  const std::uint64_t seed = mixSeed(options.seed, frame_seed);
+  applyOptics(image, effects, options.seed);
+  if (options.blur_sigma_px > 0)
+    cv::GaussianBlur(image, image, cv::Size(0, 0), options.blur_sigma_px, options.blur_sigma_px,
+                     cv::BORDER_REFLECT_101);
+  if (effects.full_well_electrons > 0 || effects.read_noise > 0)
+    applySensorNoise(image, effects, options.exposure_gain, options.exposure_offset, seed);
+  else if (noise)
+    noise->apply(image, options.exposure_gain, options.exposure_offset, seed);
+  else
+    applyExposure(image, options.exposure_gain, options.exposure_offset);
+  applyJpeg(image, effects);
+}
+
+RenderedFrame Renderer::Impl::renderExposure(const scenario::Vehicle& vehicle, const scenario::Camera& camera,
+                                             double t_s, std::uint64_t frame_seed) {
+  const double exposure = options.effects.exposure_s;
+  RenderedFrame middle = drawScene(camera.intrinsics, scenario::cameraPoseAt(vehicle, camera, t_s));
+  if (exposure > 0) {
+    // Sub-frames enough that a target corner moves at most 0.75 px from one to the next.
+    const Pose T_a = scenario::cameraPoseAt(vehicle, camera, t_s - 0.5 * exposure);
+    const Pose T_b = scenario::cameraPoseAt(vehicle, camera, t_s + 0.5 * exposure);
+    double motion_px = 0;
+    for (const RenderedTarget& drawn : middle.targets) {
+      const auto a = scenario::projectTarget(camera.intrinsics, T_a, targets[drawn.target_index]);
+      const auto b = scenario::projectTarget(camera.intrinsics, T_b, targets[drawn.target_index]);
+      if (!a.in_front || !b.in_front) continue;
+      for (std::size_t i = 0; i < 4; ++i) motion_px = std::max(motion_px, (a.corners_px[i] - b.corners_px[i]).norm());
+    }
+    int n = std::min(9, static_cast<int>(std::ceil(motion_px / 0.75)));
+    if (n % 2 == 0) ++n;
+    if (n > 1) {
+      cv::Mat sum;
+      middle.image.convertTo(sum, CV_32F);
+      for (int i = 0; i < n; ++i) {
+        if (i == n / 2) continue;  // the middle one, already drawn
+        const double t = t_s - 0.5 * exposure + exposure * (i + 0.5) / n;
+        const RenderedFrame sub = drawScene(camera.intrinsics, scenario::cameraPoseAt(vehicle, camera, t));
+        cv::accumulate(sub.image, sum);
+      }
+      sum.convertTo(middle.image, middle.image.type(), 1.0 / n);
+    }
+  }
+  finish(middle.image, frame_seed);
+  return middle;
 }
 
 Renderer::Renderer(std::vector<scenario::Target> targets, RenderOptions options)
@@ -505,8 +565,7 @@ RenderedFrame Renderer::render(const scenario::Vehicle& vehicle, const scenario:
   std::uint64_t camera_hash = 1469598103934665603ULL;  // FNV-1a of the camera id
   for (char c : camera.id) camera_hash = (camera_hash ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
   const auto t_ns = static_cast<std::uint64_t>(std::llround(t_s * 1e9));
-  return impl_->render(camera.intrinsics, scenario::cameraPoseAt(vehicle, camera, t_s),
-                       mixSeed(camera_hash, t_ns));
+  return impl_->renderExposure(vehicle, camera, t_s, mixSeed(camera_hash, t_ns));
 }
 
 const RenderOptions& Renderer::options() const { return impl_->options; }

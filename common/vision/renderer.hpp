@@ -22,6 +22,7 @@
 
 #include "geometry/camera.hpp"
 #include "scenario/scenario.hpp"
+#include "vision/camera_effects.hpp"
 
 namespace daisy::vision {
 
@@ -63,11 +64,15 @@ struct RenderOptions {
   /// anti-aliasing; axis-aligned edges resolved to 1/supersampling^2 px); 1 disables it.
   int supersampling = 4;
   BorderOcclusion occlusion;
+  /// A real camera's defocus, vignetting, uneven light, shot and read noise, JPEG and motion blur
+  /// (vision/camera_effects.hpp). With shot or read noise set they replace intensity_sigma's noise.
+  CameraEffects effects;
   /// Seed of the noise; combined with the frame seed of each render call.
   std::uint64_t seed = 0;
 };
 
-/// Options with a scenario's noise block (intensity sigma, blur, seed) and the other defaults.
+/// Options with a scenario's noise block (intensity sigma, blur, the camera effects, seed) and the other
+/// defaults.
 RenderOptions renderOptionsFrom(const scenario::Noise& noise);
 
 /// Truth for one target that was drawn in the frame.
@@ -117,7 +122,9 @@ class Renderer {
                        std::uint64_t frame_seed = 0);
 
   /// Renders a scenario camera at time t_s (T_G_C from the vehicle's trajectory); the frame seed
-  /// comes from the camera id and t_s, so a replay gives the same image.
+  /// comes from the camera id and t_s, so a replay gives the same image. With effects.exposure_s set,
+  /// the scene is the mean of sub-frames over [t_s - exposure/2, t_s + exposure/2] (motion blur; one
+  /// sub-frame per 0.75 px that a target's corner moves, odd, at most 9), the truth that of t_s.
   RenderedFrame render(const scenario::Vehicle& vehicle, const scenario::Camera& camera, double t_s);
 
   const RenderOptions& options() const;

@@ -25,6 +25,7 @@ int runFusion(runtime::Service& service, const FusionNodeOptions& options) {
   FusionOptions core_options = fusionOptionsFor(site, options.vehicle, primary);
   core_options.reference_distance_m = options.reference_distance_m;
   core_options.max_position_sigma_m = options.max_position_sigma_m;
+  core_options.loop_closure.enabled = options.loop_closure;
   core_options.sync.wait_timeout_ns = static_cast<std::int64_t>(options.wait_ms * 1e6);
   auto& log = service.log();
   auto& health = service.health();

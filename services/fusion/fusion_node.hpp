@@ -18,6 +18,7 @@ struct FusionNodeOptions {
   double map_publish_hz = 5.0;     ///< without map_file: most daisy/map/targets samples per target and second (status changes go at once)
   double map_save_hz = 4.0;        ///< most map file writes per second; with map_file each write publishes what it stored
   double max_position_sigma_m = 0.03;  ///< FusionOptions::max_position_sigma_m
+  bool loop_closure = true;  ///< FusionOptions::loop_closure.enabled
 };
 
 /// Runs the service until a stop is requested. Throws std::runtime_error naming the problem for a bad

@@ -1,5 +1,8 @@
 // daisy-fusion: localizes one vehicle from the targets its cameras see and daisy-chains new targets; for a
 // mothership, the regulation errors of the drones it sees against their desired poses.
+#include <map>
+#include <string>
+
 #include "fusion/fusion_node.hpp"
 #include "runtime/number_checks.hpp"
 #include "localization/uav_site.hpp"
@@ -39,6 +42,10 @@ int main(int argc, char** argv) {
   cli.add_option("--map-save-hz", options.map_save_hz,
                  "most map file writes per second; with --map-file a record goes out once it is written")
       ->check(daisy::runtime::finitePositive())
+      ->capture_default_str();
+  cli.add_option("--loop-closure", options.loop_closure,
+                 "optimise the pose graph of keyframes and targets when the chain closes a loop (on or off)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, bool>{{"on", true}, {"off", false}}))
       ->capture_default_str();
   cli.add_option("--max-sigma", uav.max_sigma, "mothership: a drone whose errors' sigma exceeds it is ambiguous")
       ->check(daisy::runtime::finitePositive())

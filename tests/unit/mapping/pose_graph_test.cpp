@@ -17,6 +17,13 @@ constexpr int kTargets = 10;
 constexpr double kSpacing = 0.8;
 constexpr double kSigmaPx = 0.5;
 
+/// The synthetic corners' noise is white: their sightings are independent.
+GraphOptions independentSightings() {
+  GraphOptions options;
+  options.correlated_sightings = false;
+  return options;
+}
+
 /// An aisle of overhead tags 2.5 m up and a vehicle with one upward camera driving under it and back,
 /// its corners projected exactly and disturbed by white noise of kSigmaPx.
 struct Aisle {
@@ -25,7 +32,7 @@ struct Aisle {
   PoseGraph graph;
   std::mt19937 rng{7};
 
-  explicit Aisle(GraphOptions options = {}) : graph(options) {
+  explicit Aisle(GraphOptions options = independentSightings()) : graph(options) {
     for (int j = 0; j < kTargets; ++j) {
       Pose T = faceDown({kSpacing * j, 0.1 * std::sin(j), 2.5});
       T.linear() = Eigen::AngleAxisd(0.7 * j, Eigen::Vector3d::UnitZ()).toRotationMatrix() * T.linear();
@@ -110,7 +117,9 @@ TEST(PoseGraph, PullsADriftedChainBackToItsCorners) {
 }
 
 TEST(PoseGraph, AnAirVehicleIsSolvedInSixDegreesOfFreedom) {
-  Aisle aisle(GraphOptions{false, 50, 4.0});
+  GraphOptions six_dof = independentSightings();
+  six_dof.planar = false;
+  Aisle aisle(six_dof);
   const GraphResult result = aisle.graph.optimise(aisle.drifted());
   ASSERT_TRUE(result.ok) << result.message;
   for (const auto& [id, target] : result.targets) EXPECT_LT(positionError(target.T_G_T, aisle.truth[id]), 0.015) << id;
@@ -119,7 +128,7 @@ TEST(PoseGraph, AnAirVehicleIsSolvedInSixDegreesOfFreedom) {
 TEST(PoseGraph, OneWrongDetectionDoesNotBendTheChain) {
   Aisle aisle;
   // Target 5's corners in one keyframe shifted by 18 px (unweighted, targets 8 and 9 moved 15 and 22 mm): a wrong quad with the right id.
-  PoseGraph bad;
+  PoseGraph bad(independentSightings());
   bool corrupted = false;
   for (Keyframe k : aisle.graph.keyframes()) {
     for (auto& s : k.sightings) {

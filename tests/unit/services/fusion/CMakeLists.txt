@@ -29,11 +29,15 @@ daisy_test(services_generated_scenarios_test SOURCES generated_scenarios_test.cp
        daisy_detection_message daisy_localization_messages LABELS integration TIMEOUT 1800)
 target_compile_definitions(services_generated_scenarios_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_tests_properties(services_generated_scenarios_test PROPERTIES ENVIRONMENT GTEST_FILTER=*Aisles*)
-# Loop closure on generated long aisles (30 tags, one surveyed), each played without and with it.
+# Loop closure on generated long aisles (30 tags, one surveyed), each played without and with it: seeds
+# 1-2 (about 2 minutes), 1-20 under the long label.
 daisy_test(services_loop_closure_replay_test SOURCES loop_closure_replay_test.cpp
   LIBS daisy_fusion_core daisy_homography_core daisy_sim_core daisy_detection_message daisy_localization_messages
   LABELS integration TIMEOUT 1800)
 target_compile_definitions(services_loop_closure_replay_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME services_loop_closure_replay_long COMMAND services_loop_closure_replay_test --gtest_color=no)
+set_tests_properties(services_loop_closure_replay_long PROPERTIES TIMEOUT 36000 LABELS long
+  ENVIRONMENT DAISY_LOOP_SEEDS=1-20)
 # A stretch of aisle without targets, with and without wheel odometry (about 2 minutes).
 daisy_test(services_dropout_replay_test SOURCES dropout_replay_test.cpp
   LIBS daisy_fusion_core daisy_homography_core daisy_sim_core daisy_detection_message daisy_localization_messages

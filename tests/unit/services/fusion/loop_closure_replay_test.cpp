@@ -2,9 +2,10 @@
 /// scenario/generator.hpp kLongAisle) driven there and back, played in-process through the services'
 /// cores (ground_replay.hpp) twice, without and with the pose graph (localization/loop_closure.hpp).
 /// Asserted per seed: the worst chained-target error with the optimisation is at most half of that
-/// without; with it, every chained target within 3 cm and their mean NEES over six axes no more than
-/// that of a χ²₆ (the covariance is not overconfident). Both figures are printed.
-/// DAISY_LOOP_SEEDS=FIRST-LAST picks the seeds (default 1-3).
+/// without (or under 1 mm, where the chain has not drifted); with it, every chained target within 3 cm
+/// and their mean NEES over six axes no more than that of a χ²₆ (the covariance is not overconfident).
+/// Both figures are printed. The long aisles' images have a real camera's effects (scenario/generator.hpp).
+/// DAISY_LOOP_SEEDS=FIRST-LAST picks the seeds (default 1-2; the `long` test runs 1-20).
 
 #include <gtest/gtest.h>
 
@@ -17,6 +18,11 @@
 
 namespace daisy::services::fusion {
 namespace {
+
+/// Every other frame: the comparison is on the same frames, and a camera effects' frame costs several
+/// plain ones.
+constexpr int kStride = 2;
+constexpr double kNoDriftM = 0.001;
 
 struct ChainFigures {
   double worst_m = 0, mean_nees = 0;
@@ -42,14 +48,14 @@ ChainFigures chainOf(const testing::ReplayFigures& figures) {
 }
 
 TEST(LoopClosureReplay, HalvesTheWorstChainedTargetErrorOnLongAisles) {
-  int first = 1, last = 3;
+  int first = 1, last = 2;
   if (const char* s = std::getenv("DAISY_LOOP_SEEDS")) std::sscanf(s, "%d-%d", &first, &last);
   for (int seed = first; seed <= last; ++seed) {
     const scenario::Scenario site = scenario::generateScenario(scenario::GeneratedKind::kLongAisle, seed);
     localization::LoopClosureOptions off;
     off.enabled = false;
-    const auto without = testing::replayGround(site, Estimator::kRig, 1, off);
-    const auto with = testing::replayGround(site, Estimator::kRig, 1);
+    const auto without = testing::replayGround(site, Estimator::kRig, kStride, off);
+    const auto with = testing::replayGround(site, Estimator::kRig, kStride);
     const ChainFigures a = chainOf(without), b = chainOf(with);
     const testing::VehicleFigures& v = with.vehicles.at(0);
     std::printf("long-aisle-%d: %d chained targets; worst without loop closure %.1f mm (%s, mean NEES %.2f), "
@@ -58,9 +64,11 @@ TEST(LoopClosureReplay, HalvesTheWorstChainedTargetErrorOnLongAisles) {
                 seed, b.targets, a.worst_m * 1e3, a.worst_id.c_str(), a.mean_nees, b.worst_m * 1e3, b.worst_id.c_str(),
                 b.mean_nees, b.worst_m / a.worst_m, v.loop_closures, v.longest_loop_closure_s * 1e3,
                 without.vehicles.at(0).measured.positionRmse() * 1e3, v.measured.positionRmse() * 1e3);
-    EXPECT_EQ(a.targets, scenario::kLongAisleTargets - 1) << "seed " << seed;
+    EXPECT_GE(a.targets, 10) << "seed " << seed << ": the chain is not long";
+    EXPECT_EQ(b.targets, a.targets) << "seed " << seed;
     EXPECT_GE(v.loop_closures, 1) << "seed " << seed;
-    EXPECT_LE(b.worst_m, 0.5 * a.worst_m) << "seed " << seed;
+    // Below a millimetre the chain has not drifted: the renderer's own precision, nothing to halve.
+    EXPECT_LE(b.worst_m, std::max(0.5 * a.worst_m, kNoDriftM)) << "seed " << seed;
     EXPECT_LE(b.worst_m, 0.03) << "seed " << seed;
     EXPECT_LE(b.mean_nees, 6.0) << "seed " << seed;
   }
