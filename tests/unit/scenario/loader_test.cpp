@@ -406,6 +406,31 @@ TEST(ScenarioLoader, RejectsNegativeNoise) {
   expectError(json, "noise.blur_sigma_px", "must be >= 0");
 }
 
+TEST(ScenarioLoader, ReadsTheCameraEffects) {
+  Json json = validScenario();
+  json["noise"]["exposure_s"] = 0.008;
+  json["noise"]["full_well_electrons"] = 3000;
+  json["noise"]["jpeg_quality"] = 80;
+  const ScenarioLoadResult result = parseScenario(json.dump(), "effects.json");
+  ASSERT_TRUE(result.ok()) << result.message();
+  EXPECT_DOUBLE_EQ(result.scenario->noise.exposure_s, 0.008);
+  EXPECT_DOUBLE_EQ(result.scenario->noise.full_well_electrons, 3000);
+  EXPECT_EQ(result.scenario->noise.jpeg_quality, 80);
+  EXPECT_DOUBLE_EQ(result.scenario->noise.vignetting, 0);
+}
+
+TEST(ScenarioLoader, RejectsCameraEffectsOutOfRange) {
+  Json json = validScenario();
+  json["noise"]["vignetting"] = 0.95;
+  expectError(json, "noise.vignetting", "must be in 0..0.9");
+  json = validScenario();
+  json["noise"]["exposure_s"] = 2;
+  expectError(json, "noise.exposure_s", "must be in 0..1");
+  json = validScenario();
+  json["noise"]["jpeg_quality"] = 101;
+  expectError(json, "noise.jpeg_quality", "must be in 0..100");
+}
+
 // ---- Files ----
 
 TEST(ScenarioLoader, ReportsJsonSyntaxErrorWithLine) {

@@ -5,3 +5,4 @@ daisy_test(vision_detector_apriltag_accuracy_test SOURCES detector_apriltag_accu
 daisy_test(vision_detector_rectangle_test SOURCES detector_rectangle_test.cpp LIBS daisy_vision LABELS unit)
 daisy_test(vision_detector_rectangle_accuracy_test SOURCES detector_rectangle_accuracy_test.cpp LIBS daisy_vision LABELS accuracy TIMEOUT 900)
 daisy_test(vision_detector_corner_refinement_test SOURCES detector_corner_refinement_test.cpp LIBS daisy_vision LABELS unit)
+daisy_test(vision_camera_effects_test SOURCES camera_effects_test.cpp LIBS daisy_vision LABELS unit)

@@ -496,3 +496,47 @@ TEST(Renderer, RendersScenarioCamerasWithTheirTruth) {
 
 }  // namespace
 }  // namespace daisy::vision
+
+namespace daisy::vision {
+namespace {
+
+/// Pixels of row `y` between the tag's black and white (edges, and what blur spreads them over).
+int edgePixels(const cv::Mat& image, int y) {
+  int count = 0;
+  const uchar* row = image.ptr<uchar>(y);
+  for (int x = 0; x < image.cols; ++x) count += row[x] > 60 && row[x] < 180;
+  return count;
+}
+
+TEST(Renderer, MotionBlurSpreadsEdgesAlongTheMotionAndKeepsTheTruthOfTheMiddle) {
+  // A camera looking up from a vehicle driving at 2 m/s along x under a tag 1.5 m up: a 10 ms exposure
+  // moves the image 8 px.
+  scenario::Vehicle vehicle;
+  vehicle.id = "wmr";
+  scenario::Camera camera;
+  camera.id = "up";
+  camera.rate_hz = 10;
+  camera.intrinsics = vga();
+  vehicle.cameras.push_back(camera);
+  for (const double t : {0.0, 1.0}) {
+    scenario::Waypoint w;
+    w.t_s = t;
+    w.position_G = Eigen::Vector3d(2.0 * (t - 0.5), 0, 0);
+    w.yaw_rad = 0;
+    vehicle.trajectory.push_back(w);
+  }
+  RenderOptions sharp;
+  RenderOptions blurred = sharp;
+  blurred.effects.exposure_s = 0.01;
+  const std::vector<Target> targets{facingTarget({0, 0, 1.5}, 0.3)};
+  const RenderedFrame a = Renderer(targets, sharp).render(vehicle, camera, 0.5);
+  const RenderedFrame b = Renderer(targets, blurred).render(vehicle, camera, 0.5);
+  ASSERT_EQ(a.targets.size(), 1u);
+  ASSERT_EQ(b.targets.size(), 1u);
+  for (int i = 0; i < 4; ++i) EXPECT_LT((a.targets[0].corners_px[i] - b.targets[0].corners_px[i]).norm(), 1e-9);
+  const int y = static_cast<int>(std::lround(0.5 * (a.targets[0].corners_px[0].y() + a.targets[0].corners_px[3].y())));
+  EXPECT_GT(edgePixels(b.image, y), edgePixels(a.image, y) + 8) << "vertical edges spread along x";
+}
+
+}  // namespace
+}  // namespace daisy::vision
