@@ -7,3 +7,4 @@ daisy_test(localization_paper_experiment_path_test SOURCES paper_experiment_path
   LABELS unit)
 daisy_test(localization_pose_track_test SOURCES pose_track_test.cpp LIBS daisy_localization LABELS unit)
 daisy_test(localization_odometry_test SOURCES odometry_test.cpp LIBS daisy_localization LABELS unit)
+daisy_test(localization_loop_closure_test SOURCES loop_closure_test.cpp LIBS daisy_localization LABELS unit)
