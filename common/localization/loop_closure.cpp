@@ -131,8 +131,10 @@ LoopClosure LoopCloser::close(mapping::TargetMap& map) {
     closure.rejected = true;
     return closure;
   }
+  // A target with no sighting in the graph only took its prior: another robot's estimate is not this
+  // robot's.
   for (const auto& [id, optimised] : closure.graph.targets)
-    if (own.count(id) && map.adoptOptimised(id, optimised.T_G_T, optimised.covariance))
+    if (own.count(id) && optimised.sightings > 0 && map.adoptOptimised(id, optimised.T_G_T, optimised.covariance))
       closure.changed_targets.push_back(id);
   return closure;
 }

@@ -21,6 +21,7 @@ const char* toString(ObserveResult result) {
     case ObserveResult::kDepthRejected: return "depth_rejected";
     case ObserveResult::kNonFinite: return "non_finite";
     case ObserveResult::kOutlier: return "outlier";
+    case ObserveResult::kOptimised: return "optimised";
   }
   return "?";
 }
@@ -89,6 +90,7 @@ ObserveResult TargetMap::observe(std::uint64_t target_id, const TargetObservatio
     return ObserveResult::kNonFinite;
   }
   if (observation.localizer_depth >= entry.depth) return ObserveResult::kDepthRejected;
+  if (entry.optimised) return ObserveResult::kOptimised;
 
   const Matrix6 observation_information = observation.covariance.inverse();
   if (entry.observation_count == 0) {
@@ -148,6 +150,8 @@ bool TargetMap::adoptOptimised(std::uint64_t target_id, const Pose& T_G_T, const
   entry.common_covariance = half;
   updateReportedCovariance(entry);
   promote(entry);
+  entry.optimised = entry.status == TargetStatus::kCalibrated;
+  if (entry.optimised) entry.covariance = 0.5 * (covariance + covariance.transpose());
   ++entry.revision;
   ++revision_;
   return true;

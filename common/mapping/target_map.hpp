@@ -94,6 +94,9 @@ struct MapEntry {
   std::uint64_t revision = 0;
   int depth = kNoDepth;
   std::int64_t stamp_ns = 0;
+  /// Calibrated by a pose graph (TargetMap::adoptOptimised): observations no longer move it; the next
+  /// optimisation does.
+  bool optimised = false;
   static constexpr int kNoDepth = std::numeric_limits<int>::max() / 2;
 
   bool localizes() const { return status == TargetStatus::kSurveyed || status == TargetStatus::kCalibrated; }
@@ -119,6 +122,7 @@ enum class ObserveResult {
   kDepthRejected,   ///< the vehicle pose rests on targets at least as deep as this one
   kNonFinite,       ///< NaN/inf or a covariance that is not positive definite
   kOutlier,         ///< beyond PromotionRule::outlier_chi2
+  kOptimised,       ///< the pose graph holds the estimate (MapEntry::optimised)
 };
 const char* toString(ObserveResult result);
 
@@ -153,10 +157,13 @@ class TargetMap {
   std::uint64_t revision() const { return revision_; }
 
   /// Takes a pose graph's optimum for a target this vehicle observed (loop closure,
-  /// localization/loop_closure.hpp): its pose and covariance, the filter going on from there with the
-  /// covariance split evenly between information and common part (so that later observations can halve
-  /// it at most before the next optimisation). Promotes by the rule; bumps the revision. False, and nothing
-  /// changed, for a surveyed or never observed target or a covariance that is not positive definite.
+  /// localization/loop_closure.hpp): its pose and covariance, and promotes by the rule. A target that is
+  /// then calibrated is the graph's (MapEntry::optimised): the filter's observations, which rest on
+  /// vehicle poses from the targets of the moment, would pull it back toward the drift the graph
+  /// removed and shrink a covariance that already counts every sighting (generated fleet 5: fused-map
+  /// NEES 9.8 when they went on). A chained one goes on with the filter, the covariance split evenly
+  /// between information and common part. Bumps the revision. False, and nothing changed, for a surveyed
+  /// or never observed target or a covariance that is not positive definite.
   bool adoptOptimised(std::uint64_t target_id, const Pose& T_G_T, const Matrix6& covariance);
   /// Replaces own estimates by those of `other` for targets known here (used on load), each at the next
   /// revision; surveyed targets of this map keep their surveyed pose.
