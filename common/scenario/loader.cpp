@@ -351,17 +351,17 @@ Noise toNoise(const proto::Noise& in, const std::string& path) {
       fail(join(path, field), "must be in " + shortNumber(low) + ".." + shortNumber(high));
     into = value;
   };
-  ranged(in.has_exposure_s(), in.exposure_s(), 0, 1, "exposure_s", out.exposure_s);
-  ranged(in.has_defocus_radius_px(), in.defocus_radius_px(), 0, 20, "defocus_radius_px", out.defocus_radius_px);
-  ranged(in.has_vignetting(), in.vignetting(), 0, 0.9, "vignetting", out.vignetting);
+  ranged(in.has_exposure_s(), in.exposure_s(), 0, 1, "exposure_s", out.effects.exposure_s);
+  ranged(in.has_defocus_radius_px(), in.defocus_radius_px(), 0, 20, "defocus_radius_px", out.effects.defocus_radius_px);
+  ranged(in.has_vignetting(), in.vignetting(), 0, 0.9, "vignetting", out.effects.vignetting);
   ranged(in.has_illumination_gradient(), in.illumination_gradient(), 0, 0.9, "illumination_gradient",
-         out.illumination_gradient);
+         out.effects.illumination_gradient);
   ranged(in.has_full_well_electrons(), in.full_well_electrons(), 0, 1e7, "full_well_electrons",
-         out.full_well_electrons);
-  ranged(in.has_read_noise(), in.read_noise(), 0, 100, "read_noise", out.read_noise);
+         out.effects.full_well_electrons);
+  ranged(in.has_read_noise(), in.read_noise(), 0, 100, "read_noise", out.effects.read_noise);
   if (in.has_jpeg_quality()) {
     if (in.jpeg_quality() < 0 || in.jpeg_quality() > 100) fail(join(path, "jpeg_quality"), "must be in 0..100");
-    out.jpeg_quality = in.jpeg_quality();
+    out.effects.jpeg_quality = in.jpeg_quality();
   }
   out.seed = in.seed();
   return out;

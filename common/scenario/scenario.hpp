@@ -104,21 +104,36 @@ struct Vehicle {
   std::optional<WheelOdometry> odometry;
 };
 
+/// What a real camera does to the image beyond a Gaussian blur and Gaussian noise (the scenario's
+/// `noise`, idl/scenario.proto; vision/camera_effects.hpp applies it).
+struct CameraEffects {
+  /// Exposure time (s): the renderer averages the scene over it as the camera moves (motion blur).
+  double exposure_s = 0;
+  /// Radius (px) of the pillbox kernel of an out-of-focus lens; 0 for none.
+  double defocus_radius_px = 0;
+  /// Fraction of the light lost in the image's corners, falling off with the square of the distance
+  /// from the centre (a cos⁴ law's first term); 0..0.9.
+  double vignetting = 0;
+  /// Light that falls unevenly across the scene: a gain 1 ± this across the image, along a direction
+  /// drawn from the scene's seed; 0..0.9.
+  double illumination_gradient = 0;
+  /// Shot noise: a pixel at grey level 255 collected this many electrons (Poisson, so its variance in
+  /// grey levels is I·255/full_well); 0 for none.
+  double full_well_electrons = 0;
+  /// Read noise σ (grey levels), added to the shot noise.
+  double read_noise = 0;
+  /// JPEG compression at this quality (1..100); 0 for none.
+  int jpeg_quality = 0;
+};
+
 /// What the renderer adds to every image (DESIGN.md): never injected into corner truth.
 struct Noise {
   /// Gaussian per-pixel intensity noise, grey levels of 0..255.
   double intensity_sigma = 0;
   /// Gaussian blur sigma in pixels; 0 for none.
   double blur_sigma_px = 0;
-  /// What a real camera adds (vision/camera_effects.hpp, idl/scenario.proto): exposure time (motion
-  /// blur), defocus radius, vignetting, uneven illumination, shot noise (full well), read noise, JPEG.
-  double exposure_s = 0;
-  double defocus_radius_px = 0;
-  double vignetting = 0;
-  double illumination_gradient = 0;
-  double full_well_electrons = 0;
-  double read_noise = 0;
-  int jpeg_quality = 0;
+  /// What a real camera adds (vision/camera_effects.hpp applies it).
+  CameraEffects effects;
   std::uint64_t seed = 0;
 };
 

@@ -7,32 +7,12 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 
+#include "scenario/scenario.hpp"
+
 namespace daisy::vision {
 
-struct CameraEffects {
-  /// Exposure time (s): the renderer averages the scene over it as the camera moves (motion blur).
-  double exposure_s = 0;
-  /// Radius (px) of the pillbox kernel of an out-of-focus lens; 0 for none.
-  double defocus_radius_px = 0;
-  /// Fraction of the light lost in the image's corners, falling off with the square of the distance
-  /// from the centre (a cos⁴ law's first term); 0..0.9.
-  double vignetting = 0;
-  /// Light that falls unevenly across the scene: a gain 1 ± this across the image, along a direction
-  /// drawn from the scene's seed; 0..0.9.
-  double illumination_gradient = 0;
-  /// Shot noise: a pixel at grey level 255 collected this many electrons (Poisson, so its variance in
-  /// grey levels is I·255/full_well); 0 for none.
-  double full_well_electrons = 0;
-  /// Read noise σ (grey levels), added to the shot noise.
-  double read_noise = 0;
-  /// JPEG compression at this quality (1..100); 0 for none.
-  int jpeg_quality = 0;
-
-  bool any() const {
-    return exposure_s > 0 || defocus_radius_px > 0 || vignetting > 0 || illumination_gradient > 0 ||
-           full_well_electrons > 0 || read_noise > 0 || jpeg_quality > 0;
-  }
-};
+/// The effects' fields are the scenario's (scenario::CameraEffects, `noise` in a scenario file).
+using scenario::CameraEffects;
 
 /// Throws std::invalid_argument naming the field when a value is out of its range.
 void checkEffects(const CameraEffects& effects);

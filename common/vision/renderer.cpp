@@ -168,13 +168,7 @@ RenderOptions renderOptionsFrom(const scenario::Noise& noise) {
   RenderOptions options;
   options.intensity_sigma = noise.intensity_sigma;
   options.blur_sigma_px = noise.blur_sigma_px;
-  options.effects.exposure_s = noise.exposure_s;
-  options.effects.defocus_radius_px = noise.defocus_radius_px;
-  options.effects.vignetting = noise.vignetting;
-  options.effects.illumination_gradient = noise.illumination_gradient;
-  options.effects.full_well_electrons = noise.full_well_electrons;
-  options.effects.read_noise = noise.read_noise;
-  options.effects.jpeg_quality = noise.jpeg_quality;
+  options.effects = noise.effects;
   options.seed = noise.seed;
   return options;
 }

@@ -413,10 +413,10 @@ TEST(ScenarioLoader, ReadsTheCameraEffects) {
   json["noise"]["jpeg_quality"] = 80;
   const ScenarioLoadResult result = parseScenario(json.dump(), "effects.json");
   ASSERT_TRUE(result.ok()) << result.message();
-  EXPECT_DOUBLE_EQ(result.scenario->noise.exposure_s, 0.008);
-  EXPECT_DOUBLE_EQ(result.scenario->noise.full_well_electrons, 3000);
-  EXPECT_EQ(result.scenario->noise.jpeg_quality, 80);
-  EXPECT_DOUBLE_EQ(result.scenario->noise.vignetting, 0);
+  EXPECT_DOUBLE_EQ(result.scenario->noise.effects.exposure_s, 0.008);
+  EXPECT_DOUBLE_EQ(result.scenario->noise.effects.full_well_electrons, 3000);
+  EXPECT_EQ(result.scenario->noise.effects.jpeg_quality, 80);
+  EXPECT_DOUBLE_EQ(result.scenario->noise.effects.vignetting, 0);
 }
 
 TEST(ScenarioLoader, RejectsCameraEffectsOutOfRange) {
