@@ -43,23 +43,10 @@ LoopCloser::LoopCloser(LoopClosureOptions options, bool planar, std::uint64_t ow
 void LoopCloser::addInstant(const mapping::TargetMap& map, const std::vector<Sighting>& sightings,
                             const VehicleEstimate& vehicle, std::int64_t stamp_ns) {
   if (!options_.enabled) return;
-  mapping::Keyframe keyframe;
-  keyframe.stamp_ns = stamp_ns;
-  keyframe.T_G_V = vehicle.T_G_V;
   std::set<std::uint64_t> targets;
-  for (const Sighting& s : sightings) {
-    const mapping::MapEntry* entry = map.find(s.view.target_id);
-    if (!entry) continue;
-    mapping::GraphSighting g;
-    g.target_id = s.view.target_id;
-    g.camera = {s.camera->K, s.camera->T_V_C};
-    g.corners_T = s.corners_T;
-    g.pixels_px = s.view.corners_px;
-    g.covariances_px2 = s.view.covariances_px2;
-    keyframe.sightings.push_back(g);
-    targets.insert(g.target_id);
-  }
-  if (keyframe.sightings.empty()) return;
+  for (const Sighting& s : sightings)
+    if (map.find(s.view.target_id)) targets.insert(s.view.target_id);
+  if (targets.empty()) return;
   bool due = !last_keyframe_pose_;
   if (!due) {
     const Pose& last = *last_keyframe_pose_;
@@ -69,6 +56,20 @@ void LoopCloser::addInstant(const mapping::TargetMap& map, const std::vector<Sig
   }
   if (!due) return;
 
+  // Only a keyframe copies its sightings' corners.
+  mapping::Keyframe keyframe;
+  keyframe.stamp_ns = stamp_ns;
+  keyframe.T_G_V = vehicle.T_G_V;
+  for (const Sighting& s : sightings) {
+    if (!targets.count(s.view.target_id)) continue;
+    mapping::GraphSighting g;
+    g.target_id = s.view.target_id;
+    g.camera = {s.camera->K, s.camera->T_V_C};
+    g.corners_T = s.corners_T;
+    g.pixels_px = s.view.corners_px;
+    g.covariances_px2 = s.view.covariances_px2;
+    keyframe.sightings.push_back(g);
+  }
   for (const std::uint64_t id : targets) {
     const auto it = last_seen_at_.find(id);
     if (it == last_seen_at_.end()) {

@@ -151,7 +151,6 @@ bool TargetMap::adoptOptimised(std::uint64_t target_id, const Pose& T_G_T, const
   updateReportedCovariance(entry);
   promote(entry);
   entry.optimised = entry.status == TargetStatus::kCalibrated;
-  if (entry.optimised) entry.covariance = 0.5 * (covariance + covariance.transpose());
   ++entry.revision;
   ++revision_;
   return true;

@@ -1,7 +1,6 @@
 #include "fusion/fusion_core.hpp"
 
 #include <algorithm>
-
 #include <cmath>
 #include <stdexcept>
 
