@@ -1,6 +1,7 @@
 #include "geometry/plane_pose.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/rotation.hpp"
@@ -101,6 +102,32 @@ std::optional<PlanePoseResult> runnerUpPlanePose(const Points2& corners_T, const
   if (!other.ok() || rotationAngle(other.T_C_T.linear() * best.T_C_T.linear().transpose()) < 1e-3)
     return std::nullopt;
   return other;
+}
+
+bool ambiguousPlanePose(double chi2_gap, double error_ratio, const PlanePoseAmbiguityRule& rule) {
+  return chi2_gap < rule.max_chi2_gap || error_ratio < rule.min_error_ratio;
+}
+
+PlanePoseSolutions solvePlanePose(const Points2& corners_T, const Points2& pixels_px, const Eigen::Matrix3d& K,
+                                  double sigma_px, const PlanePoseAmbiguityRule& rule) {
+  PlanePoseSolutions out;
+  out.best = estimatePlanePose(corners_T, pixels_px, K, sigma_px);
+  if (!out.best.ok()) return out;
+  out.runner_up = runnerUpPlanePose(corners_T, pixels_px, K, sigma_px, out.best);
+  // The refinement may land on the worse of the two first: best is the one that fits better.
+  if (out.runner_up && out.runner_up->rms_px < out.best.rms_px) std::swap(out.best, *out.runner_up);
+  const double n = static_cast<double>(pixels_px.size());
+  const double best_ss = n * out.best.rms_px * out.best.rms_px;
+  if (2 * n > 6) out.fit_scale = std::max(1.0, best_ss / (sigma_px * sigma_px) / (2 * n - 6));
+  out.best.covariance *= out.fit_scale;
+  if (!out.runner_up) return out;
+  out.runner_up->covariance *= out.fit_scale;
+  const double other_ss = n * out.runner_up->rms_px * out.runner_up->rms_px;
+  out.chi2_gap = (other_ss - best_ss) / (sigma_px * sigma_px);
+  out.error_ratio = out.best.rms_px > 0 ? out.runner_up->rms_px / out.best.rms_px
+                                        : std::numeric_limits<double>::infinity();
+  out.ambiguous = ambiguousPlanePose(out.chi2_gap, out.error_ratio, rule);
+  return out;
 }
 
 }  // namespace daisy::geometry

@@ -3,6 +3,7 @@
 /// form [r1 r2 t] ~ A⁻¹ G (Zhang 2000), then 6-DOF least squares on reprojection error.
 
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 
 #include "geometry/camera.hpp"
@@ -45,5 +46,39 @@ Pose mirroredPlanePose(const Pose& T_C_T);
 std::optional<PlanePoseResult> runnerUpPlanePose(const Points2& corners_T, const Points2& pixels_px,
                                                  const Eigen::Matrix3d& K, double sigma_px,
                                                  const PlanePoseResult& best);
+
+/// Both planar-pose solutions of one target's corners, and whether the corners tell them apart.
+struct PlanePoseSolutions {
+  PlanePoseResult best;
+  /// The other solution (runnerUpPlanePose); none when the target is seen so that only one fits.
+  std::optional<PlanePoseResult> runner_up;
+  /// runner_up's reprojection RMS over best's (>= 1); infinite without a runner-up.
+  double error_ratio = std::numeric_limits<double>::infinity();
+  /// How much worse the runner-up fits, as a chi-square with the corners' sigma: sum over the corners of
+  /// (r_runner² - r_best²) / sigma². Infinite without a runner-up.
+  double chi2_gap = std::numeric_limits<double>::infinity();
+  /// True when the runner-up cannot be rejected (ambiguousPlanePose): best is then no more likely than it.
+  bool ambiguous = false;
+  /// The factor the covariances were scaled by (>= 1).
+  double fit_scale = 1.0;
+  bool ok() const { return best.ok(); }
+};
+
+/// The rule that calls a planar pose ambiguous: the runner-up fits the corners within `max_chi2_gap`
+/// of the best (the corners' noise could make either the better), or its RMS is within
+/// `min_error_ratio` of the best's (the corners' sigma may be too small, a real detector's often is).
+struct PlanePoseAmbiguityRule {
+  double max_chi2_gap = 9.0;
+  double min_error_ratio = 2.0;
+};
+
+bool ambiguousPlanePose(double chi2_gap, double error_ratio, const PlanePoseAmbiguityRule& rule = {});
+
+/// estimatePlanePose, then runnerUpPlanePose, then the rule. Both covariances are scaled by the best
+/// fit's chi-square per degree of freedom when it is above 1: corners that fit worse than `sigma_px` says
+/// (a detector's optimistic sigma, intrinsics that do not quite match the lens, a bent target) make the
+/// pose that much less certain.
+PlanePoseSolutions solvePlanePose(const Points2& corners_T, const Points2& pixels_px, const Eigen::Matrix3d& K,
+                                  double sigma_px, const PlanePoseAmbiguityRule& rule = {});
 
 }  // namespace daisy::geometry

@@ -11,6 +11,7 @@ add_library(daisy_vision
   render_background.cpp
   render_noise.cpp
   camera_effects.cpp
+  tag_pose.cpp
 )
 target_include_directories(daisy_vision PUBLIC ${PROJECT_SOURCE_DIR}/common ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(daisy_vision

@@ -10,6 +10,15 @@ extern "C" {
 }
 
 namespace daisy::vision {
+namespace {
+
+double shortestSide(const std::array<Eigen::Vector2d, 4>& corners) {
+  double shortest = (corners[0] - corners[1]).norm();
+  for (int k = 1; k < 4; ++k) shortest = std::min(shortest, (corners[k] - corners[(k + 1) % 4]).norm());
+  return shortest;
+}
+
+}  // namespace
 
 struct AprilTagDetector::Impl {
   AprilTagDetectorParams params;
@@ -117,11 +126,21 @@ DetectionResult AprilTagDetector::detect(const cv::Mat& image, const geometry::C
     impl_->findAruco(*grey, coarse);
 
   const AprilTagDetectorParams& params = impl_->params;
+  const bool full_resolution_backend =
+      params.backend == AprilTagDetectorParams::Backend::kLibAprilTag && params.decimate <= 1;
   for (TargetDetection& d : coarse) {
     RefinedQuad refined;
     if (params.refine) refined = refineQuadCorners(*grey, camera, d.corners_px, params.refinement);
-    if (!adoptCorners(refined, camera, params.fallback_sigma_px, d) && params.refine && params.drop_unrefined)
+    if (refined.ok && full_resolution_backend && shortestSide(d.corners_px) < params.small_tag_side_px) {
+      // A small tag: libapriltag's corners, the refinement's uncertainty (see small_tag_side_px).
+      d.refined = true;
+      for (int k = 0; k < 4; ++k)
+        d.corner_covariances_px2[k] = refined.corner_covariances_px2[k] +
+                                      params.small_tag_sigma_px * params.small_tag_sigma_px * Eigen::Matrix2d::Identity();
+      fillUndistorted(camera, d);
+    } else if (!adoptCorners(refined, camera, params.fallback_sigma_px, d) && params.refine && params.drop_unrefined) {
       continue;
+    }
     result.detections.push_back(d);
   }
   std::stable_sort(result.detections.begin(), result.detections.end(),

@@ -3,8 +3,8 @@
 ///
 /// Two backends find and decode the tags; corners are then refined on the full-resolution image by
 /// refineQuadCorners (corner_refinement.hpp):
-/// - kLibAprilTag (default): libapriltag 3 on a copy of the image reduced by area averaging (which
-///   also halves the noise), one thread. The fastest at equal detection rate (tests/bench/vision).
+/// - kLibAprilTag (default): libapriltag 3, one thread, on the full-resolution image (decimate = 1) or
+///   on a copy reduced by area averaging. The fastest at equal recall (tests/bench/vision).
 /// - kOpenCVAruco: cv::aruco::detectMarkers with DICT_APRILTAG_36h11 and no corner refinement of
 ///   its own.
 /// Corners come out in DESIGN.md's order (OpenCV's marker convention).
@@ -25,8 +25,11 @@ struct AprilTagDetectorParams {
 
   // libapriltag backend.
   /// Reduction of the image before the quad search: 1 full size; 2 halves each side by area averaging
-  /// (cv::resize INTER_AREA) and decodes on the reduced image.
-  int decimate = 2;
+  /// (cv::resize INTER_AREA) and decodes on the reduced image. Full size by default: on the real
+  /// photographs of tests/data/real-photos/dt-apriltags, 2 loses 27 of their 71 tags, and over all the
+  /// photographs there it loses tags up to 30 px a side; 1 finds them all. 2 is about 3x faster and
+  /// fits only where every tag is larger.
+  int decimate = 1;
   /// libapriltag's Gaussian blur of the (reduced) image before thresholding [px]; 0 for none.
   double quad_sigma = 0.0;
   /// libapriltag's min_white_black_diff: tiles with less local contrast are not thresholded
@@ -34,8 +37,10 @@ struct AprilTagDetectorParams {
   /// images (measured on rendered VGA frames: 5.8 ms at 5, 1.9 at 20, 1.3 at 30 for sigma = 3); tags
   /// need a printed contrast above it after exposure.
   int min_white_black_diff = 30;
-  /// Most bits corrected when decoding (libapriltag accepts at most 2).
-  int max_hamming = 1;
+  /// Most bits corrected when decoding (libapriltag accepts at most 2, its default). 2: a tag of the
+  /// real photographs decodes only so; 36h11's codes are 11 bits apart, and the decision margin still
+  /// gates what is decoded.
+  int max_hamming = 2;
   /// Detections with a lower libapriltag decision margin are dropped.
   double min_decision_margin = 20.0;
   int threads = 1;
@@ -44,6 +49,13 @@ struct AprilTagDetectorParams {
   /// reported with covariance fallback_sigma_px^2 * I and refined = false.
   bool refine = true;
   CornerRefinementParams refinement;
+  /// Below this shortest side [px], at full resolution (decimate = 1), the corners are libapriltag's own
+  /// edge fit, not refineQuadCorners' (which needs room across each edge: on rendered tags of 16-30 px at
+  /// noise sigma 3 its corners were 0.23 px RMS, libapriltag's 0.11 px; from 30 px up 0.03 px against
+  /// 0.09 px). Their covariance is the refinement's plus small_tag_sigma_px^2 * I (mean squared
+  /// Mahalanobis distance per corner 0.5-1.1 of its expectation on 14-30 px tags at sigma 1-6, blur 0-1).
+  double small_tag_side_px = 30.0;
+  double small_tag_sigma_px = 0.06;
   /// Drop a detection whose refinement failed (true) or report it unrefined (false).
   bool drop_unrefined = false;
   double fallback_sigma_px = 1.0;

@@ -22,7 +22,9 @@ int runFeature(runtime::Service& service, const FeatureOptions& options) {
   auto& log = service.log();
   auto& health = service.health();
 
-  FeatureCore core(camera_id, *kind);
+  vision::AprilTagDetectorParams apriltag;
+  apriltag.decimate = options.decimate;
+  FeatureCore core(camera_id, *kind, apriltag);
   std::mutex core_mutex;  // CameraInfo arrives on a DDS thread, frames are processed on the worker
   if (const auto* site = service.scenario()) {
     // The site's camera serves until the live CameraInfo arrives (a restarted service detects at once).

@@ -12,6 +12,7 @@ namespace daisy::feature {
 struct FeatureOptions {
   std::string camera;               ///< camera name (the image topic and camera id)
   std::string detector = "auto";    ///< apriltag | rectangle | auto (rectangles when the scenario has only those)
+  int decimate = 1;                 ///< AprilTags: vision::AprilTagDetectorParams::decimate
 };
 
 /// Subscribes to topics::image(camera) and daisy/camera/info, publishes FrameFeatures on daisy/features

@@ -11,6 +11,11 @@ int main(int argc, char** argv) {
       .add_option("--detector", options.detector, "apriltag, rectangle or auto (rectangles when the scenario has only those)")
       ->check(CLI::IsMember({"apriltag", "rectangle", "auto"}))
       ->capture_default_str();
+  service.cli()
+      .add_option("--decimate", options.decimate,
+                  "AprilTags: search at 1/N of the image's size; 2 is about 3x faster but loses tags up to 30 px a side")
+      ->check(CLI::Range(1, 4))
+      ->capture_default_str();
   if (auto exit_code = service.parse(argc, argv)) return *exit_code;
   return service.run([&](daisy::runtime::Service& s) { return daisy::feature::runFeature(s, options); });
 }

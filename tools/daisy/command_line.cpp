@@ -134,6 +134,32 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
         ->capture_default_str();
   }
 
+  DetectOptions& detect = line.detect;
+  CLI::App* detect_cmd = app.add_subcommand(
+      "detect", "Find the AprilTags in image files: corners, their covariances and, with a tag size, each pose");
+  detect_cmd->add_option("images", detect.inputs, "Image files, or directories of them")->required();
+  CLI::Option* info_opt = detect_cmd->add_option("--camera-info", detect.camera_info_path,
+                                                 "The camera's calibration: a ROS camera_info file (YAML or JSON)")
+                              ->check(CLI::ExistingFile);
+  CLI::Option* scenario_opt =
+      detect_cmd->add_option("--scenario", detect.scenario_path, "A scenario whose camera --camera took the images")
+          ->check(CLI::ExistingFile);
+  CLI::Option* camera_opt = detect_cmd->add_option("--camera", detect.camera_id, "The camera's id in --scenario");
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  CLI::Option* fx_opt = detect_cmd->add_option("--fx", fx, "Focal length in x [px]")->check(runtime::finitePositive());
+  CLI::Option* fy_opt = detect_cmd->add_option("--fy", fy, "Focal length in y [px]")->check(runtime::finitePositive());
+  CLI::Option* cx_opt = detect_cmd->add_option("--cx", cx, "Principal point x [px]")->check(runtime::finiteNonNegative());
+  CLI::Option* cy_opt = detect_cmd->add_option("--cy", cy, "Principal point y [px]")->check(runtime::finiteNonNegative());
+  CLI::Option* distortion_opt =
+      detect_cmd->add_option("--distortion", detect.distortion, "k1,k2,p1,p2,k3 (OpenCV's), with --fx ...")
+          ->delimiter(',')
+          ->expected(5);
+  double tag_size = 0;
+  CLI::Option* tag_size_opt = detect_cmd->add_option("--tag-size", tag_size, "The black square's side [m]: gives each tag's pose")
+                                  ->check(runtime::finitePositive());
+  detect_cmd->add_flag("--json", detect.json, "One JSON document on standard output");
+  detect_cmd->add_option("--draw", detect.draw_dir, "Write each image with outlines, ids and axes drawn into this directory");
+
   ParseOutcome outcome;
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
@@ -149,6 +175,7 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
                             : map_show_cmd->parsed() ? map_show_cmd
                             : map_digest_cmd->parsed() ? map_digest_cmd
                             : map_cmd->parsed() ? map_cmd
+                            : detect_cmd->parsed() ? detect_cmd
                                                    : &app;
     outcome.stdout_text = which->help();
     return outcome;
@@ -168,6 +195,28 @@ ParseOutcome parseCommandLine(const std::vector<std::string>& args, const std::s
     }
   } else if (generate_cmd->parsed()) {
     line.command = Command::kGenerate;
+    outcome.command_line = line;
+    return outcome;
+  } else if (detect_cmd->parsed()) {
+    line.command = Command::kDetect;
+    const auto fail = [&](const std::string& why) {
+      outcome.exit_code = 2;
+      outcome.stderr_text = "daisy: detect: " + why + "\n";
+      return outcome;
+    };
+    const int pinhole = static_cast<int>(fx_opt->count() + fy_opt->count() + cx_opt->count() + cy_opt->count());
+    const int sources = (info_opt->count() > 0) + (scenario_opt->count() > 0) + (pinhole > 0);
+    if (sources > 1) return fail("give the intrinsics one way: --camera-info, --scenario with --camera, or --fx --fy --cx --cy");
+    if (pinhole > 0 && pinhole < 4) return fail("--fx, --fy, --cx and --cy go together");
+    if ((scenario_opt->count() > 0) != (camera_opt->count() > 0)) return fail("--scenario and --camera go together");
+    if (distortion_opt->count() > 0 && pinhole == 0) return fail("--distortion goes with --fx --fy --cx --cy");
+    if (pinhole == 4) {
+      detect.fx = fx;
+      detect.fy = fy;
+      detect.cx = cx;
+      detect.cy = cy;
+    }
+    if (tag_size_opt->count() > 0) detect.tag_size_m = tag_size;
     outcome.command_line = line;
     return outcome;
   } else if (watch_cmd->parsed()) {

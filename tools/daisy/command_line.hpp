@@ -1,7 +1,8 @@
 #pragma once
 /// The `daisy` command line: `daisy demo greenhouse|mothership [...]`, `daisy topics [...]`,
 /// `daisy watch [...]`, `daisy echo TOPIC [...]`, `daisy health SERVICE [...]`,
-/// `daisy scenario generate --seed N [--kind K] -o FILE`, `daisy map show|digest [FILE] [...]`. Parsing and validation only (no DDS, no processes), so that every
+/// `daisy scenario generate --seed N [--kind K] -o FILE`, `daisy map show|digest [FILE] [...]`,
+/// `daisy detect IMAGE|DIR... [...]`. Parsing and validation only (no DDS, no processes), so that every
 /// message for a bad argument is tested.
 
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "detect.hpp"
 #include "runtime/network_options.hpp"
 
 namespace daisy::tools {
@@ -66,7 +68,7 @@ struct MapOptions {
   double seconds = 2.0;      ///< how long to collect the records (late joiners get them at discovery)
 };
 
-enum class Command { kDemo, kWatch, kTopics, kEcho, kHealth, kGenerate, kMap };
+enum class Command { kDemo, kWatch, kTopics, kEcho, kHealth, kGenerate, kMap, kDetect };
 
 struct CommandLine {
   Command command = Command::kDemo;
@@ -75,6 +77,7 @@ struct CommandLine {
   WatchOptions watch;
   GenerateOptions generate;
   MapOptions map;
+  DetectOptions detect;
 };
 
 /// The outcome of parsing: a command to run, or an exit code with text to print (help on stdout,

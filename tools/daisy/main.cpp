@@ -1,5 +1,5 @@
 // daisy: `daisy demo greenhouse|mothership`, `daisy watch`, `daisy topics`, `daisy echo TOPIC`, `daisy health SERVICE`,
-// `daisy scenario generate`, `daisy map show|digest`
+// `daisy scenario generate`, `daisy map show|digest`, `daisy detect IMAGE...`
 // (tools/daisy/*.hpp).
 #include <cstdio>
 #include <exception>
@@ -11,6 +11,7 @@
 
 #include "command_line.hpp"
 #include "demo.hpp"
+#include "detect.hpp"
 #include "generate.hpp"
 #include "inspect.hpp"
 #include "runtime/stop_signal.hpp"
@@ -45,6 +46,8 @@ int main(int argc, char** argv) {
         return daisy::tools::runMap(parsed.command_line->map, parsed.command_line->inspect, stop);
       case daisy::tools::Command::kGenerate:
         return daisy::tools::runGenerate(parsed.command_line->generate, std::cout, std::cerr);
+      case daisy::tools::Command::kDetect:
+        return daisy::tools::runDetect(parsed.command_line->detect, std::cout, std::cerr);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "daisy: %s\n", e.what());

@@ -12,3 +12,4 @@ add_executable(bench_vision
 )
 target_link_libraries(bench_vision PRIVATE daisy_vision apriltag::apriltag benchmark::benchmark_main)
 target_compile_options(bench_vision PRIVATE ${DAISY_WARNINGS})
+target_compile_definitions(bench_vision PRIVATE DAISY_REAL_PHOTOS_DIR="${PROJECT_SOURCE_DIR}/tests/data/real-photos")

@@ -1,9 +1,19 @@
-// Detector benchmarks on one rendered sequence: VGA grey, 4 AprilTags (shortest side 30..120 px),
-// intensity noise sigma = 3, 48 frames of random layouts. Each benchmark reports its detection rate and
-// corner RMSE against the renderer's truth (counters), so speed and accuracy are compared in one run.
+// Detector benchmarks at equal recall, daisy beside OpenCV's ArUco (DICT_APRILTAG_36h11) and libapriltag:
+// - a rendered sequence: VGA grey, 4 AprilTags (shortest side 30..120 px), intensity noise sigma = 3, 48
+//   frames of random layouts; each benchmark reports its detection rate and corner RMSE against the
+//   renderer's truth (counters), so speed and accuracy are compared in one run;
+// - the real photographs of tests/data/real-photos (every image below it): each benchmark reports the
+//   tags it finds of those libapriltag finds at full resolution (`recall`) and the ids it finds that
+//   libapriltag does not (`other_ids`).
+// ratios.py prints the speed ratios.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <opencv2/aruco.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "vision/apriltag_detector.hpp"
@@ -76,6 +86,76 @@ void runDetector(benchmark::State& state, Detect detect) {
   state.counters["scored_frames"] = score.frames;
 }
 
+/// libapriltag 3 at full resolution (quad_decimate = 1, its other defaults: what finds every tag of the
+/// real photographs), one thread, as (id, corners) detections in DESIGN.md's order.
+class AprilTag3FullResolution {
+ public:
+  AprilTag3FullResolution() : family_(tag36h11_create()), detector_(apriltag_detector_create()) {
+    apriltag_detector_add_family(detector_, family_);
+    detector_->quad_decimate = 1.0f;
+    detector_->nthreads = 1;
+  }
+  ~AprilTag3FullResolution() {
+    apriltag_detector_destroy(detector_);
+    tag36h11_destroy(family_);
+  }
+  AprilTag3FullResolution(const AprilTag3FullResolution&) = delete;
+  AprilTag3FullResolution& operator=(const AprilTag3FullResolution&) = delete;
+  DetectionResult detect(const cv::Mat& image) {
+    image_u8_t im{image.cols, image.rows, static_cast<int32_t>(image.step[0]), const_cast<uint8_t*>(image.data)};
+    zarray_t* found = apriltag_detector_detect(detector_, &im);
+    DetectionResult result;
+    for (int m = 0; m < zarray_size(found); ++m) {
+      apriltag_detection_t* det = nullptr;
+      zarray_get(found, m, &det);
+      TargetDetection d;
+      d.id = det->id;
+      static constexpr int kFromLibAprilTag[4] = {1, 0, 3, 2};
+      for (int k = 0; k < 4; ++k) {
+        d.corners_px[k] = {det->p[kFromLibAprilTag[k]][0] - 0.5, det->p[kFromLibAprilTag[k]][1] - 0.5};
+        d.corner_covariances_px2[k].setIdentity();
+      }
+      result.detections.push_back(d);
+    }
+    apriltag_detections_destroy(found);
+    return result;
+  }
+
+ private:
+  apriltag_family_t* family_;
+  apriltag_detector_t* detector_;
+};
+
+/// OpenCV's ArUco set to find every tag of the real photographs: its defaults lose 12 of the 56 tags of
+/// the table photos; 8 px per cell and the smallest corner, border and marker distances find them all.
+cv::Ptr<cv::aruco::DetectorParameters> arucoFindingEveryTag() {
+  const auto params = cv::aruco::DetectorParameters::create();
+  params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+  params->perspectiveRemovePixelPerCell = 8;
+  params->minCornerDistanceRate = 0.01;
+  params->minDistanceToBorder = 1;
+  params->minMarkerDistanceRate = 0.01;
+  return params;
+}
+
+DetectionResult arucoDetect(const cv::Mat& image, const cv::Ptr<cv::aruco::DetectorParameters>& params) {
+  static const auto dictionary = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_APRILTAG_36h11);
+  std::vector<std::vector<cv::Point2f>> corners;
+  std::vector<int> ids;
+  cv::aruco::detectMarkers(image, dictionary, corners, ids, params);
+  DetectionResult result;
+  for (size_t m = 0; m < ids.size(); ++m) {
+    TargetDetection d;
+    d.id = ids[m];
+    for (int k = 0; k < 4; ++k) {
+      d.corners_px[k] = {corners[m][k].x, corners[m][k].y};
+      d.corner_covariances_px2[k].setIdentity();
+    }
+    result.detections.push_back(d);
+  }
+  return result;
+}
+
 void BM_Detect_Daisy(benchmark::State& state) {
   AprilTagDetector detector;
   runDetector(state, [&](const cv::Mat& image, const CameraModel& camera) { return detector.detect(image, camera); });
@@ -90,25 +170,21 @@ void BM_Detect_DaisyArucoBackend(benchmark::State& state) {
 
 /// Baseline: OpenCV 4.6 detectMarkers with default parameters and sub-pixel corner refinement.
 void BM_Detect_OpenCVAruco(benchmark::State& state) {
-  const auto dictionary = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_APRILTAG_36h11);
   const auto params = cv::aruco::DetectorParameters::create();
   params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
-  std::vector<std::vector<cv::Point2f>> corners;
-  std::vector<int> ids;
-  runDetector(state, [&](const cv::Mat& image, const CameraModel&) {
-    cv::aruco::detectMarkers(image, dictionary, corners, ids, params);
-    DetectionResult result;
-    for (size_t m = 0; m < ids.size(); ++m) {
-      TargetDetection d;
-      d.id = ids[m];
-      for (int k = 0; k < 4; ++k) {
-        d.corners_px[k] = {corners[m][k].x, corners[m][k].y};
-        d.corner_covariances_px2[k].setIdentity();
-      }
-      result.detections.push_back(d);
-    }
-    return result;
-  });
+  runDetector(state, [&](const cv::Mat& image, const CameraModel&) { return arucoDetect(image, params); });
+}
+
+/// Baseline: OpenCV's ArUco with the settings that find every tag of the real photographs.
+void BM_Detect_OpenCVArucoEveryTag(benchmark::State& state) {
+  const auto params = arucoFindingEveryTag();
+  runDetector(state, [&](const cv::Mat& image, const CameraModel&) { return arucoDetect(image, params); });
+}
+
+/// Baseline: libapriltag 3 at full resolution.
+void BM_Detect_AprilTag3FullResolution(benchmark::State& state) {
+  AprilTag3FullResolution detector;
+  runDetector(state, [&](const cv::Mat& image, const CameraModel&) { return detector.detect(image); });
 }
 
 /// Baseline: libapriltag 3 with decimate 2, one thread, its other defaults. Corners are converted to
@@ -140,6 +216,93 @@ void BM_Detect_AprilTag3(benchmark::State& state) {
   });
   apriltag_detector_destroy(detector);
   tag36h11_destroy(family);
+}
+
+/// The real photographs, grey, with the ids libapriltag finds in each at full resolution.
+struct Photo {
+  std::string name;
+  cv::Mat grey;
+  CameraModel camera;  // of the image's size; detection does not depend on the intrinsics here
+  std::multiset<int> reference_ids;
+};
+
+const std::vector<Photo>& realPhotos() {
+  static const std::vector<Photo> photos = [] {
+    std::vector<std::filesystem::path> paths;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(DAISY_REAL_PHOTOS_DIR)) {
+      const std::string ext = entry.path().extension().string();
+      if (ext == ".png" || ext == ".jpg" || ext == ".JPG" || ext == ".jpeg") paths.push_back(entry.path());
+    }
+    std::sort(paths.begin(), paths.end());
+    std::vector<Photo> out;
+    AprilTag3FullResolution reference;
+    for (const auto& path : paths) {
+      Photo p;
+      p.name = path.filename().string();
+      p.grey = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
+      if (p.grey.empty()) continue;
+      p.camera.width_px = p.grey.cols;
+      p.camera.height_px = p.grey.rows;
+      p.camera.fx = p.camera.fy = p.grey.cols;
+      p.camera.cx = (p.grey.cols - 1) / 2.0;
+      p.camera.cy = (p.grey.rows - 1) / 2.0;
+      for (const TargetDetection& d : reference.detect(p.grey).detections) p.reference_ids.insert(d.id);
+      out.push_back(std::move(p));
+    }
+    return out;
+  }();
+  return photos;
+}
+
+/// Times `detect` over the real photographs, one image per iteration; counts recall on the first pass.
+template <typename Detect>
+void runOnRealPhotos(benchmark::State& state, Detect detect) {
+  const std::vector<Photo>& photos = realPhotos();
+  if (photos.empty()) {
+    state.SkipWithError("no photographs under " DAISY_REAL_PHOTOS_DIR);
+    return;
+  }
+  int expected = 0, found = 0, other = 0;
+  size_t i = 0;
+  for (auto _ : state) {
+    const Photo& photo = photos[i % photos.size()];
+    DetectionResult result = detect(photo.grey, photo.camera);
+    benchmark::DoNotOptimize(result);
+    if (i < photos.size()) {
+      std::multiset<int> left = photo.reference_ids;
+      expected += static_cast<int>(left.size());
+      for (const TargetDetection& d : result.detections) {
+        const auto it = left.find(d.id);
+        if (it == left.end()) {
+          ++other;
+        } else {
+          left.erase(it);
+          ++found;
+        }
+      }
+    }
+    ++i;
+  }
+  state.counters["recall"] = expected ? static_cast<double>(found) / expected : 0.0;
+  state.counters["tags_found"] = found;
+  state.counters["tags_expected"] = expected;
+  state.counters["other_ids"] = other;
+  state.counters["images"] = static_cast<double>(photos.size());
+}
+
+void BM_RealPhotos_Daisy(benchmark::State& state) {
+  AprilTagDetector detector;
+  runOnRealPhotos(state, [&](const cv::Mat& image, const CameraModel& camera) { return detector.detect(image, camera); });
+}
+
+void BM_RealPhotos_OpenCVAruco(benchmark::State& state) {
+  const auto params = arucoFindingEveryTag();
+  runOnRealPhotos(state, [&](const cv::Mat& image, const CameraModel&) { return arucoDetect(image, params); });
+}
+
+void BM_RealPhotos_AprilTag3(benchmark::State& state) {
+  AprilTag3FullResolution detector;
+  runOnRealPhotos(state, [&](const cv::Mat& image, const CameraModel&) { return detector.detect(image); });
 }
 
 /// The coloured rectangle detector on its own BGR sequence: 4 rectangles (shortest side 30..100 px), sigma 3.
@@ -178,5 +341,10 @@ void BM_Detect_Rectangles(benchmark::State& state) {
 BENCHMARK(BM_Detect_Daisy)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_Detect_DaisyArucoBackend)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_Detect_OpenCVAruco)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_Detect_OpenCVArucoEveryTag)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_Detect_AprilTag3)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_Detect_AprilTag3FullResolution)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_RealPhotos_Daisy)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_RealPhotos_OpenCVAruco)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_RealPhotos_AprilTag3)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_Detect_Rectangles)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();

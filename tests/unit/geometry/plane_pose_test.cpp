@@ -139,5 +139,46 @@ TEST(PlanePose, TheRunnerUpIsTheOtherSolutionOfASmallDistantTarget) {
   EXPECT_FALSE(runnerUpPlanePose(corners_T, frontal, K, 0.1, face_on).has_value());
 }
 
+TEST(PlanePose, SolveSaysWhenTheCornersCannotTellTheTwoPosesApart) {
+  const Eigen::Matrix3d K = (Eigen::Matrix3d() << 600, 0, 320, 0, 600, 240, 0, 0, 1).finished();
+  Points2 corners_T;
+  for (const auto& c : testing::squareCorners(0.2)) corners_T.push_back(c.head<2>());
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  const auto pixelsAt = [&](const Pose& T_C_T, bool noisy) {
+    Points2 pixels;
+    for (const auto& c : corners_T) {
+      pixels.push_back(testing::projectPinhole(K, T_C_T * Eigen::Vector3d(c.x(), c.y(), 0)));
+      if (noisy) pixels.back() += Eigen::Vector2d(noise(rng), noise(rng));
+    }
+    return pixels;
+  };
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::AngleAxisd(M_PI + 0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  // 4 m away (about 30 px), with 0.2 px corner noise: the runner-up fits within the noise.
+  T.translation() = Eigen::Vector3d(0.1, -0.05, 4.0);
+  const PlanePoseSolutions far = solvePlanePose(corners_T, pixelsAt(T, true), K, 0.2);
+  ASSERT_TRUE(far.ok());
+  ASSERT_TRUE(far.runner_up.has_value());
+  std::printf("far: error ratio %.2f, chi2 gap %.2f\n", far.error_ratio, far.chi2_gap);
+  EXPECT_TRUE(far.ambiguous);
+  EXPECT_LE(far.best.rms_px, far.runner_up->rms_px);
+  // 0.5 m away (about 240 px): the perspective decides.
+  T.translation() = Eigen::Vector3d(0.01, -0.005, 0.5);
+  const PlanePoseSolutions near = solvePlanePose(corners_T, pixelsAt(T, true), K, 0.2);
+  ASSERT_TRUE(near.ok());
+  std::printf("near: error ratio %.2f, chi2 gap %.2f\n", near.error_ratio, near.chi2_gap);
+  EXPECT_FALSE(near.ambiguous);
+  EXPECT_LT(rotationAngle(near.best.T_C_T.linear() * T.linear().transpose()), 0.05);
+  // Corners that fit worse than their sigma says widen the covariance by the chi-square per degree of
+  // freedom: the same corners with a sigma claimed ten times too small give a 100x covariance.
+  const Points2 pixels = pixelsAt(T, true);
+  const PlanePoseSolutions honest = solvePlanePose(corners_T, pixels, K, 0.2);
+  const PlanePoseSolutions claimed = solvePlanePose(corners_T, pixels, K, 0.02);
+  EXPECT_GT(claimed.fit_scale, 1.0);
+  EXPECT_NEAR(claimed.best.covariance.trace() / honest.best.covariance.trace(),
+              0.01 * claimed.fit_scale / honest.fit_scale, 1e-6 * claimed.fit_scale);
+}
+
 }  // namespace
 }  // namespace daisy::geometry

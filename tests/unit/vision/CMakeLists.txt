@@ -6,3 +6,8 @@ daisy_test(vision_detector_rectangle_test SOURCES detector_rectangle_test.cpp LI
 daisy_test(vision_detector_rectangle_accuracy_test SOURCES detector_rectangle_accuracy_test.cpp LIBS daisy_vision LABELS accuracy TIMEOUT 900)
 daisy_test(vision_detector_corner_refinement_test SOURCES detector_corner_refinement_test.cpp LIBS daisy_vision LABELS unit)
 daisy_test(vision_camera_effects_test SOURCES camera_effects_test.cpp LIBS daisy_vision LABELS unit)
+if(NOT TARGET apriltag::apriltag)  # its config fails when loaded twice
+  find_package(apriltag REQUIRED)
+endif()
+daisy_test(vision_real_photos_test SOURCES real_photos_test.cpp LIBS daisy_vision apriltag::apriltag LABELS unit)
+target_compile_definitions(vision_real_photos_test PRIVATE DAISY_REAL_PHOTOS_DIR="${PROJECT_SOURCE_DIR}/tests/data/real-photos")

@@ -7,3 +7,7 @@ daisy_test(tools_daisy_core_test
   LIBS daisy_tool_core
   LABELS unit)
 target_compile_definitions(tools_daisy_core_test PRIVATE DAISY_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+
+daisy_test(tools_daisy_detect_test SOURCES detect_test.cpp LIBS daisy_tool_core LABELS unit)
+target_compile_definitions(tools_daisy_detect_test PRIVATE DAISY_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios"
+  DAISY_REAL_PHOTOS_DIR="${PROJECT_SOURCE_DIR}/tests/data/real-photos")
