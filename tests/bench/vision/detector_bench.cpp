@@ -126,15 +126,19 @@ class AprilTag3FullResolution {
   apriltag_detector_t* detector_;
 };
 
-/// OpenCV's ArUco set to find every tag of the real photographs: its defaults lose 12 of the 56 tags of
-/// the table photos; 8 px per cell and the smallest corner, border and marker distances find them all.
-cv::Ptr<cv::aruco::DetectorParameters> arucoFindingEveryTag() {
+/// OpenCV's ArUco set for recall on the real photographs. Its defaults lose 12 of the 56 tags of the
+/// dt-apriltags table photos; 8 px per cell and the smallest corner, border and marker distances find
+/// all 56. Over every photograph no setting tried finds every tag: of 32 combinations (pixels per cell
+/// 4 or 8, corner distance 0.05 or 0.01, perimeter 0.03 or 0.01, error correction 0.6 or 0.3, threshold
+/// constant 7 or 3) the best, this one, finds 186 of 224, with 23 ids libapriltag does not see.
+cv::Ptr<cv::aruco::DetectorParameters> arucoTunedForRecall() {
   const auto params = cv::aruco::DetectorParameters::create();
   params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
   params->perspectiveRemovePixelPerCell = 8;
   params->minCornerDistanceRate = 0.01;
   params->minDistanceToBorder = 1;
   params->minMarkerDistanceRate = 0.01;
+  params->adaptiveThreshConstant = 3;
   return params;
 }
 
@@ -175,9 +179,9 @@ void BM_Detect_OpenCVAruco(benchmark::State& state) {
   runDetector(state, [&](const cv::Mat& image, const CameraModel&) { return arucoDetect(image, params); });
 }
 
-/// Baseline: OpenCV's ArUco with the settings that find every tag of the real photographs.
-void BM_Detect_OpenCVArucoEveryTag(benchmark::State& state) {
-  const auto params = arucoFindingEveryTag();
+/// Baseline: OpenCV's ArUco with the settings tuned for recall on the real photographs.
+void BM_Detect_OpenCVArucoTuned(benchmark::State& state) {
+  const auto params = arucoTunedForRecall();
   runDetector(state, [&](const cv::Mat& image, const CameraModel&) { return arucoDetect(image, params); });
 }
 
@@ -296,7 +300,7 @@ void BM_RealPhotos_Daisy(benchmark::State& state) {
 }
 
 void BM_RealPhotos_OpenCVAruco(benchmark::State& state) {
-  const auto params = arucoFindingEveryTag();
+  const auto params = arucoTunedForRecall();
   runOnRealPhotos(state, [&](const cv::Mat& image, const CameraModel&) { return arucoDetect(image, params); });
 }
 
@@ -341,7 +345,7 @@ void BM_Detect_Rectangles(benchmark::State& state) {
 BENCHMARK(BM_Detect_Daisy)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_Detect_DaisyArucoBackend)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_Detect_OpenCVAruco)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
-BENCHMARK(BM_Detect_OpenCVArucoEveryTag)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_Detect_OpenCVArucoTuned)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_Detect_AprilTag3)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_Detect_AprilTag3FullResolution)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_RealPhotos_Daisy)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime();

@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
-"""Prints daisy's detector beside OpenCV's ArUco and libapriltag from vision.json, at equal recall: the
-speed ratios (baseline CPU time / daisy's), each side's recall, and the rendered frames' corner RMSE."""
+"""Prints daisy's detector beside OpenCV's ArUco and libapriltag from vision.json: the speed ratios
+(baseline CPU time / daisy's) with each side's recall beside them, and the rendered frames' corner RMSE.
+A ratio counts at equal recall only where the recalls printed are equal (OpenCV's ArUco does not reach
+libapriltag's on the real photographs, see detector_bench.cpp)."""
 import json
 import sys
 
 # (daisy, baseline, goal: baseline time / daisy time at least)
 PAIRS = [
-    ("BM_Detect_Daisy", "BM_Detect_OpenCVArucoEveryTag", 2.0),
+    ("BM_Detect_Daisy", "BM_Detect_OpenCVArucoTuned", 2.0),
     ("BM_Detect_Daisy", "BM_Detect_AprilTag3FullResolution", 1.0),
     ("BM_Detect_Daisy", "BM_Detect_AprilTag3", 1.0),
     ("BM_RealPhotos_Daisy", "BM_RealPhotos_OpenCVAruco", 2.0),
@@ -24,7 +26,8 @@ def recall(row):
 
 def main(path):
     with open(path) as f:
-        rows = {r["name"]: r for r in json.load(f)["benchmarks"] if r.get("run_type", "iteration") == "iteration"}
+        rows = {r["run_name"].split("/")[0]: r for r in json.load(f)["benchmarks"]
+                if r.get("run_type", "iteration") == "iteration"}
     failed = False
     for daisy, baseline, goal in PAIRS:
         if daisy not in rows or baseline not in rows:
