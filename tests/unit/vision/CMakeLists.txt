@@ -11,3 +11,7 @@ if(NOT TARGET apriltag::apriltag)  # its config fails when loaded twice
 endif()
 daisy_test(vision_real_photos_test SOURCES real_photos_test.cpp LIBS daisy_vision apriltag::apriltag LABELS unit)
 target_compile_definitions(vision_real_photos_test PRIVATE DAISY_REAL_PHOTOS_DIR="${PROJECT_SOURCE_DIR}/tests/data/real-photos")
+# Not yet true (issue: real photographs): the shipped scenarios' corners are kinder than the photographs'.
+daisy_test(vision_realism_test SOURCES realism_test.cpp LIBS daisy_vision daisy_scenario LABELS acceptance)
+target_compile_definitions(vision_realism_test PRIVATE DAISY_REAL_PHOTOS_DIR="${PROJECT_SOURCE_DIR}/tests/data/real-photos"
+  DAISY_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
