@@ -12,6 +12,7 @@ add_library(daisy_vision
   render_noise.cpp
   camera_effects.cpp
   tag_pose.cpp
+  stream_detector.cpp
 )
 target_include_directories(daisy_vision PUBLIC ${PROJECT_SOURCE_DIR}/common ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(daisy_vision

@@ -131,7 +131,9 @@ DetectionResult AprilTagDetector::detect(const cv::Mat& image, const geometry::C
   for (TargetDetection& d : coarse) {
     RefinedQuad refined;
     if (params.refine) refined = refineQuadCorners(*grey, camera, d.corners_px, params.refinement);
-    if (refined.ok && full_resolution_backend && shortestSide(d.corners_px) < params.small_tag_side_px) {
+    const bool small = shortestSide(d.corners_px) < params.small_tag_side_px;
+    if (params.refine && !refined.ok && !small) continue;  // see drop_unrefined
+    if (refined.ok && full_resolution_backend && small) {
       // A small tag: libapriltag's corners, the refinement's uncertainty (see small_tag_side_px).
       d.refined = true;
       for (int k = 0; k < 4; ++k)

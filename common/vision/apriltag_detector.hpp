@@ -2,9 +2,10 @@
 /// AprilTag 36h11 detection with sub-pixel corners and per-corner covariances.
 ///
 /// Two backends find and decode the tags; corners are then refined on the full-resolution image by
-/// refineQuadCorners (corner_refinement.hpp):
+/// refineQuadCorners (corner_refinement.hpp), except on tags too small for it (small_tag_side_px):
 /// - kLibAprilTag (default): libapriltag 3, one thread, on the full-resolution image (decimate = 1) or
-///   on a copy reduced by area averaging. The fastest at equal recall (tests/bench/vision).
+///   on a copy reduced by area averaging. On the real photographs of tests/data/real-photos it finds
+///   every tag libapriltag finds, about twice as fast (tests/bench/vision).
 /// - kOpenCVAruco: cv::aruco::detectMarkers with DICT_APRILTAG_36h11 and no corner refinement of
 ///   its own.
 /// Corners come out in DESIGN.md's order (OpenCV's marker convention).
@@ -56,7 +57,10 @@ struct AprilTagDetectorParams {
   /// Mahalanobis distance per corner 0.5-1.1 of its expectation on 14-30 px tags at sigma 1-6, blur 0-1).
   double small_tag_side_px = 30.0;
   double small_tag_sigma_px = 0.06;
-  /// Drop a detection whose refinement failed (true) or report it unrefined (false).
+  /// Drop a detection whose refinement failed (true) or report it unrefined (false). A tag of
+  /// small_tag_side_px or more whose refinement fails is dropped either way: its edges are not straight
+  /// steps along their length. On rendered aisles those were tags cut by the image border or an
+  /// occluder, libapriltag's corners 7-9 px off; on the real photographs no tag of 30 px or more failed.
   bool drop_unrefined = false;
   double fallback_sigma_px = 1.0;
 };

@@ -45,7 +45,7 @@ const char* toString(InputStatus status) {
 
 FeatureCore::FeatureCore(std::uint64_t camera_id, DetectorKind kind, vision::AprilTagDetectorParams apriltag,
                          vision::RectangleDetectorParams rectangle)
-    : camera_id_(camera_id), kind_(kind), apriltag_(std::move(apriltag)), rectangle_(std::move(rectangle)) {}
+    : camera_id_(camera_id), kind_(kind), apriltag_(vision::StreamDetectorParams{std::move(apriltag)}), rectangle_(std::move(rectangle)) {}
 
 localization::CameraDecision FeatureCore::offerCameraInfo(const localization::CameraCalibration& calibration) {
   if (calibration.camera_id != camera_id_) return localization::CameraDecision::kOtherCamera;

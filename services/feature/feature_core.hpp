@@ -13,6 +13,7 @@
 #include "scenario/scenario.hpp"
 #include "transport/messages.hpp"
 #include "vision/apriltag_detector.hpp"
+#include "vision/stream_detector.hpp"
 #include "vision/rectangle_detector.hpp"
 
 namespace daisy::feature {
@@ -72,7 +73,7 @@ class FeatureCore {
   std::uint64_t camera_id_;
   DetectorKind kind_;
   std::optional<geometry::CameraModel> model_;
-  vision::AprilTagDetector apriltag_;
+  vision::StreamAprilTagDetector apriltag_;  // one camera's stream: half size while every tag is large
   vision::RectangleDetector rectangle_;
 };
 

@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   service.cli()
       .add_option("--decimate", options.decimate,
-                  "AprilTags: search at 1/N of the image's size; 2 is about 3x faster but loses tags up to 30 px a side")
+                  "AprilTags: search every image at 1/N of its size. Default 1: full size, and half size while "
+                  "every tag in view is 60 px or more (2 always is about 3x faster but loses tags up to 30 px a side)")
       ->check(CLI::Range(1, 4))
       ->capture_default_str();
   if (auto exit_code = service.parse(argc, argv)) return *exit_code;

@@ -4,7 +4,7 @@
 //   renderer's truth (counters), so speed and accuracy are compared in one run;
 // - the real photographs of tests/data/real-photos (every image below it): each benchmark reports the
 //   tags it finds of those libapriltag finds at full resolution (`recall`) and the ids it finds that
-//   libapriltag does not (`other_ids`).
+//   libapriltag does not (`other_ids`); tags within 3 px of the image border count neither way.
 // ratios.py prints the speed ratios.
 #include <benchmark/benchmark.h>
 
@@ -228,6 +228,7 @@ struct Photo {
   cv::Mat grey;
   CameraModel camera;  // of the image's size; detection does not depend on the intrinsics here
   std::multiset<int> reference_ids;
+  std::multiset<int> border_ids;  // tags libapriltag finds within 3 px of the border: counted neither way
 };
 
 const std::vector<Photo>& realPhotos() {
@@ -250,7 +251,12 @@ const std::vector<Photo>& realPhotos() {
       p.camera.fx = p.camera.fy = p.grey.cols;
       p.camera.cx = (p.grey.cols - 1) / 2.0;
       p.camera.cy = (p.grey.rows - 1) / 2.0;
-      for (const TargetDetection& d : reference.detect(p.grey).detections) p.reference_ids.insert(d.id);
+      for (const TargetDetection& d : reference.detect(p.grey).detections) {
+        const bool at_border = std::any_of(d.corners_px.begin(), d.corners_px.end(), [&](const Eigen::Vector2d& c) {
+          return c.x() < 3 || c.y() < 3 || c.x() > p.grey.cols - 4 || c.y() > p.grey.rows - 4;
+        });
+        (at_border ? p.border_ids : p.reference_ids).insert(d.id);
+      }
       out.push_back(std::move(p));
     }
     return out;
@@ -273,12 +279,16 @@ void runOnRealPhotos(benchmark::State& state, Detect detect) {
     DetectionResult result = detect(photo.grey, photo.camera);
     benchmark::DoNotOptimize(result);
     if (i < photos.size()) {
-      std::multiset<int> left = photo.reference_ids;
+      std::multiset<int> left = photo.reference_ids, border = photo.border_ids;
       expected += static_cast<int>(left.size());
       for (const TargetDetection& d : result.detections) {
         const auto it = left.find(d.id);
         if (it == left.end()) {
-          ++other;
+          const auto at_border = border.find(d.id);
+          if (at_border == border.end())
+            ++other;
+          else
+            border.erase(at_border);
         } else {
           left.erase(it);
           ++found;

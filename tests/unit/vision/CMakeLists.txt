@@ -15,3 +15,4 @@ target_compile_definitions(vision_real_photos_test PRIVATE DAISY_REAL_PHOTOS_DIR
 daisy_test(vision_realism_test SOURCES realism_test.cpp LIBS daisy_vision daisy_scenario LABELS acceptance)
 target_compile_definitions(vision_realism_test PRIVATE DAISY_REAL_PHOTOS_DIR="${PROJECT_SOURCE_DIR}/tests/data/real-photos"
   DAISY_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+daisy_test(vision_stream_detector_test SOURCES stream_detector_test.cpp LIBS daisy_vision LABELS unit)

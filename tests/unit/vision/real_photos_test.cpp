@@ -1,7 +1,8 @@
 // The AprilTag detector on real photographs (tests/data/real-photos, every image below it): with its
 // default parameters it finds every tag libapriltag finds at full resolution in the same image (computed
-// here, not stored), with no other ids, and its corners agree with libapriltag's. The same on rendered
-// frames, where the truth is known.
+// here, not stored), with no other ids, and its corners agree with libapriltag's. Tags with a corner
+// within 3 px of the image's border are left out (daisy drops a tag its edges show to be cut). The same
+// on rendered frames, where the truth is known.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -104,7 +105,8 @@ TEST(RealPhotos, DefaultsFindEveryTagLibAprilTagFindsAtFullResolution) {
   ASSERT_GE(images.size(), 26u) << "the photographs under " << DAISY_REAL_PHOTOS_DIR;
   LibAprilTag reference_detector;
   AprilTagDetector detector;
-  int expected = 0, found = 0, wrong = 0;
+  constexpr double kBorderPx = 3.0;
+  int expected = 0, found = 0, wrong = 0, at_image_border = 0;
   double worst_corner_px = 0, smallest_side_px = 1e9;
   std::map<std::string, std::pair<int, int>> per_set;  // folder: found, expected
   for (const auto& path : images) {
@@ -116,6 +118,19 @@ TEST(RealPhotos, DefaultsFindEveryTagLibAprilTagFindsAtFullResolution) {
     std::vector<bool> used(result.detections.size(), false);
     auto& set = per_set[path.parent_path().filename().string()];
     for (const Reference& r : references) {
+      // A tag at the image's border may be cut by it, its corners then wrong: daisy need not report it
+      // (AprilTagDetectorParams::drop_unrefined), nor may it report it elsewhere.
+      const bool at_border = std::any_of(r.corners_px.begin(), r.corners_px.end(), [&](const Eigen::Vector2d& c) {
+        return c.x() < kBorderPx || c.y() < kBorderPx || c.x() > grey.cols - 1 - kBorderPx || c.y() > grey.rows - 1 - kBorderPx;
+      });
+      if (at_border) {
+        ++at_image_border;
+        for (size_t i = 0; i < result.detections.size(); ++i)
+          if (!used[i] && result.detections[i].id == r.id &&
+              (result.detections[i].corners_px[0] - r.corners_px[0]).norm() < 10)
+            used[i] = true;
+        continue;
+      }
       ++expected;
       ++set.second;
       smallest_side_px = std::min(smallest_side_px, r.side_px);
@@ -143,8 +158,8 @@ TEST(RealPhotos, DefaultsFindEveryTagLibAprilTagFindsAtFullResolution) {
   for (const auto& [folder, counts] : per_set)
     std::printf("%s: %d of %d tags\n", folder.c_str(), counts.first, counts.second);
   std::printf("real photos: %zu images, %d of %d tags found, %d other ids, smallest tag %.1f px, corners within %.2f px "
-              "of libapriltag's\n",
-              images.size(), found, expected, wrong, smallest_side_px, worst_corner_px);
+              "of libapriltag's; %d more tags at the image border left out\n",
+              images.size(), found, expected, wrong, smallest_side_px, worst_corner_px, at_image_border);
   EXPECT_GE(expected, 71);
 }
 

@@ -1,5 +1,5 @@
 /// The greenhouse aisle played in-process at the cameras' rate: render (vision::Renderer, the scenario's
-/// noise) -> detect (vision::AprilTagDetector, undistorted corners) -> homography core -> fusion core, for
+/// noise) -> detect (vision::StreamAprilTagDetector, undistorted corners) -> homography core -> fusion core, for
 /// the rig estimator and the seed method, each as the primary of its own fusion core (its own map), and
 /// the goals asserted: position RMSE <= 2 cm, yaw RMSE <= 0.5 deg, every unknown target seen at
 /// least 5 times chained within 3 cm of its truth. Prints the figures and the fusion core's time per
@@ -17,11 +17,11 @@
 
 #include "fusion/fusion_core.hpp"
 #include "fusion_test_support.hpp"
-#include "runtime/detection_message.hpp"
 #include "geometry/rotation.hpp"
 #include "homography/homography_core.hpp"
-#include "vision/apriltag_detector.hpp"
+#include "runtime/detection_message.hpp"
 #include "vision/renderer.hpp"
+#include "vision/stream_detector.hpp"
 
 namespace daisy::services::fusion {
 namespace {
@@ -69,7 +69,7 @@ TEST(FusionAccuracy, GreenhouseAisleMeetsTheIssuesBounds) {
   if (const char* s = std::getenv("DAISY_ACCURACY_STRIDE")) stride = std::max(1, std::atoi(s));
 
   vision::Renderer renderer(site.targets, vision::renderOptionsFrom(site.noise));
-  vision::AprilTagDetector detector;
+  std::map<std::string, vision::StreamAprilTagDetector> detectors;  // one per camera stream, as daisy-feature
   std::vector<Pipeline> pipelines;
   for (Estimator primary : {Estimator::kRig, Estimator::kSeed}) {
     pipelines.push_back(Pipeline{FusionCore(fusionOptionsFor(site, vehicle.id, primary), localization::siteTargets(site)),
@@ -94,7 +94,7 @@ TEST(FusionAccuracy, GreenhouseAisleMeetsTheIssuesBounds) {
     for (const auto& camera : vehicle.cameras) {
       const auto frame = renderer.render(vehicle, camera, t);
       const auto t0 = std::chrono::steady_clock::now();
-      const auto detections = detector.detect(frame.image, camera.intrinsics);
+      const auto detections = detectors[camera.id].detect(frame.image, camera.intrinsics);
       detect_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       ASSERT_TRUE(detections.ok()) << detections.reason;
       ++frames;

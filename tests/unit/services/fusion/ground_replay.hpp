@@ -1,6 +1,6 @@
 #pragma once
 /// Every ground vehicle of a scenario played in-process at its cameras' rate: render (vision::Renderer,
-/// the scenario's noise) -> detect (vision::AprilTagDetector) -> homography core -> fusion core, one pair
+/// the scenario's noise) -> detect (vision::StreamAprilTagDetector) -> homography core -> fusion core, one pair
 /// of cores per vehicle, the target estimates each fusion core publishes handed to every other core as
 /// daisy/map/targets would; a vehicle whose scenario gives wheel odometry hands its core a sample at each
 /// frame time (sim::WheelOdometrySim, as the simulator publishes it). Records the error of every pose the
@@ -25,8 +25,8 @@
 #include "runtime/detection_message.hpp"
 #include "runtime/localization_messages.hpp"
 #include "sim/wheel_odometry.hpp"
-#include "vision/apriltag_detector.hpp"
 #include "vision/renderer.hpp"
+#include "vision/stream_detector.hpp"
 
 namespace daisy::services::fusion::testing {
 
@@ -159,7 +159,7 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
   std::stable_sort(events.begin(), events.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
 
   vision::Renderer renderer(site.targets, vision::renderOptionsFrom(site.noise));
-  vision::AprilTagDetector detector;
+  std::map<std::string, vision::StreamAprilTagDetector> detectors;  // one per camera stream, as daisy-feature
   ReplayFigures figures;
   figures.vehicles.resize(vehicles.size());
   const bool trace = std::getenv("DAISY_REPLAY_TRACE") != nullptr;
@@ -251,7 +251,7 @@ inline ReplayFigures replayGround(const scenario::Scenario& site, Estimator prim
     std::vector<localization::FrameObservations> frames;
     for (const auto& camera : vehicle.scenario->cameras) {
       const auto frame = renderer.render(*vehicle.scenario, camera, t);
-      const auto detections = detector.detect(frame.image, camera.intrinsics);
+      const auto detections = detectors[camera.id].detect(frame.image, camera.intrinsics);
       if (!detections.ok()) throw std::runtime_error(detections.reason);
       ++figures.frames;
       msg::FrameFeatures f;

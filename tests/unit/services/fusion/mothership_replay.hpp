@@ -2,7 +2,7 @@
 /// A mothership scenario flown in-process in closed loop at the camera's rate: the simulator's vehicles
 /// (sim::SimCore: the mothership on its path, the drones flown by their commands) -> render the
 /// mothership's camera (vision::Renderer, the scenario's noise, each drone's tag where the drone is) ->
-/// detect (vision::AprilTagDetector) -> UAV homography core -> UAV fusion core -> servo (commandFor) ->
+/// detect (vision::StreamAprilTagDetector) -> UAV homography core -> UAV fusion core -> servo (commandFor) ->
 /// the simulator's drones, as the services do over DDS. Records the error of every pose the fusion core
 /// publishes, the NEES of each drone's regulation errors against the true ones, and where each drone ends
 /// against its desired pose.
@@ -25,8 +25,8 @@
 #include "servo/servo_core.hpp"
 #include "sim/sim_core.hpp"
 #include "uav_test_support.hpp"
-#include "vision/apriltag_detector.hpp"
 #include "vision/renderer.hpp"
+#include "vision/stream_detector.hpp"
 
 namespace daisy::services::fusion::testing {
 
@@ -86,7 +86,7 @@ inline MothershipFigures replayMothership(const scenario::Scenario& site) {
   UavCore fusion(*uav_site.site);
   sim::SimCore sim(site, 0);
   vision::Renderer renderer(site.targets, vision::renderOptionsFrom(site.noise));
-  vision::AprilTagDetector detector;
+  std::map<std::string, vision::StreamAprilTagDetector> detectors;  // one per camera stream, as daisy-feature
   const servo::ServoGains gains;
   const std::uint64_t servo_id = runtime::stableId("servo");
 
@@ -125,7 +125,7 @@ inline MothershipFigures replayMothership(const scenario::Scenario& site) {
     }
     const geometry::Pose T_G_C = vehicles.front().T_G_V() * camera.T_V_C;
     const auto image = renderer.render(camera.intrinsics, T_G_C, ++frame);
-    const auto detections = detector.detect(image.image, camera.intrinsics);
+    const auto detections = detectors[camera.id].detect(image.image, camera.intrinsics);
     if (!detections.ok()) throw std::runtime_error(detections.reason);
     ++figures.frames;
     msg::FrameFeatures f;
