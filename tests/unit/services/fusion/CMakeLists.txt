@@ -22,7 +22,8 @@ target_compile_definitions(services_uav_process_test PRIVATE DAISY_SOURCE_DIR="$
   DAISY_SERVO="$<TARGET_FILE:daisy-servo>")
 add_dependencies(services_uav_process_test daisy-homography daisy-fusion daisy-servo)
 # Generated layouts (scenario/generator.hpp) in-process, with the bounds of "no wrong pose goes out":
-# 10 aisle and 10 fleet seeds (label integration); 10 mothership seeds (label acceptance: they do not hold
+# 10 aisle and 3 fleet seeds (label integration; fleets take about 150 s each with the full-resolution
+# search their small tags need); 10 mothership seeds (label acceptance: they do not hold
 # yet, `make test-acceptance`); 200 aisle seeds (label long, `make test-long`).
 daisy_test(services_generated_scenarios_test SOURCES generated_scenarios_test.cpp
   LIBS daisy_fusion_core daisy_homography_core daisy_uav_core daisy_uav_homography_core daisy_servo_core daisy_sim_core
@@ -45,7 +46,7 @@ daisy_test(services_dropout_replay_test SOURCES dropout_replay_test.cpp
 target_compile_definitions(services_dropout_replay_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME services_generated_fleets COMMAND services_generated_scenarios_test --gtest_color=no)
 set_tests_properties(services_generated_fleets PROPERTIES TIMEOUT 3600 LABELS integration
-  ENVIRONMENT "DAISY_GENERATED_SEEDS=1-6;GTEST_FILTER=*Fleets*")
+  ENVIRONMENT "DAISY_GENERATED_SEEDS=1-3;GTEST_FILTER=*Fleets*")
 add_test(NAME services_generated_fleets_long COMMAND services_generated_scenarios_test --gtest_color=no)
 set_tests_properties(services_generated_fleets_long PROPERTIES TIMEOUT 36000 LABELS long
   ENVIRONMENT "DAISY_GENERATED_SEEDS=1-50;GTEST_FILTER=*Fleets*")
