@@ -77,4 +77,14 @@ void fillUndistorted(const geometry::CameraModel& camera, TargetDetection& detec
   }
 }
 
+geometry::CameraModel nominalCamera(int width_px, int height_px) {
+  geometry::CameraModel camera;
+  camera.width_px = width_px;
+  camera.height_px = height_px;
+  camera.fx = camera.fy = width_px;
+  camera.cx = (width_px - 1) / 2.0;
+  camera.cy = (height_px - 1) / 2.0;
+  return camera;
+}
+
 }  // namespace daisy::vision

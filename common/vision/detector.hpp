@@ -73,6 +73,10 @@ struct DetectionResult {
 DetectionResult checkDetectorInput(const cv::Mat& image, const geometry::CameraModel& camera,
                                    std::initializer_list<int> allowed_channels);
 
+/// A pinhole camera of an image's size, without distortion (focal length the width, principal point the
+/// centre): what a detector needs when the intrinsics are unknown. Corners do not depend on it.
+geometry::CameraModel nominalCamera(int width_px, int height_px);
+
 /// Fills undistorted_corners_px and undistorted_covariances_px2 of `detection` from corners_px and
 /// corner_covariances_px2 through `camera` (first-order propagation of the covariance).
 void fillUndistorted(const geometry::CameraModel& camera, TargetDetection& detection);

@@ -92,17 +92,6 @@ std::optional<CameraModel> cameraOf(const DetectOptions& o, std::string& problem
   return camera;  // its size is the image's
 }
 
-/// A camera for an image without intrinsics: corners do not depend on them without distortion.
-CameraModel nominalCamera(int width, int height) {
-  CameraModel camera;
-  camera.width_px = width;
-  camera.height_px = height;
-  camera.fx = camera.fy = width;
-  camera.cx = (width - 1) / 2.0;
-  camera.cy = (height - 1) / 2.0;
-  return camera;
-}
-
 json poseJson(const geometry::PlanePoseResult& p) {
   const Eigen::Quaterniond q = geometry::unitQuaternion(p.T_C_T.linear());
   const Eigen::Vector3d t = p.T_C_T.translation();
@@ -224,7 +213,7 @@ int runDetect(const DetectOptions& options, std::ostream& out, std::ostream& err
       fail("not an image OpenCV can read");
       continue;
     }
-    CameraModel used = camera ? *camera : nominalCamera(image.cols, image.rows);
+    CameraModel used = camera ? *camera : vision::nominalCamera(image.cols, image.rows);
     if (used.width_px == 0) {  // --fx ...: the camera is the image's size
       used.width_px = image.cols;
       used.height_px = image.rows;

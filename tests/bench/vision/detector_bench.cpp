@@ -86,21 +86,22 @@ void runDetector(benchmark::State& state, Detect detect) {
   state.counters["scored_frames"] = score.frames;
 }
 
-/// libapriltag 3 at full resolution (quad_decimate = 1, its other defaults: what finds every tag of the
-/// real photographs), one thread, as (id, corners) detections in DESIGN.md's order.
-class AprilTag3FullResolution {
+/// libapriltag 3, one thread, its defaults but for quad_decimate (1: full resolution, what finds every tag
+/// of the real photographs; 2: its default), as (id, corners) detections in DESIGN.md's order and OpenCV's
+/// pixel convention (libapriltag puts pixel centres at +0.5).
+class LibAprilTag {
  public:
-  AprilTag3FullResolution() : family_(tag36h11_create()), detector_(apriltag_detector_create()) {
+  explicit LibAprilTag(float quad_decimate) : family_(tag36h11_create()), detector_(apriltag_detector_create()) {
     apriltag_detector_add_family(detector_, family_);
-    detector_->quad_decimate = 1.0f;
+    detector_->quad_decimate = quad_decimate;
     detector_->nthreads = 1;
   }
-  ~AprilTag3FullResolution() {
+  ~LibAprilTag() {
     apriltag_detector_destroy(detector_);
     tag36h11_destroy(family_);
   }
-  AprilTag3FullResolution(const AprilTag3FullResolution&) = delete;
-  AprilTag3FullResolution& operator=(const AprilTag3FullResolution&) = delete;
+  LibAprilTag(const LibAprilTag&) = delete;
+  LibAprilTag& operator=(const LibAprilTag&) = delete;
   DetectionResult detect(const cv::Mat& image) {
     image_u8_t im{image.cols, image.rows, static_cast<int32_t>(image.step[0]), const_cast<uint8_t*>(image.data)};
     zarray_t* found = apriltag_detector_detect(detector_, &im);
@@ -187,39 +188,15 @@ void BM_Detect_OpenCVArucoTuned(benchmark::State& state) {
 
 /// Baseline: libapriltag 3 at full resolution.
 void BM_Detect_AprilTag3FullResolution(benchmark::State& state) {
-  AprilTag3FullResolution detector;
+  LibAprilTag detector(1.0f);
   runDetector(state, [&](const cv::Mat& image, const CameraModel&) { return detector.detect(image); });
 }
 
 /// Baseline: libapriltag 3 with decimate 2, one thread, its other defaults. Corners are converted to
 /// DESIGN.md's order and OpenCV's pixel convention (libapriltag puts pixel centres at +0.5).
 void BM_Detect_AprilTag3(benchmark::State& state) {
-  apriltag_family_t* family = tag36h11_create();
-  apriltag_detector_t* detector = apriltag_detector_create();
-  apriltag_detector_add_family(detector, family);
-  detector->quad_decimate = 2.0f;
-  detector->nthreads = 1;
-  runDetector(state, [&](const cv::Mat& image, const CameraModel&) {
-    image_u8_t im{image.cols, image.rows, static_cast<int32_t>(image.step[0]), const_cast<uint8_t*>(image.data)};
-    zarray_t* found = apriltag_detector_detect(detector, &im);
-    DetectionResult result;
-    for (int m = 0; m < zarray_size(found); ++m) {
-      apriltag_detection_t* det = nullptr;
-      zarray_get(found, m, &det);
-      TargetDetection d;
-      d.id = det->id;
-      static constexpr int kFromLibAprilTag[4] = {1, 0, 3, 2};
-      for (int k = 0; k < 4; ++k) {
-        d.corners_px[k] = {det->p[kFromLibAprilTag[k]][0] - 0.5, det->p[kFromLibAprilTag[k]][1] - 0.5};
-        d.corner_covariances_px2[k].setIdentity();
-      }
-      result.detections.push_back(d);
-    }
-    apriltag_detections_destroy(found);
-    return result;
-  });
-  apriltag_detector_destroy(detector);
-  tag36h11_destroy(family);
+  LibAprilTag detector(2.0f);
+  runDetector(state, [&](const cv::Mat& image, const CameraModel&) { return detector.detect(image); });
 }
 
 /// The real photographs, grey, with the ids libapriltag finds in each at full resolution.
@@ -240,17 +217,13 @@ const std::vector<Photo>& realPhotos() {
     }
     std::sort(paths.begin(), paths.end());
     std::vector<Photo> out;
-    AprilTag3FullResolution reference;
+    LibAprilTag reference(1.0f);
     for (const auto& path : paths) {
       Photo p;
       p.name = path.filename().string();
       p.grey = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
       if (p.grey.empty()) continue;
-      p.camera.width_px = p.grey.cols;
-      p.camera.height_px = p.grey.rows;
-      p.camera.fx = p.camera.fy = p.grey.cols;
-      p.camera.cx = (p.grey.cols - 1) / 2.0;
-      p.camera.cy = (p.grey.rows - 1) / 2.0;
+      p.camera = nominalCamera(p.grey.cols, p.grey.rows);
       for (const TargetDetection& d : reference.detect(p.grey).detections) {
         const bool at_border = std::any_of(d.corners_px.begin(), d.corners_px.end(), [&](const Eigen::Vector2d& c) {
           return c.x() < 3 || c.y() < 3 || c.x() > p.grey.cols - 4 || c.y() > p.grey.rows - 4;
@@ -315,7 +288,7 @@ void BM_RealPhotos_OpenCVAruco(benchmark::State& state) {
 }
 
 void BM_RealPhotos_AprilTag3(benchmark::State& state) {
-  AprilTag3FullResolution detector;
+  LibAprilTag detector(1.0f);
   runOnRealPhotos(state, [&](const cv::Mat& image, const CameraModel&) { return detector.detect(image); });
 }
 

@@ -89,17 +89,6 @@ std::vector<std::filesystem::path> realPhotos() {
   return images;
 }
 
-/// A camera of the image's size: recall and corners do not depend on the intrinsics without distortion.
-CameraModel cameraOf(const cv::Mat& image) {
-  CameraModel camera;
-  camera.width_px = image.cols;
-  camera.height_px = image.rows;
-  camera.fx = camera.fy = image.cols;
-  camera.cx = (image.cols - 1) / 2.0;
-  camera.cy = (image.rows - 1) / 2.0;
-  return camera;
-}
-
 TEST(RealPhotos, DefaultsFindEveryTagLibAprilTagFindsAtFullResolution) {
   const std::vector<std::filesystem::path> images = realPhotos();
   ASSERT_GE(images.size(), 26u) << "the photographs under " << DAISY_REAL_PHOTOS_DIR;
@@ -113,7 +102,7 @@ TEST(RealPhotos, DefaultsFindEveryTagLibAprilTagFindsAtFullResolution) {
     const cv::Mat grey = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(grey.empty()) << path;
     const std::vector<Reference> references = reference_detector.detect(grey);
-    const DetectionResult result = detector.detect(grey, cameraOf(grey));
+    const DetectionResult result = detector.detect(grey, nominalCamera(grey.cols, grey.rows));
     ASSERT_TRUE(result.ok()) << path << ": " << result.reason;
     std::vector<bool> used(result.detections.size(), false);
     auto& set = per_set[path.parent_path().filename().string()];

@@ -113,13 +113,7 @@ Measures realPhotos() {
     const std::string ext = entry.path().extension().string();
     if (ext != ".png" && ext != ".jpg" && ext != ".JPG") continue;
     const cv::Mat grey = cv::imread(entry.path().string(), cv::IMREAD_GRAYSCALE);
-    CameraModel camera;
-    camera.width_px = grey.cols;
-    camera.height_px = grey.rows;
-    camera.fx = camera.fy = grey.cols;
-    camera.cx = (grey.cols - 1) / 2.0;
-    camera.cy = (grey.rows - 1) / 2.0;
-    measure(grey, camera, detector, m);
+    measure(grey, nominalCamera(grey.cols, grey.rows), detector, m);
   }
   return m;
 }
