@@ -8,6 +8,7 @@ import sys
 
 # (daisy, baseline, goal: baseline time / daisy time at least)
 PAIRS = [
+    ("BM_Detect_Daisy", "BM_Detect_OpenCVAruco", 2.0),
     ("BM_Detect_Daisy", "BM_Detect_OpenCVArucoTuned", 2.0),
     ("BM_Detect_Daisy", "BM_Detect_AprilTag3FullResolution", 1.0),
     ("BM_Detect_Daisy", "BM_Detect_AprilTag3", 1.0),
