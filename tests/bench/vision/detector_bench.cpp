@@ -131,7 +131,8 @@ class LibAprilTag {
 /// dt-apriltags table photos; 8 px per cell and the smallest corner, border and marker distances find
 /// all 56. Over every photograph no setting tried finds every tag: of 32 combinations (pixels per cell
 /// 4 or 8, corner distance 0.05 or 0.01, perimeter 0.03 or 0.01, error correction 0.6 or 0.3, threshold
-/// constant 7 or 3) the best, this one, finds 186 of 224, with 23 ids libapriltag does not see.
+/// constant 7 or 3) the best, this one, finds 185 of the 223 (tags at the border aside), with 23 ids
+/// libapriltag does not see.
 cv::Ptr<cv::aruco::DetectorParameters> arucoTunedForRecall() {
   const auto params = cv::aruco::DetectorParameters::create();
   params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
