@@ -10,15 +10,6 @@ extern "C" {
 }
 
 namespace daisy::vision {
-namespace {
-
-double shortestSide(const std::array<Eigen::Vector2d, 4>& corners) {
-  double shortest = (corners[0] - corners[1]).norm();
-  for (int k = 1; k < 4; ++k) shortest = std::min(shortest, (corners[k] - corners[(k + 1) % 4]).norm());
-  return shortest;
-}
-
-}  // namespace
 
 struct AprilTagDetector::Impl {
   AprilTagDetectorParams params;
@@ -131,7 +122,7 @@ DetectionResult AprilTagDetector::detect(const cv::Mat& image, const geometry::C
   for (TargetDetection& d : coarse) {
     RefinedQuad refined;
     if (params.refine) refined = refineQuadCorners(*grey, camera, d.corners_px, params.refinement);
-    const bool small = shortestSide(d.corners_px) < params.small_tag_side_px;
+    const bool small = shortestSidePx(d.corners_px) < params.small_tag_side_px;
     if (params.refine && !refined.ok && !small) continue;  // see drop_unrefined
     if (refined.ok && full_resolution_backend && small) {
       // A small tag: libapriltag's corners, the refinement's uncertainty (see small_tag_side_px).

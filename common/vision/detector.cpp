@@ -77,6 +77,12 @@ void fillUndistorted(const geometry::CameraModel& camera, TargetDetection& detec
   }
 }
 
+double shortestSidePx(const std::array<Eigen::Vector2d, 4>& corners_px) {
+  double shortest = (corners_px[0] - corners_px[1]).norm();
+  for (int k = 1; k < 4; ++k) shortest = std::min(shortest, (corners_px[k] - corners_px[(k + 1) % 4]).norm());
+  return shortest;
+}
+
 geometry::CameraModel nominalCamera(int width_px, int height_px) {
   geometry::CameraModel camera;
   camera.width_px = width_px;

@@ -73,6 +73,9 @@ struct DetectionResult {
 DetectionResult checkDetectorInput(const cv::Mat& image, const geometry::CameraModel& camera,
                                    std::initializer_list<int> allowed_channels);
 
+/// The shortest side of a quadrilateral given by its corners in order [px].
+double shortestSidePx(const std::array<Eigen::Vector2d, 4>& corners_px);
+
 /// A pinhole camera of an image's size, without distortion (focal length the width, principal point the
 /// centre): what a detector needs when the intrinsics are unknown. Corners do not depend on it.
 geometry::CameraModel nominalCamera(int width_px, int height_px);

@@ -21,10 +21,10 @@ DetectionResult StreamAprilTagDetector::detect(const cv::Mat& image, const geome
   DetectionResult result = reduce ? reduced_.detect(image, camera) : full_.detect(image, camera);
   last_full_ = !reduce;
   reduced_in_a_row_ = reduce ? reduced_in_a_row_ + 1 : 0;
-  next_may_reduce_ = result.ok() && !result.detections.empty();
-  for (const TargetDetection& d : result.detections)
-    for (int k = 0; k < 4 && next_may_reduce_; ++k)
-      next_may_reduce_ = (d.corners_px[k] - d.corners_px[(k + 1) % 4]).norm() >= params_.large_side_px;
+  next_may_reduce_ = result.ok() && !result.detections.empty() &&
+                     std::all_of(result.detections.begin(), result.detections.end(), [&](const TargetDetection& d) {
+                       return shortestSidePx(d.corners_px) >= params_.large_side_px;
+                     });
   return result;
 }
 

@@ -65,8 +65,7 @@ class LibAprilTag {
       static constexpr int kFromLibAprilTag[4] = {1, 0, 3, 2};
       for (int k = 0; k < 4; ++k)
         r.corners_px[k] = {det->p[kFromLibAprilTag[k]][0] - 0.5, det->p[kFromLibAprilTag[k]][1] - 0.5};
-      r.side_px = 1e9;
-      for (int k = 0; k < 4; ++k) r.side_px = std::min(r.side_px, (r.corners_px[k] - r.corners_px[(k + 1) % 4]).norm());
+      r.side_px = shortestSidePx(r.corners_px);
       out.push_back(r);
     }
     apriltag_detections_destroy(found);

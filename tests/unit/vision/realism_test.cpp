@@ -95,8 +95,7 @@ void measure(const cv::Mat& grey, const CameraModel& camera, AprilTagDetector& d
   ++m.images;
   m.noise.push_back(imageNoise(grey));
   for (const TargetDetection& d : result.detections) {
-    double side = 1e9;
-    for (int k = 0; k < 4; ++k) side = std::min(side, (d.corners_px[k] - d.corners_px[(k + 1) % 4]).norm());
+    const double side = shortestSidePx(d.corners_px);
     // Corners from the refinement's own edge fits (AprilTagDetectorParams::small_tag_side_px); edge
     // profiles where the border and quiet zone are at least 6 px wide.
     if (!d.refined || side < 30) continue;
