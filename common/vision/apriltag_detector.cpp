@@ -45,17 +45,10 @@ struct AprilTagDetector::Impl {
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
 
-  /// Coarse detections: id, corners in DESIGN.md order (full-resolution pixels), hamming, margin.
-  void findLibAprilTag(const cv::Mat& grey_image, std::vector<TargetDetection>& out) {
-    const int factor = std::max(1, params.decimate);
-    const cv::Mat* input = &grey_image;
-    if (factor > 1) {
-      cv::resize(grey_image, reduced, cv::Size(grey_image.cols / factor, grey_image.rows / factor), 0, 0,
-                 cv::INTER_AREA);
-      input = &reduced;
-    }
-    image_u8_t im{input->cols, input->rows, static_cast<int32_t>(input->step[0]),
-                  const_cast<uint8_t*>(input->ptr<uint8_t>())};
+  /// Coarse detections of libapriltag on `view` (whole image or a window of it at `origin`, full
+  /// resolution pixels): id, corners in DESIGN.md order, hamming, margin. `factor` is the view's reduction.
+  void findLibAprilTag(const cv::Mat& view, int factor, cv::Point origin, std::vector<TargetDetection>& out) {
+    image_u8_t im{view.cols, view.rows, static_cast<int32_t>(view.step[0]), const_cast<uint8_t*>(view.ptr<uint8_t>())};
     zarray_t* found = apriltag_detector_detect(detector, &im);
     for (int i = 0; i < zarray_size(found); ++i) {
       apriltag_detection_t* det = nullptr;
@@ -73,11 +66,47 @@ struct AprilTagDetector::Impl {
         const double* p = det->p[kFromLibAprilTag[k]];
         // libapriltag puts pixel centres at +0.5 (OpenCV at 0), and pixel i of the reduced image covers
         // full pixels factor*i .. factor*i + factor - 1: x = factor * (p - 0.5) + (factor - 1) / 2.
-        d.corners_px[k] = {factor * p[0] - 0.5, factor * p[1] - 0.5};
+        d.corners_px[k] = {factor * p[0] - 0.5 + origin.x, factor * p[1] - 0.5 + origin.y};
       }
       out.push_back(d);
     }
     apriltag_detections_destroy(found);
+  }
+
+  void findLibAprilTag(const cv::Mat& grey_image, std::vector<TargetDetection>& out) {
+    const int factor = std::max(1, params.decimate);
+    if (factor == 1) return findLibAprilTag(grey_image, 1, {0, 0}, out);
+    cv::resize(grey_image, reduced, cv::Size(grey_image.cols / factor, grey_image.rows / factor), 0, 0, cv::INTER_AREA);
+    findLibAprilTag(reduced, factor, {0, 0}, out);
+  }
+
+  /// Full-resolution search of each window (clipped to the image). A detection with a corner within
+  /// kWindowEdgePx of a window edge inside the image is left out: its tag may be cut by the window, and
+  /// the search of the whole image is the one that judges those. A tag found in two overlapping windows
+  /// is reported once.
+  void findLibAprilTagInWindows(const cv::Mat& grey_image, const std::vector<cv::Rect>& windows,
+                                std::vector<TargetDetection>& out) {
+    constexpr double kWindowEdgePx = 2.0;
+    const cv::Rect image_rect(0, 0, grey_image.cols, grey_image.rows);
+    for (const cv::Rect& requested : windows) {
+      const cv::Rect window = requested & image_rect;
+      if (window.width < 8 || window.height < 8) continue;
+      std::vector<TargetDetection> found;
+      findLibAprilTag(grey_image(window), 1, window.tl(), found);
+      for (const TargetDetection& d : found) {
+        const auto cut = [&](const Eigen::Vector2d& c) {
+          return (window.x > 0 && c.x() < window.x + kWindowEdgePx) ||
+                 (window.y > 0 && c.y() < window.y + kWindowEdgePx) ||
+                 (window.br().x < image_rect.width && c.x() > window.br().x - 1 - kWindowEdgePx) ||
+                 (window.br().y < image_rect.height && c.y() > window.br().y - 1 - kWindowEdgePx);
+        };
+        if (std::any_of(d.corners_px.begin(), d.corners_px.end(), cut)) continue;
+        const bool seen = std::any_of(out.begin(), out.end(), [&](const TargetDetection& o) {
+          return o.id == d.id && (o.corners_px[0] - d.corners_px[0]).norm() < 1.0;
+        });
+        if (!seen) out.push_back(d);
+      }
+    }
   }
 
   void findAruco(const cv::Mat& grey_image, std::vector<TargetDetection>& out) {
@@ -103,6 +132,16 @@ AprilTagDetector& AprilTagDetector::operator=(AprilTagDetector&&) noexcept = def
 const AprilTagDetectorParams& AprilTagDetector::params() const { return impl_->params; }
 
 DetectionResult AprilTagDetector::detect(const cv::Mat& image, const geometry::CameraModel& camera) {
+  return detectIn(image, camera, nullptr);
+}
+
+DetectionResult AprilTagDetector::detectInWindows(const cv::Mat& image, const geometry::CameraModel& camera,
+                                                  const std::vector<cv::Rect>& windows) {
+  return detectIn(image, camera, &windows);
+}
+
+DetectionResult AprilTagDetector::detectIn(const cv::Mat& image, const geometry::CameraModel& camera,
+                                           const std::vector<cv::Rect>* windows) {
   DetectionResult result = checkDetectorInput(image, camera, {1, 3});
   if (!result.ok()) return result;
   const cv::Mat* grey = &image;
@@ -110,15 +149,18 @@ DetectionResult AprilTagDetector::detect(const cv::Mat& image, const geometry::C
     cv::cvtColor(image, impl_->grey, cv::COLOR_BGR2GRAY);
     grey = &impl_->grey;
   }
+  const AprilTagDetectorParams& params = impl_->params;
+  const bool libapriltag = params.backend == AprilTagDetectorParams::Backend::kLibAprilTag;
   std::vector<TargetDetection> coarse;
-  if (impl_->params.backend == AprilTagDetectorParams::Backend::kLibAprilTag)
+  if (libapriltag && windows)
+    impl_->findLibAprilTagInWindows(*grey, *windows, coarse);
+  else if (libapriltag)
     impl_->findLibAprilTag(*grey, coarse);
   else
     impl_->findAruco(*grey, coarse);
 
-  const AprilTagDetectorParams& params = impl_->params;
-  const bool full_resolution_backend =
-      params.backend == AprilTagDetectorParams::Backend::kLibAprilTag && params.decimate <= 1;
+  // Windows are searched at full resolution whatever the decimation.
+  const bool full_resolution_backend = libapriltag && (windows || params.decimate <= 1);
   for (TargetDetection& d : coarse) {
     RefinedQuad refined;
     if (params.refine) refined = refineQuadCorners(*grey, camera, d.corners_px, params.refinement);

@@ -12,6 +12,8 @@
 
 #include <memory>
 #include <opencv2/core/mat.hpp>
+#include <opencv2/core/types.hpp>
+#include <vector>
 
 #include "geometry/camera.hpp"
 #include "vision/corner_refinement.hpp"
@@ -81,9 +83,19 @@ class AprilTagDetector {
   /// twice), or a status with a reason for bad input (checkDetectorInput).
   DetectionResult detect(const cv::Mat& image, const geometry::CameraModel& camera);
 
+  /// detect() on the given windows of the image only (full resolution, whatever `decimate`; the
+  /// libapriltag backend only, the ArUco one searches the whole image). A tag is found when it lies
+  /// wholly inside a window, at least 2 px from its edges where they are inside the image; a tag inside
+  /// two windows is reported once. Corners are refined on the whole image as in detect().
+  DetectionResult detectInWindows(const cv::Mat& image, const geometry::CameraModel& camera,
+                                  const std::vector<cv::Rect>& windows);
+
   const AprilTagDetectorParams& params() const;
 
  private:
+  DetectionResult detectIn(const cv::Mat& image, const geometry::CameraModel& camera,
+                           const std::vector<cv::Rect>* windows);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -2,6 +2,9 @@
 // - a rendered sequence: VGA grey, 4 AprilTags (shortest side 30..120 px), intensity noise sigma = 3, 48
 //   frames of random layouts; each benchmark reports its detection rate and corner RMSE against the
 //   renderer's truth (counters), so speed and accuracy are compared in one run;
+// - a swaying sequence: the same camera swaying in front of 4 small tags (16..40 px, up to about 10 px a
+//   frame, 48 frames: two periods, so the benchmark's loop over them is one smooth stream), for the
+//   stream detector (half-size search plus full-resolution windows) against the whole-image search;
 // - the real photographs of tests/data/real-photos (every image below it): each benchmark reports the
 //   tags it finds of those libapriltag finds at full resolution (`recall`) and the ids it finds that
 //   libapriltag does not (`other_ids`); tags within 3 px of the image border count neither way.
@@ -9,9 +12,11 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <opencv2/aruco.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <random>
 #include <set>
 #include <string>
 #include <vector>
@@ -19,6 +24,7 @@
 #include "vision/apriltag_detector.hpp"
 #include "vision/detector_evaluation.hpp"
 #include "vision/rectangle_detector.hpp"
+#include "vision/stream_detector.hpp"
 #include "vision/renderer.hpp"
 
 extern "C" {
@@ -64,10 +70,34 @@ const Sequence& sequence() {
   return seq;
 }
 
-/// Times `detect` over the sequence; scores the first pass and reports it as counters.
+/// The swaying sequence (fixed seeds): one layout of 4 small tags, the camera swaying in front of it.
+const Sequence& swayingSequence() {
+  static const Sequence seq = [] {
+    Sequence s;
+    std::mt19937_64 rng(21);
+    TargetLayoutParams layout;
+    layout.count = 4;
+    layout.min_side_px = 16;
+    layout.max_side_px = 40;
+    layout.margin_px = 40;
+    RenderOptions options;
+    options.intensity_sigma = 3.0;
+    Renderer renderer(randomTargetLayout(s.camera, layout, rng), options);
+    for (int i = 0; i < kFrames; ++i) {
+      const double phase = 2.0 * M_PI * i / (kFrames / 2);
+      daisy::geometry::Pose T_G_C = daisy::geometry::Pose::Identity();
+      T_G_C.translation() = Eigen::Vector3d(0.3 * std::sin(phase), 0.15 * std::cos(phase), 0.0);
+      T_G_C.rotate(Eigen::AngleAxisd(0.02 * std::sin(2 * phase), Eigen::Vector3d::UnitY()));
+      s.frames.push_back(renderer.render(s.camera, T_G_C, 700 + static_cast<std::uint64_t>(i)));
+    }
+    return s;
+  }();
+  return seq;
+}
+
+/// Times `detect` over the sequence in order; scores the first pass and reports it as counters.
 template <typename Detect>
-void runDetector(benchmark::State& state, Detect detect) {
-  const Sequence& seq = sequence();
+void runDetector(benchmark::State& state, Detect detect, const Sequence& seq = sequence()) {
   std::vector<DetectionResult> first_pass;
   size_t i = 0;
   for (auto _ : state) {
@@ -198,6 +228,27 @@ void BM_Detect_AprilTag3FullResolution(benchmark::State& state) {
 void BM_Detect_AprilTag3(benchmark::State& state) {
   LibAprilTag detector(2.0f);
   runDetector(state, [&](const cv::Mat& image, const CameraModel&) { return detector.detect(image); });
+}
+
+void BM_Sway_DaisyStream(benchmark::State& state) {
+  StreamAprilTagDetector detector;
+  runDetector(
+      state, [&](const cv::Mat& image, const CameraModel& camera) { return detector.detect(image, camera); },
+      swayingSequence());
+}
+
+void BM_Sway_DaisyWholeImage(benchmark::State& state) {
+  AprilTagDetector detector;
+  runDetector(
+      state, [&](const cv::Mat& image, const CameraModel& camera) { return detector.detect(image, camera); },
+      swayingSequence());
+}
+
+/// Baseline: libapriltag 3 at full resolution (what finds these tags) on the swaying sequence.
+void BM_Sway_AprilTag3FullResolution(benchmark::State& state) {
+  LibAprilTag detector(1.0f);
+  runDetector(
+      state, [&](const cv::Mat& image, const CameraModel&) { return detector.detect(image); }, swayingSequence());
 }
 
 /// The real photographs, grey, with the ids libapriltag finds in each at full resolution.
@@ -332,6 +383,9 @@ BENCHMARK(BM_Detect_OpenCVAruco)->Unit(benchmark::kMillisecond)->MinTime(1.0)->M
 BENCHMARK(BM_Detect_OpenCVArucoTuned)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_Detect_AprilTag3)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_Detect_AprilTag3FullResolution)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_Sway_DaisyStream)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_Sway_DaisyWholeImage)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_Sway_AprilTag3FullResolution)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_RealPhotos_Daisy)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_RealPhotos_OpenCVAruco)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime();
 BENCHMARK(BM_RealPhotos_AprilTag3)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime();

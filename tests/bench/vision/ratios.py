@@ -12,6 +12,8 @@ PAIRS = [
     ("BM_Detect_Daisy", "BM_Detect_OpenCVArucoTuned", 2.0),
     ("BM_Detect_Daisy", "BM_Detect_AprilTag3FullResolution", 1.0),
     ("BM_Detect_Daisy", "BM_Detect_AprilTag3", 1.0),
+    ("BM_Sway_DaisyStream", "BM_Sway_AprilTag3FullResolution", 1.0),
+    ("BM_Sway_DaisyStream", "BM_Sway_DaisyWholeImage", 1.0),
     ("BM_RealPhotos_Daisy", "BM_RealPhotos_OpenCVAruco", 2.0),
     ("BM_RealPhotos_Daisy", "BM_RealPhotos_AprilTag3", 1.0),
 ]
