@@ -1,12 +1,13 @@
 // Are daisy's rendered images as hard as real ones? The same three measures on the real photographs
 // (tests/data/real-photos) and on the shipped scenarios' rendered frames:
 // - the corner sigma the detector reports for tags of 30 px and more (from its edge fits: what the image
-//   noise, blur and anything else that bends an edge leave);
+//   noise, blur and anything else that bends an edge leave), scaled to a tag of 100 px a side;
 // - the width of a tag's outer edge, 10% to 90% of the step from its black border to the white around it
 //   (defocus, motion blur, JPEG), on tags of 48 px and more;
 // - the image noise (Immerkaer's estimator: a Laplacian difference that cancels smooth shading).
 // A shipped scenario may be harder than the photographs, not easier: its medians are at least half the
-// photographs' (corner sigma, noise) and their edges at least 0.7 as wide.
+// photographs' (corner sigma at 100 px, noise) and their edges at least 0.7 as wide. Each photo set is
+// printed too: they differ by 4x in corner sigma.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,7 +32,7 @@ using daisy::geometry::CameraModel;
 using namespace daisy::vision;
 
 struct Measures {
-  std::vector<double> corner_sigma_px, edge_width_px, noise;
+  std::vector<double> corner_sigma_px, corner_sigma_100_px, side_px, edge_width_px, noise;
   int images = 0, tags = 0;
 };
 
@@ -101,14 +102,17 @@ void measure(const cv::Mat& grey, const CameraModel& camera, AprilTagDetector& d
     if (!d.refined || side < 30) continue;
     ++m.tags;
     m.corner_sigma_px.push_back(meanCornerSigmaPx(d));
+    m.corner_sigma_100_px.push_back(meanCornerSigmaPx(d) * std::sqrt(side / 100.0));
+    m.side_px.push_back(side);
     if (side >= 48) edgeWidths(grey, d, m.edge_width_px);
   }
 }
 
-Measures realPhotos() {
+/// The photographs under `dir` (every set of tests/data/real-photos by default).
+Measures realPhotos(const std::string& dir = DAISY_REAL_PHOTOS_DIR) {
   Measures m;
   AprilTagDetector detector;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(DAISY_REAL_PHOTOS_DIR)) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
     const std::string ext = entry.path().extension().string();
     if (ext != ".png" && ext != ".jpg" && ext != ".JPG") continue;
     const cv::Mat grey = cv::imread(entry.path().string(), cv::IMREAD_GRAYSCALE);
@@ -140,13 +144,19 @@ Measures rendered(const std::string& path) {
   return m;
 }
 
+/// "at 100 px": each tag's corner sigma times sqrt(side / 100 px), since an edge fit's sigma falls with the
+/// square root of the edge's length: the measure of sets whose tags differ in size.
 void print(const char* what, const Measures& m) {
-  std::printf("%-28s %3d images %4d tags: corner sigma %.3f px, edge width %.2f px (%zu edges), noise %.2f\n", what,
-              m.images, m.tags, median(m.corner_sigma_px), median(m.edge_width_px), m.edge_width_px.size(),
-              median(m.noise));
+  std::printf("%-28s %3d images %4d tags (median side %3.0f px): corner sigma %.3f px (at 100 px %.3f), edge width "
+              "%.2f px (%zu edges), noise %.2f\n",
+              what, m.images, m.tags, median(m.side_px), median(m.corner_sigma_px), median(m.corner_sigma_100_px),
+              median(m.edge_width_px), m.edge_width_px.size(), median(m.noise));
 }
 
 TEST(Realism, ShippedScenariosAreNoKinderThanThePhotographs) {
+  // Each set alone, then all of them.
+  for (const auto& set : std::filesystem::directory_iterator(DAISY_REAL_PHOTOS_DIR))
+    if (set.is_directory()) print(set.path().filename().c_str(), realPhotos(set.path().string()));
   const Measures real = realPhotos();
   print("real photographs", real);
   ASSERT_GE(real.tags, 60);
@@ -162,7 +172,8 @@ TEST(Realism, ShippedScenariosAreNoKinderThanThePhotographs) {
     const Measures m = rendered(file);
     print(std::filesystem::path(file).filename().c_str(), m);
     ASSERT_GT(m.tags, 20) << file;
-    EXPECT_GE(median(m.corner_sigma_px), 0.5 * median(real.corner_sigma_px)) << file << ": corners kinder than real ones";
+    EXPECT_GE(median(m.corner_sigma_100_px), 0.5 * median(real.corner_sigma_100_px))
+        << file << ": corners kinder than real ones";
     EXPECT_GE(median(m.edge_width_px), 0.7 * median(real.edge_width_px)) << file << ": edges sharper than real ones";
     EXPECT_GE(median(m.noise), 0.5 * median(real.noise)) << file << ": less noise than real images";
   }
