@@ -3,13 +3,10 @@ if(NOT DAISY_BUILD_BENCHMARKS)
   return()
 endif()
 find_package(benchmark REQUIRED)
-if(NOT TARGET apriltag::apriltag)  # its config fails when loaded twice
-  find_package(apriltag REQUIRED)
-endif()
 add_executable(bench_vision
   detector_bench.cpp
   render_bench.cpp
 )
-target_link_libraries(bench_vision PRIVATE daisy_vision apriltag::apriltag benchmark::benchmark_main)
+target_link_libraries(bench_vision PRIVATE daisy_vision daisy_test_support_vision benchmark::benchmark_main)
 target_compile_options(bench_vision PRIVATE ${DAISY_WARNINGS})
 target_compile_definitions(bench_vision PRIVATE DAISY_REAL_PHOTOS_DIR="${PROJECT_SOURCE_DIR}/tests/data/real-photos")

@@ -25,12 +25,9 @@
 #include "vision/detector_evaluation.hpp"
 #include "vision/rectangle_detector.hpp"
 #include "vision/stream_detector.hpp"
+#include "libapriltag_reference.hpp"
 #include "vision/renderer.hpp"
 
-extern "C" {
-#include <apriltag/apriltag.h>
-#include <apriltag/tag36h11.h>
-}
 
 namespace {
 
@@ -116,46 +113,7 @@ void runDetector(benchmark::State& state, Detect detect, const Sequence& seq = s
   state.counters["scored_frames"] = score.frames;
 }
 
-/// libapriltag 3, one thread, its defaults but for quad_decimate (1: full resolution, what finds every tag
-/// of the real photographs; 2: its default), as (id, corners) detections in DESIGN.md's order and OpenCV's
-/// pixel convention (libapriltag puts pixel centres at +0.5).
-class LibAprilTag {
- public:
-  explicit LibAprilTag(float quad_decimate) : family_(tag36h11_create()), detector_(apriltag_detector_create()) {
-    apriltag_detector_add_family(detector_, family_);
-    detector_->quad_decimate = quad_decimate;
-    detector_->nthreads = 1;
-  }
-  ~LibAprilTag() {
-    apriltag_detector_destroy(detector_);
-    tag36h11_destroy(family_);
-  }
-  LibAprilTag(const LibAprilTag&) = delete;
-  LibAprilTag& operator=(const LibAprilTag&) = delete;
-  DetectionResult detect(const cv::Mat& image) {
-    image_u8_t im{image.cols, image.rows, static_cast<int32_t>(image.step[0]), const_cast<uint8_t*>(image.data)};
-    zarray_t* found = apriltag_detector_detect(detector_, &im);
-    DetectionResult result;
-    for (int m = 0; m < zarray_size(found); ++m) {
-      apriltag_detection_t* det = nullptr;
-      zarray_get(found, m, &det);
-      TargetDetection d;
-      d.id = det->id;
-      static constexpr int kFromLibAprilTag[4] = {1, 0, 3, 2};
-      for (int k = 0; k < 4; ++k) {
-        d.corners_px[k] = {det->p[kFromLibAprilTag[k]][0] - 0.5, det->p[kFromLibAprilTag[k]][1] - 0.5};
-        d.corner_covariances_px2[k].setIdentity();
-      }
-      result.detections.push_back(d);
-    }
-    apriltag_detections_destroy(found);
-    return result;
-  }
-
- private:
-  apriltag_family_t* family_;
-  apriltag_detector_t* detector_;
-};
+using daisy::vision::testing::LibAprilTagReference;
 
 /// OpenCV's ArUco set for recall on the real photographs. Its defaults lose 12 of the 56 tags of the
 /// dt-apriltags table photos; 8 px per cell and the smallest corner, border and marker distances find
@@ -219,14 +177,14 @@ void BM_Detect_OpenCVArucoTuned(benchmark::State& state) {
 
 /// Baseline: libapriltag 3 at full resolution.
 void BM_Detect_AprilTag3FullResolution(benchmark::State& state) {
-  LibAprilTag detector(1.0f);
+  LibAprilTagReference detector(1.0f);
   runDetector(state, [&](const cv::Mat& image, const CameraModel&) { return detector.detect(image); });
 }
 
 /// Baseline: libapriltag 3 with decimate 2, one thread, its other defaults. Corners are converted to
 /// DESIGN.md's order and OpenCV's pixel convention (libapriltag puts pixel centres at +0.5).
 void BM_Detect_AprilTag3(benchmark::State& state) {
-  LibAprilTag detector(2.0f);
+  LibAprilTagReference detector(2.0f);
   runDetector(state, [&](const cv::Mat& image, const CameraModel&) { return detector.detect(image); });
 }
 
@@ -246,7 +204,7 @@ void BM_Sway_DaisyWholeImage(benchmark::State& state) {
 
 /// Baseline: libapriltag 3 at full resolution (what finds these tags) on the swaying sequence.
 void BM_Sway_AprilTag3FullResolution(benchmark::State& state) {
-  LibAprilTag detector(1.0f);
+  LibAprilTagReference detector(1.0f);
   runDetector(
       state, [&](const cv::Mat& image, const CameraModel&) { return detector.detect(image); }, swayingSequence());
 }
@@ -262,26 +220,16 @@ struct Photo {
 
 const std::vector<Photo>& realPhotos() {
   static const std::vector<Photo> photos = [] {
-    std::vector<std::filesystem::path> paths;
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(DAISY_REAL_PHOTOS_DIR)) {
-      const std::string ext = entry.path().extension().string();
-      if (ext == ".png" || ext == ".jpg" || ext == ".JPG" || ext == ".jpeg") paths.push_back(entry.path());
-    }
-    std::sort(paths.begin(), paths.end());
     std::vector<Photo> out;
-    LibAprilTag reference(1.0f);
-    for (const auto& path : paths) {
+    LibAprilTagReference reference(1.0f);
+    for (const auto& path : daisy::vision::testing::photographsUnder(DAISY_REAL_PHOTOS_DIR)) {
       Photo p;
       p.name = path.filename().string();
       p.grey = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
       if (p.grey.empty()) continue;
       p.camera = nominalCamera(p.grey.cols, p.grey.rows);
-      for (const TargetDetection& d : reference.detect(p.grey).detections) {
-        const bool at_border = std::any_of(d.corners_px.begin(), d.corners_px.end(), [&](const Eigen::Vector2d& c) {
-          return c.x() < 3 || c.y() < 3 || c.x() > p.grey.cols - 4 || c.y() > p.grey.rows - 4;
-        });
-        (at_border ? p.border_ids : p.reference_ids).insert(d.id);
-      }
+      for (const TargetDetection& d : reference.detect(p.grey).detections)
+        (daisy::vision::testing::atImageBorder(d.corners_px, p.grey) ? p.border_ids : p.reference_ids).insert(d.id);
       out.push_back(std::move(p));
     }
     return out;
@@ -340,7 +288,7 @@ void BM_RealPhotos_OpenCVAruco(benchmark::State& state) {
 }
 
 void BM_RealPhotos_AprilTag3(benchmark::State& state) {
-  LibAprilTag detector(1.0f);
+  LibAprilTagReference detector(1.0f);
   runOnRealPhotos(state, [&](const cv::Mat& image, const CameraModel&) { return detector.detect(image); });
 }
 

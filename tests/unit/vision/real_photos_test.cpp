@@ -20,98 +20,38 @@
 #include "vision/detector_evaluation.hpp"
 #include "vision/renderer.hpp"
 #include "vision/tag_pose.hpp"
+#include "libapriltag_reference.hpp"
 
-extern "C" {
-#include <apriltag/apriltag.h>
-#include <apriltag/tag36h11.h>
-}
 
 namespace {
 
 using daisy::geometry::CameraModel;
 using namespace daisy::vision;
-
-/// A tag as libapriltag reports it: id and corners in DESIGN.md's order and OpenCV's pixel convention.
-struct Reference {
-  int id = -1;
-  std::array<Eigen::Vector2d, 4> corners_px{};
-  double side_px = 0;  ///< shortest side
-};
-
-/// libapriltag 3 at full resolution (quad_decimate = 1), its other defaults, one thread.
-class LibAprilTag {
- public:
-  LibAprilTag() : family_(tag36h11_create()), detector_(apriltag_detector_create()) {
-    apriltag_detector_add_family(detector_, family_);
-    detector_->quad_decimate = 1.0f;
-    detector_->nthreads = 1;
-  }
-  ~LibAprilTag() {
-    apriltag_detector_destroy(detector_);
-    tag36h11_destroy(family_);
-  }
-  LibAprilTag(const LibAprilTag&) = delete;
-  LibAprilTag& operator=(const LibAprilTag&) = delete;
-
-  std::vector<Reference> detect(const cv::Mat& grey) {
-    image_u8_t im{grey.cols, grey.rows, static_cast<int32_t>(grey.step[0]), const_cast<uint8_t*>(grey.data)};
-    zarray_t* found = apriltag_detector_detect(detector_, &im);
-    std::vector<Reference> out;
-    for (int i = 0; i < zarray_size(found); ++i) {
-      apriltag_detection_t* det = nullptr;
-      zarray_get(found, i, &det);
-      Reference r;
-      r.id = det->id;
-      static constexpr int kFromLibAprilTag[4] = {1, 0, 3, 2};
-      for (int k = 0; k < 4; ++k)
-        r.corners_px[k] = {det->p[kFromLibAprilTag[k]][0] - 0.5, det->p[kFromLibAprilTag[k]][1] - 0.5};
-      r.side_px = shortestSidePx(r.corners_px);
-      out.push_back(r);
-    }
-    apriltag_detections_destroy(found);
-    return out;
-  }
-
- private:
-  apriltag_family_t* family_;
-  apriltag_detector_t* detector_;
-};
-
-std::vector<std::filesystem::path> realPhotos() {
-  std::vector<std::filesystem::path> images;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(DAISY_REAL_PHOTOS_DIR)) {
-    std::string ext = entry.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (entry.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".jpeg")) images.push_back(entry.path());
-  }
-  std::sort(images.begin(), images.end());
-  return images;
-}
+using daisy::vision::testing::atImageBorder;
+using daisy::vision::testing::LibAprilTagReference;
+using daisy::vision::testing::photographsUnder;
 
 TEST(RealPhotos, DefaultsFindEveryTagLibAprilTagFindsAtFullResolution) {
-  const std::vector<std::filesystem::path> images = realPhotos();
+  const std::vector<std::filesystem::path> images = photographsUnder(DAISY_REAL_PHOTOS_DIR);
   ASSERT_GE(images.size(), 26u) << "the photographs under " << DAISY_REAL_PHOTOS_DIR;
-  LibAprilTag reference_detector;
+  LibAprilTagReference reference_detector;
   AprilTagDetector detector;
-  constexpr double kBorderPx = 3.0;
   int expected = 0, found = 0, wrong = 0, at_image_border = 0;
   double worst_corner_px = 0, smallest_side_px = 1e9;
   std::map<std::string, std::pair<int, int>> per_set;  // folder: found, expected
   for (const auto& path : images) {
     const cv::Mat grey = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(grey.empty()) << path;
-    const std::vector<Reference> references = reference_detector.detect(grey);
+    const std::vector<TargetDetection> references = reference_detector.detect(grey).detections;
     const DetectionResult result = detector.detect(grey, nominalCamera(grey.cols, grey.rows));
     ASSERT_TRUE(result.ok()) << path << ": " << result.reason;
     std::vector<bool> used(result.detections.size(), false);
     auto& set = per_set[path.parent_path().filename().string()];
-    for (const Reference& r : references) {
+    for (const TargetDetection& r : references) {
       // A tag at the image's border may be cut by it, its corners then wrong: daisy need not report it
       // (AprilTagDetectorParams::drop_unrefined), nor may it report it elsewhere.
-      const bool at_border = std::any_of(r.corners_px.begin(), r.corners_px.end(), [&](const Eigen::Vector2d& c) {
-        return c.x() < kBorderPx || c.y() < kBorderPx || c.x() > grey.cols - 1 - kBorderPx || c.y() > grey.rows - 1 - kBorderPx;
-      });
-      if (at_border) {
+      const double side_px = shortestSidePx(r.corners_px);
+      if (atImageBorder(r.corners_px, grey)) {
         ++at_image_border;
         for (size_t i = 0; i < result.detections.size(); ++i)
           if (!used[i] && result.detections[i].id == r.id &&
@@ -121,7 +61,7 @@ TEST(RealPhotos, DefaultsFindEveryTagLibAprilTagFindsAtFullResolution) {
       }
       ++expected;
       ++set.second;
-      smallest_side_px = std::min(smallest_side_px, r.side_px);
+      smallest_side_px = std::min(smallest_side_px, side_px);
       bool matched = false;
       for (size_t i = 0; i < result.detections.size() && !matched; ++i) {
         if (used[i] || result.detections[i].id != r.id) continue;
@@ -133,7 +73,7 @@ TEST(RealPhotos, DefaultsFindEveryTagLibAprilTagFindsAtFullResolution) {
         // Two sub-pixel refinements of one edge differ by a fraction of a pixel; more is a wrong corner.
         EXPECT_LT(worst, 1.5) << path.filename() << " tag " << r.id;
       }
-      EXPECT_TRUE(matched) << path.filename() << ": tag " << r.id << " (" << r.side_px << " px a side) not found";
+      EXPECT_TRUE(matched) << path.filename() << ": tag " << r.id << " (" << side_px << " px a side) not found";
       found += matched;
       set.first += matched;
     }
@@ -165,20 +105,12 @@ TEST(RealPhotos, DefaultsMatchLibAprilTagOnRenderedFrames) {
   RenderOptions options;
   options.intensity_sigma = 3.0;
   const std::vector<RenderedFrame> frames = renderRandomFrames(camera, layout, options, 40, 77);
-  LibAprilTag reference_detector;
+  LibAprilTagReference reference_detector;
   AprilTagDetector detector;
   DetectionScore ours, theirs;
   for (const RenderedFrame& frame : frames) {
     scoreFrame(frame, detector.detect(frame.image, camera), ours);
-    DetectionResult reference;
-    for (const Reference& r : reference_detector.detect(frame.image)) {
-      TargetDetection d;
-      d.id = r.id;
-      d.corners_px = r.corners_px;
-      for (auto& c : d.corner_covariances_px2) c.setIdentity();
-      reference.detections.push_back(d);
-    }
-    scoreFrame(frame, reference, theirs);
+    scoreFrame(frame, reference_detector.detect(frame.image), theirs);
   }
   std::printf("rendered: daisy found %d of %d (%d false), corner RMSE %.3f px; libapriltag %d (%d false), %.3f px\n",
               ours.matched, ours.expected, ours.false_detections, ours.cornerRmsePx(), theirs.matched,

@@ -25,6 +25,7 @@
 #include "vision/apriltag_detector.hpp"
 #include "vision/renderer.hpp"
 #include "vision/tag_pose.hpp"
+#include "libapriltag_reference.hpp"
 
 namespace {
 
@@ -112,10 +113,8 @@ void measure(const cv::Mat& grey, const CameraModel& camera, AprilTagDetector& d
 Measures realPhotos(const std::string& dir = DAISY_REAL_PHOTOS_DIR) {
   Measures m;
   AprilTagDetector detector;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
-    const std::string ext = entry.path().extension().string();
-    if (ext != ".png" && ext != ".jpg" && ext != ".JPG") continue;
-    const cv::Mat grey = cv::imread(entry.path().string(), cv::IMREAD_GRAYSCALE);
+  for (const auto& path : daisy::vision::testing::photographsUnder(dir)) {
+    const cv::Mat grey = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
     measure(grey, nominalCamera(grey.cols, grey.rows), detector, m);
   }
   return m;
