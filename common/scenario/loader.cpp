@@ -359,6 +359,11 @@ Noise toNoise(const proto::Noise& in, const std::string& path) {
   ranged(in.has_full_well_electrons(), in.full_well_electrons(), 0, 1e7, "full_well_electrons",
          out.effects.full_well_electrons);
   ranged(in.has_read_noise(), in.read_noise(), 0, 100, "read_noise", out.effects.read_noise);
+  if (in.has_demosaicing()) {
+    const auto demosaicing = demosaicingFromName(in.demosaicing());
+    if (!demosaicing) fail(join(path, "demosaicing"), "must be one of none, bilinear, edge_aware, vng");
+    out.effects.demosaicing = *demosaicing;
+  }
   if (in.has_jpeg_quality()) {
     if (in.jpeg_quality() < 0 || in.jpeg_quality() > 100) fail(join(path, "jpeg_quality"), "must be in 0..100");
     out.effects.jpeg_quality = in.jpeg_quality();

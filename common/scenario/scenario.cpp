@@ -31,6 +31,15 @@ std::optional<Colour> colourFromName(const std::string& name) {
   return std::nullopt;
 }
 
+std::optional<CameraEffects::Demosaicing> demosaicingFromName(const std::string& name) {
+  using Demosaicing = CameraEffects::Demosaicing;
+  if (name == "none") return Demosaicing::kNone;
+  if (name == "bilinear") return Demosaicing::kBilinear;
+  if (name == "edge_aware") return Demosaicing::kEdgeAware;
+  if (name == "vng") return Demosaicing::kVng;
+  return std::nullopt;
+}
+
 std::array<std::uint8_t, 3> colourRgb(Colour colour) {
   for (const auto& entry : kColours)
     if (entry.colour == colour) return entry.rgb;

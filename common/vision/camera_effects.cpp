@@ -134,6 +134,31 @@ void applySensorNoise(cv::Mat& image, const CameraEffects& e, double gain, doubl
   }
 }
 
+void applyDemosaicing(cv::Mat& image, const CameraEffects& e) {
+  using Demosaicing = CameraEffects::Demosaicing;
+  if (e.demosaicing == Demosaicing::kNone) return;
+  // RGGB: red at even rows and columns, blue at odd ones; OpenCV calls this layout BayerBG.
+  cv::Mat raw(image.size(), CV_8UC1);
+  if (image.channels() == 1) {
+    image.copyTo(raw);
+  } else {
+    for (int y = 0; y < image.rows; ++y) {
+      const cv::Vec3b* in = image.ptr<cv::Vec3b>(y);
+      uchar* out = raw.ptr<uchar>(y);
+      for (int x = 0; x < image.cols; ++x) out[x] = in[x][y % 2 == 0 ? (x % 2 == 0 ? 2 : 1) : (x % 2 == 0 ? 1 : 0)];
+    }
+  }
+  const int code = e.demosaicing == Demosaicing::kBilinear    ? cv::COLOR_BayerBG2BGR
+                   : e.demosaicing == Demosaicing::kEdgeAware ? cv::COLOR_BayerBG2BGR_EA
+                                                              : cv::COLOR_BayerBG2BGR_VNG;
+  cv::Mat bgr;
+  cv::demosaicing(raw, bgr, code);
+  if (image.channels() == 1)
+    cv::cvtColor(bgr, image, cv::COLOR_BGR2GRAY);
+  else
+    image = bgr;
+}
+
 void applyJpeg(cv::Mat& image, const CameraEffects& e) {
   if (e.jpeg_quality <= 0) return;
   std::vector<uchar> bytes;

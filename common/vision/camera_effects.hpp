@@ -1,7 +1,7 @@
 #pragma once
 /// What a real camera does to the optical image that a plain Gaussian blur and Gaussian noise do not
 /// (the renderer's realism, scenario `noise`): defocus, vignetting, uneven illumination, shot and read
-/// noise, JPEG compression. Motion blur needs the camera's motion and is the renderer's
+/// noise, a colour sensor's demosaicing, JPEG compression. Motion blur needs the camera's motion and is the renderer's
 /// (Renderer::render of a scenario camera averages sub-frames over the exposure).
 
 #include <cstdint>
@@ -25,6 +25,11 @@ void applyOptics(cv::Mat& image, const CameraEffects& effects, std::uint64_t sce
 /// full_well_electrons or read_noise is set.
 void applySensorNoise(cv::Mat& image, const CameraEffects& effects, double gain, double offset,
                       std::uint64_t frame_seed);
+
+/// A Bayer colour sensor (RGGB): each pixel keeps one colour of the image (grey: its level), then the
+/// other two are interpolated back (effects.demosaicing, OpenCV's cv::demosaicing); a grey image is
+/// grey again afterwards (cv::COLOR_BGR2GRAY). Nothing when effects.demosaicing is kNone.
+void applyDemosaicing(cv::Mat& image, const CameraEffects& effects);
 
 /// Encodes and decodes the image as JPEG at effects.jpeg_quality (when set).
 void applyJpeg(cv::Mat& image, const CameraEffects& effects);

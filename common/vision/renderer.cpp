@@ -504,6 +504,7 @@ void Renderer::Impl::finish(cv::Mat& image, std::uint64_t frame_seed) const {
     noise->apply(image, options.exposure_gain, options.exposure_offset, seed);
   else
     applyExposure(image, options.exposure_gain, options.exposure_offset);
+  applyDemosaicing(image, effects);
   applyJpeg(image, effects);
 }
 

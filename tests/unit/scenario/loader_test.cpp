@@ -411,11 +411,13 @@ TEST(ScenarioLoader, ReadsTheCameraEffects) {
   json["noise"]["exposure_s"] = 0.008;
   json["noise"]["full_well_electrons"] = 3000;
   json["noise"]["jpeg_quality"] = 80;
+  json["noise"]["demosaicing"] = "edge_aware";
   const ScenarioLoadResult result = parseScenario(json.dump(), "effects.json");
   ASSERT_TRUE(result.ok()) << result.message();
   EXPECT_DOUBLE_EQ(result.scenario->noise.effects.exposure_s, 0.008);
   EXPECT_DOUBLE_EQ(result.scenario->noise.effects.full_well_electrons, 3000);
   EXPECT_EQ(result.scenario->noise.effects.jpeg_quality, 80);
+  EXPECT_EQ(result.scenario->noise.effects.demosaicing, CameraEffects::Demosaicing::kEdgeAware);
   EXPECT_DOUBLE_EQ(result.scenario->noise.effects.vignetting, 0);
 }
 
@@ -429,6 +431,9 @@ TEST(ScenarioLoader, RejectsCameraEffectsOutOfRange) {
   json = validScenario();
   json["noise"]["jpeg_quality"] = 101;
   expectError(json, "noise.jpeg_quality", "must be in 0..100");
+  json = validScenario();
+  json["noise"]["demosaicing"] = "bayer";
+  expectError(json, "noise.demosaicing", "must be one of none, bilinear, edge_aware, vng");
 }
 
 // ---- Files ----

@@ -91,6 +91,38 @@ TEST(CameraEffects, JpegLosesDetailAndKeepsTheMean) {
   EXPECT_NEAR(cv::mean(image)[0], cv::mean(original)[0], 1.0);
 }
 
+// A Bayer sensor keeps flat colour and flat grey as they are, and bends a sharp edge at the pixel scale: the
+// demosaiced grey differs from the original only next to the edge.
+TEST(CameraEffects, DemosaicingKeepsFlatAreasAndBendsEdges) {
+  for (const auto method : {CameraEffects::Demosaicing::kBilinear, CameraEffects::Demosaicing::kEdgeAware,
+                            CameraEffects::Demosaicing::kVng}) {
+    CameraEffects effects;
+    effects.demosaicing = method;
+    cv::Mat colour(40, 40, CV_8UC3, cv::Scalar(200, 100, 50));
+    applyDemosaicing(colour, effects);
+    ASSERT_EQ(colour.type(), CV_8UC3);
+    const cv::Vec3b centre = colour.at<cv::Vec3b>(20, 20);
+    EXPECT_NEAR(centre[0], 200, 1);
+    EXPECT_NEAR(centre[1], 100, 1);
+    EXPECT_NEAR(centre[2], 50, 1);
+
+    cv::Mat grey(40, 40, CV_8UC1, cv::Scalar(30));
+    cv::Mat(grey, cv::Rect(0, 0, 40, 20)).setTo(220);  // a horizontal edge between rows 19 and 20
+    const cv::Mat original = grey.clone();
+    applyDemosaicing(grey, effects);
+    ASSERT_EQ(grey.type(), CV_8UC1);
+    cv::Mat difference;
+    cv::absdiff(grey, original, difference);
+    EXPECT_EQ(cv::countNonZero(difference(cv::Rect(4, 4, 32, 12))), 0) << "flat above the edge";
+    EXPECT_EQ(cv::countNonZero(difference(cv::Rect(4, 24, 32, 12))), 0) << "flat below the edge";
+    EXPECT_GT(cv::countNonZero(difference(cv::Rect(4, 18, 32, 4))), 0) << "the edge is not left as it was";
+  }
+  CameraEffects none;
+  cv::Mat grey(8, 8, CV_8UC1, cv::Scalar(7));
+  applyDemosaicing(grey, none);
+  EXPECT_EQ(grey.type(), CV_8UC1);
+}
+
 TEST(CameraEffects, RejectsValuesOutOfRange) {
   CameraEffects effects;
   effects.vignetting = 1.5;

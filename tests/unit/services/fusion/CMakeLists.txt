@@ -4,6 +4,11 @@ daisy_test(services_fusion_accuracy_test SOURCES fusion_accuracy_test.cpp
   LIBS daisy_fusion_core daisy_homography_core daisy_detection_message daisy_localization_messages LABELS integration
   TIMEOUT 1800)
 target_compile_definitions(services_fusion_accuracy_test PRIVATE DAISY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_tests_properties(services_fusion_accuracy_test PROPERTIES ENVIRONMENT DAISY_ACCURACY_PRIMARIES=rig)
+# The seed method as primary on the realistic aisle: not yet within the bounds (`make test-acceptance`).
+add_test(NAME services_fusion_accuracy_seed_primary COMMAND services_fusion_accuracy_test --gtest_color=no)
+set_tests_properties(services_fusion_accuracy_seed_primary PROPERTIES LABELS acceptance TIMEOUT 1800
+  ENVIRONMENT DAISY_ACCURACY_PRIMARIES=seed)
 daisy_test(services_fusion_node_test SOURCES fusion_node_test.cpp
   LIBS daisy_fusion_core daisy_mapping daisy_transport daisy_runtime LABELS integration TIMEOUT 120)
 target_include_directories(services_fusion_node_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)

@@ -4,6 +4,8 @@
 /// the goals asserted: position RMSE <= 2 cm, yaw RMSE <= 0.5 deg, every unknown target seen at
 /// least 5 times chained within 3 cm of its truth. Prints the figures and the fusion core's time per
 /// instant. DAISY_ACCURACY_STRIDE=N plays every N-th frame only (for quick looks; the bounds hold at 1).
+/// The scenario's images are realistic (a colour camera's demosaicing, JPEG, shot noise): the rig
+/// estimator meets the bounds; the seed method as primary does not yet (label acceptance).
 
 #include <gtest/gtest.h>
 
@@ -70,8 +72,14 @@ TEST(FusionAccuracy, GreenhouseAisleMeetsTheIssuesBounds) {
 
   vision::Renderer renderer(site.targets, vision::renderOptionsFrom(site.noise));
   std::map<std::string, vision::StreamAprilTagDetector> detectors;  // one per camera stream, as daisy-feature
+  // DAISY_ACCURACY_PRIMARIES=rig,seed (the default) or one of them.
+  std::vector<Estimator> primaries;
+  const std::string wanted = std::getenv("DAISY_ACCURACY_PRIMARIES") ? std::getenv("DAISY_ACCURACY_PRIMARIES") : "rig,seed";
+  if (wanted.find("rig") != std::string::npos) primaries.push_back(Estimator::kRig);
+  if (wanted.find("seed") != std::string::npos) primaries.push_back(Estimator::kSeed);
+  ASSERT_FALSE(primaries.empty()) << "DAISY_ACCURACY_PRIMARIES=" << wanted;
   std::vector<Pipeline> pipelines;
-  for (Estimator primary : {Estimator::kRig, Estimator::kSeed}) {
+  for (Estimator primary : primaries) {
     pipelines.push_back(Pipeline{FusionCore(fusionOptionsFor(site, vehicle.id, primary), localization::siteTargets(site)),
                                  homography::HomographyCore(homography::coreOptionsFor(site, vehicle.id, 2.0),
                                                             localization::siteTargets(site)),

@@ -96,7 +96,10 @@ TEST(ShippedScenarios, GreenhouseAisleHasOneSurveyedAndTwelveUnknownTagsOverFift
   EXPECT_GE(unknown, 12);
   EXPECT_EQ(codes.size(), scenario.targets.size()) << "codes must be distinct";
   EXPECT_GE(x_max - x_min, 14.5);
-  EXPECT_DOUBLE_EQ(scenario.noise.intensity_sigma, 3.0);
+  // A colour camera's images, as hard as the real photographs (vision_realism_test).
+  EXPECT_EQ(scenario.noise.effects.demosaicing, CameraEffects::Demosaicing::kBilinear);
+  EXPECT_GT(scenario.noise.effects.jpeg_quality, 0);
+  EXPECT_GT(scenario.noise.effects.full_well_electrons, 0);
   for (const Camera& camera : scenario.vehicles[0].cameras) EXPECT_DOUBLE_EQ(camera.rate_hz, 30.0);
   // There and back: the vehicle ends where it started, after about a minute.
   const auto& trajectory = scenario.vehicles[0].trajectory;
