@@ -361,7 +361,7 @@ Noise toNoise(const proto::Noise& in, const std::string& path) {
   ranged(in.has_read_noise(), in.read_noise(), 0, 100, "read_noise", out.effects.read_noise);
   if (in.has_demosaicing()) {
     const auto demosaicing = demosaicingFromName(in.demosaicing());
-    if (!demosaicing) fail(join(path, "demosaicing"), "must be one of none, bilinear, edge_aware, vng");
+    if (!demosaicing) fail(join(path, "demosaicing"), "must be one of none, bilinear, edge_aware");
     out.effects.demosaicing = *demosaicing;
   }
   if (in.has_jpeg_quality()) {

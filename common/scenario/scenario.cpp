@@ -36,7 +36,6 @@ std::optional<CameraEffects::Demosaicing> demosaicingFromName(const std::string&
   if (name == "none") return Demosaicing::kNone;
   if (name == "bilinear") return Demosaicing::kBilinear;
   if (name == "edge_aware") return Demosaicing::kEdgeAware;
-  if (name == "vng") return Demosaicing::kVng;
   return std::nullopt;
 }
 

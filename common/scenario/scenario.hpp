@@ -125,13 +125,14 @@ struct CameraEffects {
   /// JPEG compression at this quality (1..100); 0 for none.
   int jpeg_quality = 0;
   /// A colour sensor's Bayer filter (RGGB) and the camera's interpolation of the two colours each pixel
-  /// did not see, before JPEG: it bends edges at the pixel scale (OpenCV's bilinear, edge-aware and
-  /// VNG demosaicing). kNone: a monochrome sensor.
-  enum class Demosaicing { kNone, kBilinear, kEdgeAware, kVng };
+  /// did not see, before JPEG: it bends edges at the pixel scale (OpenCV's bilinear and edge-aware
+  /// demosaicing; not its VNG, whose output OpenCV 4.6 shifts by two rows, opencv/opencv#5089).
+  /// kNone: a monochrome sensor.
+  enum class Demosaicing { kNone, kBilinear, kEdgeAware };
   Demosaicing demosaicing = Demosaicing::kNone;
 };
 
-/// "none", "bilinear", "edge_aware", "vng" (the scenario's noise.demosaicing).
+/// "none", "bilinear", "edge_aware" (the scenario's noise.demosaicing).
 std::optional<CameraEffects::Demosaicing> demosaicingFromName(const std::string& name);
 
 /// What the renderer adds to every image (DESIGN.md): never injected into corner truth.

@@ -148,9 +148,7 @@ void applyDemosaicing(cv::Mat& image, const CameraEffects& e) {
       for (int x = 0; x < image.cols; ++x) out[x] = in[x][y % 2 == 0 ? (x % 2 == 0 ? 2 : 1) : (x % 2 == 0 ? 1 : 0)];
     }
   }
-  const int code = e.demosaicing == Demosaicing::kBilinear    ? cv::COLOR_BayerBG2BGR
-                   : e.demosaicing == Demosaicing::kEdgeAware ? cv::COLOR_BayerBG2BGR_EA
-                                                              : cv::COLOR_BayerBG2BGR_VNG;
+  const int code = e.demosaicing == Demosaicing::kBilinear ? cv::COLOR_BayerBG2BGR : cv::COLOR_BayerBG2BGR_EA;
   cv::Mat bgr;
   cv::demosaicing(raw, bgr, code);
   if (image.channels() == 1)

@@ -433,7 +433,7 @@ TEST(ScenarioLoader, RejectsCameraEffectsOutOfRange) {
   expectError(json, "noise.jpeg_quality", "must be in 0..100");
   json = validScenario();
   json["noise"]["demosaicing"] = "bayer";
-  expectError(json, "noise.demosaicing", "must be one of none, bilinear, edge_aware, vng");
+  expectError(json, "noise.demosaicing", "must be one of none, bilinear, edge_aware");
 }
 
 // ---- Files ----

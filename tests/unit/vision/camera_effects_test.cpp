@@ -94,8 +94,7 @@ TEST(CameraEffects, JpegLosesDetailAndKeepsTheMean) {
 // A Bayer sensor keeps flat colour and flat grey as they are, and bends a sharp edge at the pixel scale: the
 // demosaiced grey differs from the original only next to the edge.
 TEST(CameraEffects, DemosaicingKeepsFlatAreasAndBendsEdges) {
-  for (const auto method : {CameraEffects::Demosaicing::kBilinear, CameraEffects::Demosaicing::kEdgeAware,
-                            CameraEffects::Demosaicing::kVng}) {
+  for (const auto method : {CameraEffects::Demosaicing::kBilinear, CameraEffects::Demosaicing::kEdgeAware}) {
     CameraEffects effects;
     effects.demosaicing = method;
     cv::Mat colour(40, 40, CV_8UC3, cv::Scalar(200, 100, 50));
