@@ -72,11 +72,11 @@ TEST(StreamDetector, SearchesAtHalfSizeAfterAFrameWithTags) {
   EXPECT_TRUE(empty.lastWasFullResolution());
 }
 
-// A camera swaying in front of small tags (16-40 px, up to about 10 px a frame): the windows around the
-// last frame's tags find every tag in every frame, and the whole image is searched only every 16th frame.
-// The corners are the whole-image search's, but for libapriltag's own corners of tags below 30 px, which
-// moved by up to 0.11 px on the layouts tried (its quad fit is not the same to the last bit on another
-// image), a third of those tags' corner sigma.
+// A camera swaying in front of small tags (16-40 px, moving up to about 15 px a frame): the windows around
+// the last frame's tags find every tag in every frame, and the whole image is searched only every 16th
+// frame. The corners are the whole-image search's, but for libapriltag's own corners of tags below 30 px,
+// which moved by up to 0.11 px on the layouts tried (its quad fit is not the same to the last bit on
+// another image).
 TEST(StreamDetector, FindsMovingSmallTagsInWindowsAroundTheLastFrames) {
   std::mt19937_64 rng(21);
   TargetLayoutParams layout;
