@@ -62,8 +62,12 @@ StreamAprilTagDetector::StreamAprilTagDetector(StreamDetectorParams params)
     : params_(std::move(params)), full_(params_.detector), reduced_(reducedOf(params_.detector, params_.reduced_decimate)) {}
 
 DetectionResult StreamAprilTagDetector::detect(const cv::Mat& image, const geometry::CameraModel& camera) {
+  // Windows that cover much of the image cost more than one search of all of it.
+  double window_area = 0;
+  for (const cv::Rect& w : windows_) window_area += (w & cv::Rect(0, 0, image.cols, image.rows)).area();
   const bool reduce = next_may_reduce_ && params_.reduced_decimate > params_.detector.decimate &&
-                      reduced_in_a_row_ < params_.full_every;
+                      reduced_in_a_row_ < params_.full_every &&
+                      window_area < params_.max_window_fraction * image.cols * image.rows;
   DetectionResult result;
   if (!reduce) {
     result = full_.detect(image, camera);

@@ -1,12 +1,12 @@
 #pragma once
 /// AprilTag detection for one camera's stream of images. The full-resolution search finds tags down to
-/// about 10 px; the half-size search is about 4x faster but loses tags up to 30 px a side (measured on
+/// about 10 px; the half-size search is about 3x faster but loses tags up to 30 px a side (measured on
 /// tests/data/real-photos). So, after a frame with tags, the next frame is searched at half size, and at
 /// full resolution only in a window around each small tag of the last frame (where it will be unless it
 /// moved more than the window's margin). The whole image is searched at full resolution on the first
 /// frame, every `full_every`-th frame, and after a frame that found no tag or fewer than the one before
-/// (a tag lost, or gone out of view). A small tag that comes into view meanwhile is found within
-/// `full_every` frames (0.5 s at 30 Hz with the default).
+/// (a tag lost, or gone out of view), or when the windows would cover half the image. A small tag that
+/// comes into view meanwhile is found within `full_every` frames (0.5 s at 30 Hz with the default).
 
 #include <vector>
 
@@ -27,6 +27,8 @@ struct StreamDetectorParams {
   double window_margin_px = 40.0;
   /// At most this many frames in a row are searched reduced before a full one.
   int full_every = 15;
+  /// When the windows add up to this fraction of the image or more, the whole image is searched instead.
+  double max_window_fraction = 0.5;
 };
 
 /// Not thread-safe: one per camera stream.

@@ -153,5 +153,32 @@ TEST(StreamDetector, SearchesWholeAfterATagIsLost) {
   EXPECT_EQ(after.matched, after.expected);
 }
 
+// Many small tags: their windows would cover more than half the image, so it is searched whole.
+TEST(StreamDetector, SearchesWholeWhenTheWindowsWouldCoverHalfTheImage) {
+  std::mt19937_64 rng(23);
+  TargetLayoutParams layout;
+  layout.count = 10;
+  layout.min_side_px = 40;
+  layout.max_side_px = 55;
+  layout.margin_px = 4;
+  Renderer renderer(randomTargetLayout(vga(), layout, rng), {});
+  const RenderedFrame frame = renderer.render(vga(), geometry::Pose::Identity());
+  ASSERT_GE(frame.targets.size(), 8u);
+  StreamAprilTagDetector stream;
+  stream.detect(frame.image, vga());
+  double area = 0;
+  for (const cv::Rect& w : stream.nextWindows()) area += (w & cv::Rect(0, 0, 640, 480)).area();
+  ASSERT_GE(area, 0.5 * 640 * 480);
+  EXPECT_EQ(stream.detect(frame.image, vga()).detections.size(), frame.targets.size());
+  EXPECT_TRUE(stream.lastWasFullResolution());
+
+  StreamDetectorParams always_windows;
+  always_windows.max_window_fraction = 100;
+  StreamAprilTagDetector windowed(always_windows);
+  windowed.detect(frame.image, vga());
+  EXPECT_EQ(windowed.detect(frame.image, vga()).detections.size(), frame.targets.size());
+  EXPECT_FALSE(windowed.lastWasFullResolution());
+}
+
 }  // namespace
 }  // namespace daisy::vision
