@@ -48,7 +48,8 @@ struct AprilTagDetector::Impl {
   /// Coarse detections of libapriltag on `view` (whole image or a window of it at `origin`, full
   /// resolution pixels): id, corners in DESIGN.md order, hamming, margin. `factor` is the view's reduction.
   void findLibAprilTag(const cv::Mat& view, int factor, cv::Point origin, std::vector<TargetDetection>& out) {
-    image_u8_t im{view.cols, view.rows, static_cast<int32_t>(view.step[0]), const_cast<uint8_t*>(view.ptr<uint8_t>())};
+    image_u8_t im{view.cols, view.rows, static_cast<int32_t>(view.step[0]),
+                  const_cast<uint8_t*>(view.ptr<uint8_t>())};
     zarray_t* found = apriltag_detector_detect(detector, &im);
     for (int i = 0; i < zarray_size(found); ++i) {
       apriltag_detection_t* det = nullptr;
@@ -76,7 +77,8 @@ struct AprilTagDetector::Impl {
   void findLibAprilTag(const cv::Mat& grey_image, std::vector<TargetDetection>& out) {
     const int factor = std::max(1, params.decimate);
     if (factor == 1) return findLibAprilTag(grey_image, 1, {0, 0}, out);
-    cv::resize(grey_image, reduced, cv::Size(grey_image.cols / factor, grey_image.rows / factor), 0, 0, cv::INTER_AREA);
+    cv::resize(grey_image, reduced, cv::Size(grey_image.cols / factor, grey_image.rows / factor), 0, 0,
+               cv::INTER_AREA);
     findLibAprilTag(reduced, factor, {0, 0}, out);
   }
 

@@ -1,8 +1,8 @@
 #pragma once
 /// What a real camera does to the optical image that a plain Gaussian blur and Gaussian noise do not
 /// (the renderer's realism, scenario `noise`): defocus, vignetting, uneven illumination, shot and read
-/// noise, a colour sensor's demosaicing, JPEG compression. Motion blur needs the camera's motion and is the renderer's
-/// (Renderer::render of a scenario camera averages sub-frames over the exposure).
+/// noise, a colour sensor's demosaicing, JPEG compression. Motion blur needs the camera's motion and is
+/// the renderer's (Renderer::render of a scenario camera averages sub-frames over the exposure).
 
 #include <cstdint>
 #include <opencv2/core.hpp>
